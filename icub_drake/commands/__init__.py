@@ -1,0 +1,1 @@
+"""Subcommands of the `icub-drake` CLI, one module each."""
