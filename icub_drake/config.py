@@ -1,0 +1,206 @@
+"""The typed scenario: everything a station is built from, loaded strictly from YAML.
+
+Strict means: an unknown key, a value of the wrong type or a model file that does not exist fails with a
+`ScenarioError` naming the key path (``table.model``) and what was expected. Model paths are relative
+to the repository root (where `models/` lies) unless absolute.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import typing
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import yaml
+
+REPO_ROOT = Path(__file__).resolve().parents[1]
+SCENARIO_DIR = REPO_ROOT / "models" / "scenarios"
+
+RIGHT_ARM_JOINTS = (
+    "r_shoulder_pitch",
+    "r_shoulder_roll",
+    "r_shoulder_yaw",
+    "r_elbow",
+    "r_wrist_prosup",
+    "r_wrist_pitch",
+    "r_wrist_yaw",
+)
+
+
+class ScenarioError(ValueError):
+    """A scenario file or dict that does not describe a valid station."""
+
+
+@dataclass
+class CameraConfig:
+    """The right-eye camera: iKin v2 eye chain pose, Lisbon calibration at 320×240."""
+
+    width: int = 320
+    height: int = 240
+    fx: float = 219.88
+    fy: float = 220.363
+    cx: float = 167.297
+    cy: float = 125.909
+    k1: float = -0.387
+    k2: float = 0.116
+    distortion: bool = True
+    eyes_tilt_deg: float = -28.0
+    eyes_version_deg: float = 0.0
+    eyes_vergence_deg: float = 0.0
+    forward_offset: float = 0.035
+    near: float = 0.02
+    far: float = 3.0
+    # Rendering rate when the camera is sampled periodically (e.g. for video); 0 = only on demand.
+    fps: float = 10.0
+
+
+@dataclass
+class ContactConfig:
+    """Sponge–table contact and the discrete solver (see BENCHMARKS.md for the measurement)."""
+
+    time_step: float = 0.002
+    discrete_contact_approximation: str = "lagged"
+    sponge_hydroelastic_modulus: float = 1.0e4
+    sponge_hunt_crossley_dissipation: float = 5.0
+    sponge_friction: float = 0.5
+    table_friction: float = 0.5
+
+
+@dataclass
+class ArmConfig:
+    """PD gains of the 7 right-arm actuators (iCub position-control mode) and the home pose, in degrees."""
+
+    kp: list[float] = field(default_factory=lambda: [40.0, 40.0, 30.0, 30.0, 6.0, 6.0, 6.0])
+    kd: list[float] = field(default_factory=lambda: [2.0, 2.0, 1.5, 1.5, 0.1, 0.1, 0.1])
+    home_deg: list[float] = field(default_factory=lambda: [-95.0, 110.0, 0.0, 20.0, 0.0, 0.0, 0.0])
+    gravity_compensation: bool = True
+
+
+@dataclass
+class PlacementConfig:
+    """A project-authored model and where it stands in the root frame (x, y, z in metres)."""
+
+    model: str = ""
+    xyz: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])
+
+
+@dataclass
+class Scenario:
+    """A station: the robot, its fixed pose, the scene and the contact model."""
+
+    name: str = "default"
+    robot: str = "iCubLisboa01"
+    # Every joint except the right arm is welded at this pose (degrees); unnamed joints at zero.
+    fixed_joints_deg: dict[str, float] = field(
+        default_factory=lambda: {"neck_pitch": -35.0, "neck_roll": 0.0, "neck_yaw": -10.0}
+    )
+    arm: ArmConfig = field(default_factory=ArmConfig)
+    camera: CameraConfig = field(default_factory=CameraConfig)
+    contact: ContactConfig = field(default_factory=ContactConfig)
+    table: PlacementConfig = field(default_factory=lambda: PlacementConfig("models/urdf/table.urdf", [-0.15, 0.0, -0.03]))
+    bin: PlacementConfig = field(default_factory=lambda: PlacementConfig("models/urdf/bin.urdf", [-0.11, 0.13, -0.04]))
+    tool: PlacementConfig = field(default_factory=lambda: PlacementConfig("models/urdf/sponge_tool.urdf"))
+    lentil_model: str = "models/urdf/lentil.urdf"
+
+    def model_path(self, relative: str) -> Path:
+        path = Path(relative)
+        return path if path.is_absolute() else REPO_ROOT / path
+
+
+def _type_name(tp) -> str:
+    return getattr(tp, "__name__", str(tp))
+
+
+def _convert(value, tp, where: str):
+    """Check `value` against the annotation `tp` and convert it (ints are accepted as floats)."""
+    origin = typing.get_origin(tp)
+    if dataclasses.is_dataclass(tp):
+        if not isinstance(value, dict):
+            raise ScenarioError(f"{where}: expected a mapping for {tp.__name__}, got {type(value).__name__} {value!r}")
+        return _build(tp, value, where)
+    if origin is list:
+        (item_tp,) = typing.get_args(tp)
+        if not isinstance(value, list):
+            raise ScenarioError(f"{where}: expected a list of {_type_name(item_tp)}, got {value!r}")
+        return [_convert(v, item_tp, f"{where}[{i}]") for i, v in enumerate(value)]
+    if origin is dict:
+        key_tp, val_tp = typing.get_args(tp)
+        if not isinstance(value, dict):
+            raise ScenarioError(f"{where}: expected a mapping of {_type_name(key_tp)} to {_type_name(val_tp)}, got {value!r}")
+        return {_convert(k, key_tp, f"{where} key"): _convert(v, val_tp, f"{where}.{k}") for k, v in value.items()}
+    if tp is float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ScenarioError(f"{where}: expected a number, got {type(value).__name__} {value!r}")
+        return float(value)
+    if tp in (int, str, bool):
+        if type(value) is not tp:
+            raise ScenarioError(f"{where}: expected {tp.__name__}, got {type(value).__name__} {value!r}")
+        return value
+    raise TypeError(f"unsupported scenario field type {tp!r} at {where}")
+
+
+def _build(cls, data: dict, where: str):
+    hints = typing.get_type_hints(cls)
+    names = {f.name for f in dataclasses.fields(cls)}
+    unknown = sorted(set(data) - names)
+    if unknown:
+        prefix = f"{where}." if where else ""
+        raise ScenarioError(f"unknown key {prefix}{unknown[0]!r}; expected one of {sorted(names)}")
+    kwargs = {k: _convert(v, hints[k], f"{where}.{k}" if where else k) for k, v in data.items()}
+    return cls(**kwargs)
+
+
+def validate(scenario: Scenario) -> Scenario:
+    """Semantic checks that types alone cannot express; returns the scenario."""
+    n = len(RIGHT_ARM_JOINTS)
+    for key in ("kp", "kd", "home_deg"):
+        values = getattr(scenario.arm, key)
+        if len(values) != n:
+            raise ScenarioError(f"arm.{key}: expected {n} values (one per right-arm joint), got {len(values)}")
+    arm_in_fixed = sorted(set(scenario.fixed_joints_deg) & set(RIGHT_ARM_JOINTS))
+    if arm_in_fixed:
+        raise ScenarioError(f"fixed_joints_deg.{arm_in_fixed[0]}: a right-arm joint cannot be fixed; set arm.home_deg")
+    approx = scenario.contact.discrete_contact_approximation
+    if approx not in ("sap", "lagged", "similar", "tamsi"):
+        raise ScenarioError(f"contact.discrete_contact_approximation: expected sap, lagged, similar or tamsi, got {approx!r}")
+    if not scenario.contact.time_step > 0:
+        raise ScenarioError(f"contact.time_step: expected a positive step in seconds, got {scenario.contact.time_step}")
+    for key in ("table", "bin", "tool"):
+        placement = getattr(scenario, key)
+        if len(placement.xyz) != 3:
+            raise ScenarioError(f"{key}.xyz: expected 3 coordinates, got {placement.xyz}")
+    for key, rel in (("table.model", scenario.table.model), ("bin.model", scenario.bin.model),
+                     ("tool.model", scenario.tool.model), ("lentil_model", scenario.lentil_model)):
+        if not scenario.model_path(rel).is_file():
+            raise ScenarioError(f"{key}: model file {rel!r} not found (looked in {scenario.model_path(rel)})")
+    return scenario
+
+
+def scenario_from_dict(data: dict) -> Scenario:
+    if not isinstance(data, dict):
+        raise ScenarioError(f"a scenario must be a mapping, got {type(data).__name__}")
+    return validate(_build(Scenario, data, ""))
+
+
+def load_scenario(name_or_path: str | Path = "default") -> Scenario:
+    """Load a scenario by name (``models/scenarios/<name>.yaml``) or by path."""
+    path = Path(name_or_path)
+    if path.suffix not in (".yaml", ".yml"):
+        path = SCENARIO_DIR / f"{name_or_path}.yaml"
+    if not path.is_file():
+        known = sorted(p.stem for p in SCENARIO_DIR.glob("*.yaml"))
+        raise ScenarioError(f"scenario {str(name_or_path)!r} not found (looked for {path}); known scenarios: {known}")
+    try:
+        data = yaml.safe_load(path.read_text()) or {}
+    except yaml.YAMLError as exc:
+        raise ScenarioError(f"{path}: not valid YAML: {exc}") from exc
+    try:
+        return scenario_from_dict(data)
+    except ScenarioError as exc:
+        raise ScenarioError(f"{path.name}: {exc}") from None
+
+
+def scenario_to_dict(scenario: Scenario) -> dict:
+    """The resolved scenario as plain data, to write next to a run's outputs."""
+    return dataclasses.asdict(scenario)

@@ -1,0 +1,129 @@
+"""The iCub in a MultibodyPlant: official model, root welded, right arm PD-actuated, the rest welded.
+
+The iCub's position-control mode is modelled by Drake's PD-controlled joint actuators on the 7 right-arm
+joints. Every other joint (torso, head, left arm, legs) is removed and replaced by a weld at the
+scenario's angle: the paper keeps torso and head fixed during the task, and welds cost nothing to
+simulate where held joints would add 25 stiff degrees of freedom.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.geometry import CollisionFilterDeclaration
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.multibody.parsing import Parser
+from pydrake.multibody.plant import MultibodyPlant
+from pydrake.multibody.tree import ModelInstanceIndex, PdControllerGains, RevoluteJoint
+from pydrake.common.eigen_geometry import AngleAxis
+
+from icub_drake.config import RIGHT_ARM_JOINTS, Scenario, ScenarioError
+from icub_drake.robot.mesh_cache import cached_model
+
+END_EFFECTOR_FRAME = "r_hand_dh_frame"
+# Renderer names: the right eye's, and any other camera's (e.g. an overview camera for videos).
+EYE_RENDERER = "right_eye"
+OVERVIEW_RENDERER = "overview"
+# The eye's optical centre lies inside the head's visual mesh, whose face would fill a corner of the
+# image; the real camera looks out through its lens. These links are drawn by the overview renderer only.
+HIDDEN_FROM_EYE = ("head",)
+
+
+@dataclass
+class RobotHandles:
+    """What the builder needs of the robot after parsing."""
+
+    instance: ModelInstanceIndex
+    arm_joints: list[RevoluteJoint]
+    tool_instance: ModelInstanceIndex
+
+
+def _weld_joint_at(plant: MultibodyPlant, joint: RevoluteJoint, angle: float) -> None:
+    """Replace `joint` by a weld with the same frames, at joint angle `angle` (radians)."""
+    parent, child = joint.frame_on_parent(), joint.frame_on_child()
+    X_FM = RigidTransform(RotationMatrix(AngleAxis(angle, joint.revolute_axis())), np.zeros(3))
+    plant.RemoveJoint(joint)
+    plant.WeldFrames(parent, child, X_FM)
+
+
+def add_icub(plant: MultibodyPlant, parser: Parser, scenario: Scenario) -> RobotHandles:
+    """Parse the robot and its tool into `plant` (not yet finalized) as the scenario says."""
+    model = cached_model(scenario.robot)
+    parser.package_map().Add("iCub", str(model.package_root))
+    (instance,) = parser.AddModelsFromString(_hide_from_eye(model.urdf.read_text()), "urdf")
+    plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("root_link", instance), RigidTransform())
+
+    revolute = [plant.get_joint(j) for j in plant.GetJointIndices(instance)]
+    revolute = [j for j in revolute if isinstance(j, RevoluteJoint)]
+    names = {j.name() for j in revolute}
+    unknown = sorted(set(scenario.fixed_joints_deg) - names)
+    if unknown:
+        raise ScenarioError(f"fixed_joints_deg.{unknown[0]}: no such joint in {scenario.robot}; expected one of {sorted(names - set(RIGHT_ARM_JOINTS))}")
+    for joint in revolute:
+        if joint.name() in RIGHT_ARM_JOINTS:
+            continue
+        lower, upper = joint.position_lower_limit(), joint.position_upper_limit()
+        if joint.name() not in scenario.fixed_joints_deg:
+            # Unnamed joints rest at zero, or at the limit nearest to it (e.g. the left elbow, ≥ 5.5°).
+            _weld_joint_at(plant, joint, float(np.clip(0.0, lower, upper)))
+            continue
+        angle = np.deg2rad(scenario.fixed_joints_deg[joint.name()])
+        if not lower - 1e-9 <= angle <= upper + 1e-9:
+            raise ScenarioError(
+                f"fixed_joints_deg.{joint.name()}: {np.rad2deg(angle):.2f}° is outside the joint's limits "
+                f"[{np.rad2deg(lower):.2f}, {np.rad2deg(upper):.2f}]°"
+            )
+        _weld_joint_at(plant, joint, angle)
+
+    arm = [plant.GetJointByName(name, instance) for name in RIGHT_ARM_JOINTS]
+    efforts = _effort_limits(model.urdf)
+    for joint, kp, kd in zip(arm, scenario.arm.kp, scenario.arm.kd):
+        # Effort limits are the URDF's (the real motors'); the press force must respect them.
+        actuator = plant.AddJointActuator(f"{joint.name()}_motor", joint, efforts.get(joint.name(), float("inf")))
+        actuator.set_controller_gains(PdControllerGains(p=kp, d=kd))
+
+    tool_parser = Parser(plant, "tool")
+    (tool,) = tool_parser.AddModels(str(scenario.model_path(scenario.tool.model)))
+    plant.WeldFrames(
+        plant.GetFrameByName(END_EFFECTOR_FRAME, instance),
+        plant.GetFrameByName("tool_base", tool),
+        RigidTransform(),
+    )
+    return RobotHandles(instance=instance, arm_joints=arm, tool_instance=tool)
+
+
+def _hide_from_eye(urdf: str) -> str:
+    """The URDF text with the visuals of HIDDEN_FROM_EYE accepting only the overview renderer."""
+    if "xmlns:drake" not in urdf:
+        urdf = re.sub(r"<robot\b", '<robot xmlns:drake="http://drake.mit.edu"', urdf, count=1)
+    for link in HIDDEN_FROM_EYE:
+        block = re.search(rf'<link name="{link}">.*?</link>', urdf, flags=re.S)
+        if block is None:
+            raise ValueError(f"link {link!r} not found in the robot model")
+        hidden = block.group(0).replace("<visual>", f'<visual>\n<drake:accepting_renderer name="{OVERVIEW_RENDERER}"/>')
+        urdf = urdf[: block.start()] + hidden + urdf[block.end():]
+    return urdf
+
+
+def _effort_limits(urdf) -> dict[str, float]:
+    """Each joint's `<limit effort=...>` in the URDF, N·m (Drake keeps it only for parsed actuators,
+    and icub-models declares no transmissions)."""
+    import xml.etree.ElementTree as ET
+
+    limits = {}
+    for joint in ET.parse(urdf).getroot().iter("joint"):
+        limit = joint.find("limit")
+        if limit is not None and limit.get("effort"):
+            limits[joint.get("name")] = float(limit.get("effort"))
+    return limits
+
+
+def filter_robot_self_collisions(plant: MultibodyPlant, scene_graph, handles: RobotHandles) -> None:
+    """The robot (with its tool) never collides with itself: the iCub's controller does not check self
+    collision either, and its coarse collision meshes of neighbouring links overlap at many poses."""
+    bodies = [plant.get_body(b) for b in plant.GetBodyIndices(handles.instance)]
+    bodies += [plant.get_body(b) for b in plant.GetBodyIndices(handles.tool_instance)]
+    geometries = plant.CollectRegisteredGeometries(bodies)
+    scene_graph.collision_filter_manager().Apply(CollisionFilterDeclaration().ExcludeWithin(geometries))

@@ -1,0 +1,242 @@
+"""The station: the iCub cleaning scene as one named Drake Diagram.
+
+``build_station(scenario)`` returns a `Station` whose diagram exports ports named ``"<system>.<port>"``:
+
+inputs
+  ``right_arm.position_commanded`` (7,) rad — the PD set-points of the right arm (velocity set-points
+  are their discrete derivative); ``right_arm.torque_feedforward`` (7,) N·m — added to the gravity
+  compensation, e.g. Jᵀ·F for a press.
+outputs
+  ``camera.rgb_image``, ``camera.depth_image``, ``camera.label_image`` (320×240, distorted unless the
+  scenario says not; a label is the body index of the geometry seen, as MultibodyPlant assigns it);
+  ``plant.state``, ``plant.contact_results``, ``plant.body_poses``, ``scene_graph.query_object``;
+  ``right_arm.position_measured``, ``right_arm.velocity_estimated`` (7,).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.geometry import (
+    ClippingRange,
+    ColorRenderCamera,
+    DepthRange,
+    DepthRenderCamera,
+    MakeRenderEngineVtk,
+    ProximityProperties,
+    RenderCameraCore,
+    RenderEngineVtkParams,
+    Role,
+    RoleAssign,
+)
+from pydrake.math import RigidTransform
+from pydrake.multibody.parsing import Parser
+from pydrake.multibody.plant import (
+    AddMultibodyPlant,
+    CoulombFriction,
+    MultibodyPlant,
+    MultibodyPlantConfig,
+)
+from pydrake.systems.controllers import InverseDynamics
+from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.primitives import (
+    Adder,
+    ConstantVectorSource,
+    Demultiplexer,
+    MatrixGain,
+    StateInterpolatorWithDiscreteDerivative,
+)
+from pydrake.systems.sensors import CameraInfo, RgbdSensor
+
+from icub_drake.config import Scenario
+from icub_drake.robot.eye_camera import required_margin, right_eye_pose
+from icub_drake.robot.icub import (
+    END_EFFECTOR_FRAME,
+    EYE_RENDERER,
+    RobotHandles,
+    add_icub,
+    filter_robot_self_collisions,
+)
+from icub_drake.systems.lens_distortion import LensDistortion
+
+# The arm's PD set-points change at this rate at most (the iCub's position interface runs at 100 Hz).
+COMMAND_PERIOD = 0.01
+
+
+@dataclass
+class Station:
+    """The built diagram and the handles a user needs to drive and inspect it."""
+
+    diagram: Diagram
+    plant: MultibodyPlant
+    scene_graph: object
+    robot: RobotHandles
+    scenario: Scenario
+    X_WC: RigidTransform  # camera pose in the world (= robot root) frame
+
+    @property
+    def home_positions(self) -> np.ndarray:
+        """(7,) right-arm home angles, rad."""
+        return np.deg2rad(self.scenario.arm.home_deg)
+
+
+def _set_proximity(scene_graph, plant: MultibodyPlant, body, mu: float, modulus=None, dissipation=None) -> None:
+    """Overwrite friction (and the hydroelastic modulus / dissipation) of `body`'s collision geometry."""
+    inspector = scene_graph.model_inspector()
+    for gid in plant.GetCollisionGeometriesForBody(body):
+        props = ProximityProperties(inspector.GetProximityProperties(gid))
+        props.UpdateProperty("material", "coulomb_friction", CoulombFriction(mu, mu))
+        if modulus is not None:
+            props.UpdateProperty("hydroelastic", "hydroelastic_modulus", modulus)
+        if dissipation is not None:
+            props.UpdateProperty("material", "hunt_crossley_dissipation", dissipation)
+        scene_graph.AssignRole(plant.get_source_id(), gid, props, RoleAssign.kReplace)
+
+
+def _add_scene(plant: MultibodyPlant, scene_graph, scenario: Scenario, robot: RobotHandles) -> None:
+    for key in ("table", "bin"):
+        placement = getattr(scenario, key)
+        (instance,) = Parser(plant, key).AddModels(str(scenario.model_path(placement.model)))
+        # Both models are one link whose frame is the model frame (see their URDFs).
+        body = plant.get_body(plant.GetBodyIndices(instance)[0])
+        plant.WeldFrames(plant.world_frame(), body.body_frame(), RigidTransform(placement.xyz))
+        if key == "table":
+            _set_proximity(scene_graph, plant, body, scenario.contact.table_friction)
+    c = scenario.contact
+    sponge = plant.GetBodyByName("sponge", robot.tool_instance)
+    _set_proximity(scene_graph, plant, sponge, c.sponge_friction, c.sponge_hydroelastic_modulus,
+                   c.sponge_hunt_crossley_dissipation)
+
+
+def camera_pose(scenario: Scenario) -> RigidTransform:
+    """X_WC of the right-eye camera from the iKin v2 eye chain at the scenario's torso/head pose."""
+    fixed, cam = scenario.fixed_joints_deg, scenario.camera
+    torso = tuple(fixed.get(f"torso_{j}", 0.0) for j in ("pitch", "roll", "yaw"))
+    neck = tuple(fixed.get(f"neck_{j}", 0.0) for j in ("pitch", "roll", "yaw"))
+    X = right_eye_pose(torso, neck, cam.eyes_tilt_deg, cam.eyes_version_deg, cam.eyes_vergence_deg, cam.forward_offset)
+    return RigidTransform(X)
+
+
+def _add_camera(builder: DiagramBuilder, scene_graph, scenario: Scenario, X_WC: RigidTransform):
+    """The camera sub-diagram: RgbdSensor (+ LensDistortion); returns it for wiring."""
+    cam = scenario.camera
+    margin = required_margin(cam.width, cam.height, cam.fx, cam.fy, cam.cx, cam.cy, cam.k1, cam.k2) if cam.distortion else 0
+    info = CameraInfo(cam.width + 2 * margin, cam.height + 2 * margin, cam.fx, cam.fy, cam.cx + margin, cam.cy + margin)
+    core = RenderCameraCore(EYE_RENDERER, info, ClippingRange(cam.near, cam.far), RigidTransform())
+    sub = DiagramBuilder()
+    sensor = sub.AddNamedSystem(
+        "rgbd_sensor",
+        RgbdSensor(scene_graph.world_frame_id(), X_WC, ColorRenderCamera(core, False), DepthRenderCamera(core, DepthRange(cam.near, cam.far))),
+    )
+    sub.ExportInput(sensor.query_object_input_port(), "query_object")
+    if cam.distortion:
+        lens = sub.AddNamedSystem("lens_distortion", LensDistortion(cam.width, cam.height, cam.fx, cam.fy, cam.cx, cam.cy, cam.k1, cam.k2, margin))
+        sub.Connect(sensor.color_image_output_port(), lens.GetInputPort("rgb_image_pinhole"))
+        sub.Connect(sensor.depth_image_32F_output_port(), lens.GetInputPort("depth_image_pinhole"))
+        sub.Connect(sensor.label_image_output_port(), lens.GetInputPort("label_image_pinhole"))
+        for name in ("rgb_image", "depth_image", "label_image"):
+            sub.ExportOutput(lens.GetOutputPort(name), name)
+    else:
+        sub.ExportOutput(sensor.color_image_output_port(), "rgb_image")
+        sub.ExportOutput(sensor.depth_image_32F_output_port(), "depth_image")
+        sub.ExportOutput(sensor.label_image_output_port(), "label_image")
+    camera = sub.Build()
+    camera.set_name("camera")
+    return builder.AddSystem(camera)
+
+
+def _add_right_arm(builder: DiagramBuilder, plant: MultibodyPlant, scenario: Scenario, robot: RobotHandles, feedforward: bool):
+    """The arm's interface sub-diagram: set-points → PD desired state, gravity compensation + feedforward."""
+    n = len(robot.arm_joints)
+    sub = DiagramBuilder()
+    interp = sub.AddNamedSystem("setpoint_derivative", StateInterpolatorWithDiscreteDerivative(n, COMMAND_PERIOD, suppress_initial_transient=True))
+    sub.ExportInput(interp.get_input_port(), "position_commanded")
+    sub.ExportOutput(interp.get_output_port(), "desired_state")
+
+    total = sub.AddNamedSystem("torque_sum", Adder(2, n))
+    if feedforward:
+        sub.ExportInput(total.get_input_port(1), "torque_feedforward")
+    else:
+        zero = sub.AddNamedSystem("no_feedforward", ConstantVectorSource(np.zeros(n)))
+        sub.Connect(zero.get_output_port(), total.get_input_port(1))
+    # Actuation is indexed by actuator; generalized forces by velocity index.
+    select = np.zeros((n, plant.num_velocities()))
+    for i, joint in enumerate(robot.arm_joints):
+        select[i, joint.velocity_start()] = 1.0
+    if scenario.arm.gravity_compensation:
+        gravity = sub.AddNamedSystem("gravity_compensation", InverseDynamics(plant, InverseDynamics.InverseDynamicsMode.kGravityCompensation))
+        pick = sub.AddNamedSystem("arm_torques", MatrixGain(select))
+        sub.Connect(gravity.get_output_port(), pick.get_input_port())
+        sub.Connect(pick.get_output_port(), total.get_input_port(0))
+        sub.ExportInput(gravity.get_input_port_estimated_state(), "plant_state")
+    else:
+        zero = sub.AddNamedSystem("no_gravity_compensation", ConstantVectorSource(np.zeros(n)))
+        sub.Connect(zero.get_output_port(), total.get_input_port(0))
+    sub.ExportOutput(total.get_output_port(), "actuation")
+
+    split = sub.AddNamedSystem("arm_state", Demultiplexer([n, n]))
+    sub.ExportInput(split.get_input_port(), "arm_state")
+    sub.ExportOutput(split.get_output_port(0), "position_measured")
+    sub.ExportOutput(split.get_output_port(1), "velocity_estimated")
+    arm = sub.Build()
+    arm.set_name("right_arm")
+    return builder.AddSystem(arm)
+
+
+def build_station(scenario: Scenario, *, camera: bool = True, feedforward_input: bool = True) -> Station:
+    """Build the station diagram named ``"station"`` (see the module docstring for its ports)."""
+    builder = DiagramBuilder()
+    c = scenario.contact
+    config = MultibodyPlantConfig(
+        time_step=c.time_step,
+        discrete_contact_approximation=c.discrete_contact_approximation,
+        contact_model="hydroelastic_with_fallback",
+    )
+    plant, scene_graph = AddMultibodyPlant(config, builder)
+    plant.set_name("plant")
+    scene_graph.set_name("scene_graph")
+    robot = add_icub(plant, Parser(plant), scenario)
+    _add_scene(plant, scene_graph, scenario, robot)
+    filter_robot_self_collisions(plant, scene_graph, robot)
+    plant.Finalize()
+    for joint, q in zip(robot.arm_joints, np.deg2rad(scenario.arm.home_deg)):
+        joint.set_default_angle(q)
+
+    arm = _add_right_arm(builder, plant, scenario, robot, feedforward_input)
+    builder.Connect(arm.GetOutputPort("desired_state"), plant.get_desired_state_input_port(robot.instance))
+    builder.Connect(arm.GetOutputPort("actuation"), plant.get_actuation_input_port())
+    builder.Connect(plant.get_state_output_port(robot.instance), arm.GetInputPort("arm_state"))
+    if scenario.arm.gravity_compensation:
+        builder.Connect(plant.get_state_output_port(), arm.GetInputPort("plant_state"))
+    builder.ExportInput(arm.GetInputPort("position_commanded"), "right_arm.position_commanded")
+    if feedforward_input:
+        builder.ExportInput(arm.GetInputPort("torque_feedforward"), "right_arm.torque_feedforward")
+    builder.ExportOutput(arm.GetOutputPort("position_measured"), "right_arm.position_measured")
+    builder.ExportOutput(arm.GetOutputPort("velocity_estimated"), "right_arm.velocity_estimated")
+
+    X_WC = camera_pose(scenario)
+    if camera:
+        scene_graph.AddRenderer(EYE_RENDERER, MakeRenderEngineVtk(RenderEngineVtkParams()))
+        cam = _add_camera(builder, scene_graph, scenario, X_WC)
+        builder.Connect(scene_graph.get_query_output_port(), cam.GetInputPort("query_object"))
+        builder.ExportOutput(cam.GetOutputPort("rgb_image"), "camera.rgb_image")
+        builder.ExportOutput(cam.GetOutputPort("depth_image"), "camera.depth_image")
+        builder.ExportOutput(cam.GetOutputPort("label_image"), "camera.label_image")
+
+    builder.ExportOutput(plant.get_state_output_port(), "plant.state")
+    builder.ExportOutput(plant.get_contact_results_output_port(), "plant.contact_results")
+    builder.ExportOutput(plant.get_body_poses_output_port(), "plant.body_poses")
+    builder.ExportOutput(scene_graph.get_query_output_port(), "scene_graph.query_object")
+    diagram = builder.Build()
+    diagram.set_name("station")
+    return Station(diagram, plant, scene_graph, robot, scenario, X_WC)
+
+
+def sponge_face_frame(station: Station):
+    """The frame at the centre of the sponge's working face (the tool point that follows the path)."""
+    return station.plant.GetFrameByName("sponge_face", station.robot.tool_instance)
+
+
+def end_effector_frame(station: Station):
+    return station.plant.GetFrameByName(END_EFFECTOR_FRAME, station.robot.instance)

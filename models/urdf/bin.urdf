@@ -1,0 +1,19 @@
+<?xml version="1.0"?>
+<!-- The garbage bin standing in the gap between the robot and the table, where swept lentils fall.
+     Model frame: centre of the rim's top, axes as the robot root. Inside 6 cm (x) by 36 cm (y) by
+     15 cm deep, 5 mm walls; the rim sits 1 cm below the table top so lentils drop in over the edge. -->
+<robot name="bin" xmlns:drake="http://drake.mit.edu">
+  <material name="grey"><color rgba="0.35 0.37 0.40 1"/></material>
+  <link name="bin">
+    <visual><origin xyz="0 0 -0.1525"/><geometry><box size="0.07 0.37 0.005"/></geometry><material name="grey"/></visual>
+    <collision name="bottom"><origin xyz="0 0 -0.1525"/><geometry><box size="0.07 0.37 0.005"/></geometry></collision>
+    <visual><origin xyz="-0.0325 0 -0.075"/><geometry><box size="0.005 0.37 0.15"/></geometry><material name="grey"/></visual>
+    <collision name="wall_table_side"><origin xyz="-0.0325 0 -0.075"/><geometry><box size="0.005 0.37 0.15"/></geometry></collision>
+    <visual><origin xyz="0.0325 0 -0.075"/><geometry><box size="0.005 0.37 0.15"/></geometry><material name="grey"/></visual>
+    <collision name="wall_robot_side"><origin xyz="0.0325 0 -0.075"/><geometry><box size="0.005 0.37 0.15"/></geometry></collision>
+    <visual><origin xyz="0 -0.1825 -0.075"/><geometry><box size="0.06 0.005 0.15"/></geometry><material name="grey"/></visual>
+    <collision name="wall_left"><origin xyz="0 -0.1825 -0.075"/><geometry><box size="0.06 0.005 0.15"/></geometry></collision>
+    <visual><origin xyz="0 0.1825 -0.075"/><geometry><box size="0.06 0.005 0.15"/></geometry><material name="grey"/></visual>
+    <collision name="wall_right"><origin xyz="0 0.1825 -0.075"/><geometry><box size="0.06 0.005 0.15"/></geometry></collision>
+  </link>
+</robot>
