@@ -10,10 +10,10 @@ frames has two variants:
   to the global frame, multiply over frames at every time step.
 
 Time convention. Column 0 of the data is time and frames must leave it unchanged. The model is agnostic
-to its units, but ``reg`` (pbdlib: 1e-4) is absolute, so time must be scaled to match: pbdlib scales
-``t`` by 0.1 (t in 0.001 ... 0.2 for 200 samples at 0.01 s) before anything else, and this project's
-post-processing (:func:`icub_drake.learning.postprocess.phase_time`) produces that scale directly.
-Callers pass already scaled time to both :meth:`fit` and :meth:`reproduce`.
+to its units, but ``reg`` (pbdlib: 1e-4) is absolute, so the time scale is a modelling choice made by the
+caller, who passes the same scaled time to :meth:`fit` and :meth:`reproduce`. pbdlib's demo scales its
+time by 0.1 before anything else (the reference test does the same); this project's post-processing
+uses 0.01 ... 2.0 (:func:`icub_drake.learning.postprocess.phase_time` says why).
 """
 
 from __future__ import annotations

@@ -23,8 +23,12 @@ from pathlib import Path
 
 MANIFEST = "manifest.json"
 # Bump when the conversion itself changes, so that old caches are rebuilt.
-CACHE_FORMAT = 1
+CACHE_FORMAT = 2
 _MESH_REF = re.compile(r'filename="package://iCub/([^"]+)\.dae"')
+# A massless link with a non-zero inertia (two in icub-models) makes Drake warn on every parse.
+_MASSLESS_INERTIA = re.compile(r'(<mass value="0" />\s*<origin [^>]*/>\s*)<inertia [^>]*/>')
+_ZERO_INERTIA = '<inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0" />'
+
 
 
 @dataclass(frozen=True)
@@ -90,6 +94,7 @@ def _build(folder: Path, urdf_src: Path, share: Path, source_digest: str) -> Non
     # The empty <texture/> elements of icub-models make Drake warn; the colour is kept.
     text = _MESH_REF.sub(lambda m: f'filename="package://iCub/{m.group(1)}.obj"', text)
     text = text.replace("<texture />", "")
+    text = _MASSLESS_INERTIA.sub(lambda m: m.group(1) + _ZERO_INERTIA, text)
     (folder / "model.urdf").write_text(text)
     files["model.urdf"] = _sha256(folder / "model.urdf")
     manifest = {"format": CACHE_FORMAT, "source": source_digest, "source_urdf": str(urdf_src), "files": files}

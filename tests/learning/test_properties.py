@@ -5,6 +5,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from icub_drake.learning.gmm import e_step, em_features, ll_drop_bound, m_step, time_based_init
+from icub_drake.learning.postprocess import intermediate_index
 from icub_drake.learning.synthetic import make_wipe_demos
 from icub_drake.learning.task_frames import planar_frame
 from icub_drake.learning.tp_gmm import TaskParameterizedGMM, to_local
@@ -52,26 +53,32 @@ def test_em_log_likelihood_never_drops_more_than_the_regularisation_bound(seed, 
     X_local = to_local(X, A, b)
     features, offset = em_features(X_local)
     params = time_based_init(X_local, n_components, reg)
-    previous = -np.inf
+    lls = []
     for _ in range(30):
-        _, ll = e_step(features, offset, *params)
-        # params came out of the previous M-step: its regularisation can cost at most this much.
-        assert ll >= previous - ll_drop_bound(params[2], reg) - 1e-9
-        previous = ll
-        params = m_step(features, offset, e_step(features, offset, *params)[0], reg)
+        resp, ll = e_step(features, offset, *params)
+        if lls:
+            # params came out of the previous M-step: its regularisation can cost at most this much.
+            assert ll >= lls[-1] - ll_drop_bound(params[2], reg) - 1e-9
+        lls.append(ll)
+        params = m_step(features, offset, resp, reg)
     model = TaskParameterizedGMM(n_components, reg=reg, max_iter=30, tol=0.0).fit(X, A, b)
     # The estimator's trace is this same sequence until its stopping rule fires.
-    assert model.log_likelihoods_.size <= 30
+    np.testing.assert_allclose(model.log_likelihoods_, lls[: model.n_iter_], rtol=0, atol=1e-12)
 
 
 @SETTINGS
 @given(seed=st.integers(0, 2**16))
 def test_reproductions_pass_near_the_frames(seed):
-    X, A, b = make_wipe_demos(40, n_steps=100, random_state=seed, noise=0.002)
+    # Plain curved strokes (no zig-zag), so that 5 components can follow them to the frames.
+    X, A, b = make_wipe_demos(40, n_steps=100, random_state=seed, noise=0.0005, amplitude=(0.0, 0.0))
     model = TaskParameterizedGMM(n_components=5).fit(X[:30], A[:30], b[:30])
     t = X[0, :, 0]
-    mean, _ = model.reproduce(t, A[30:], b[30:], method="product-then-gmr")
-    # Frames 1..3 sit at the first, middle and last samples of the contact segment.
-    for frame, step in zip((1, 2, 3), (0, 50, 99)):
-        gap = np.linalg.norm(mean[:, step, :2] - b[30:, frame, 1:3], axis=-1)
-        assert np.median(gap) < 0.02, (frame, gap)
+    for method in ("product-then-gmr", "gmr-then-product"):
+        mean, _ = model.reproduce(t, A[30:], b[30:], method=method)
+        # Frames 1..3 sit at the first, middle and last samples of the contact segment.
+        for frame, step in zip((1, 2, 3), (0, intermediate_index(100), 99)):
+            gap = np.linalg.norm(mean[:, step, :2] - b[30:, frame, 1:3], axis=-1)
+            # Unseen frames spread over ~25 cm; the reproduction stays within a few cm of each.
+            spread = np.linalg.norm(b[30:, frame, 1:3] - b[30:, frame, 1:3].mean(0), axis=-1)
+            assert np.max(gap) < 0.06 and np.median(gap) < 0.025, (method, frame, gap)
+            assert np.median(gap) < 0.4 * np.median(spread), (method, frame, gap, spread)

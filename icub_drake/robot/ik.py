@@ -1,0 +1,51 @@
+"""Inverse kinematics of the sponge: right-arm angles that put the sponge face flat on a table point.
+
+Used to place the arm (tests, the teacher's approach pose, the press benchmark). Rotation about the
+vertical is left free within a bound because the iCub's wrist limits it tightly (kinematics.md).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.multibody.inverse_kinematics import InverseKinematics
+from pydrake.solvers import Solve
+
+# A posture with the palm down over the middle of the reachable band: a good IK seed and a
+# posture to stay near (shoulder pitch, roll, yaw, elbow, wrist prosup, pitch, yaw; degrees).
+TABLE_POSTURE_DEG = np.array([-45.0, 30.0, 30.0, 70.0, 0.0, -20.0, 0.0])
+
+
+def sponge_ik(plant, plant_context, sponge_face, arm_joints, p_W: np.ndarray, *,
+              tilt_tol_deg: float = 0.2, position_tol: float = 1e-4, q_seed: np.ndarray | None = None) -> np.ndarray:
+    """Right-arm angles (7,) that put the sponge face centre at `p_W` (3,) with the face horizontal.
+
+    The face normal (+z of the sponge face frame) points down within `tilt_tol_deg`; rotation about the
+    vertical is free. Raises ValueError naming the point when no in-limit solution is found.
+    """
+    p_W = np.asarray(p_W, dtype=float)
+    if p_W.shape != (3,) or not np.all(np.isfinite(p_W)):
+        raise ValueError(f"p_W = {p_W!r}; expected 3 finite coordinates in metres")
+    ik = InverseKinematics(plant, plant_context)
+    world = plant.world_frame()
+    tol = np.full(3, position_tol)
+    ik.AddPositionConstraint(sponge_face, np.zeros(3), world, p_W - tol, p_W + tol)
+    ik.AddAngleBetweenVectorsConstraint(world, [0.0, 0.0, -1.0], sponge_face, [0.0, 0.0, 1.0], 0.0, np.deg2rad(tilt_tol_deg))
+    q = ik.q()
+    q_nominal = np.deg2rad(TABLE_POSTURE_DEG)
+    indices = [j.position_start() for j in arm_joints]
+    ik.prog().AddQuadraticErrorCost(np.eye(len(indices)), q_nominal, q[indices])
+    seed = plant.GetPositions(plant_context).copy()
+    seed[indices] = q_nominal if q_seed is None else q_seed
+    result = Solve(ik.prog(), seed)
+    if not result.is_success():
+        raise ValueError(f"no in-limit arm configuration puts the sponge face flat at {p_W.round(4).tolist()} m")
+    return result.GetSolution(q)[indices]
+
+
+PALM_DOWN = np.array([[-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]])
+
+
+def palm_down_pose(p_W: np.ndarray) -> RigidTransform:
+    """X_WE with the palm down and the fingers forward (−x of the root), at `p_W` (3,)."""
+    return RigidTransform(RotationMatrix(PALM_DOWN), np.asarray(p_W, dtype=float))
