@@ -98,6 +98,7 @@ class TaskParameterizedGMM:
         )
         self.log_likelihoods_ = np.asarray(lls)
         self.n_iter_ = len(lls)
+        self._local_gmr = None
         return self
 
     def _check_fitted(self):
@@ -121,6 +122,19 @@ class TaskParameterizedGMM:
         check_frames(A, b)
         return t, A, b
 
+    def _local_regression(self, t):
+        """Per-frame GMR on time, (n_frames, n_steps, n_dims - 1) and covariances, for the last ``t`` seen.
+
+        It depends on the model and ``t`` only, not on the frames, so it is shared by a batch and kept
+        for the next call: a robot reproduces every trajectory on the same time grid. ``fit`` clears it.
+        """
+        cached = getattr(self, "_local_gmr", None)
+        if cached is not None and cached[0].shape == t.shape and np.array_equal(cached[0], t):
+            return cached[1], cached[2]
+        mean, cov = gmr(self.priors_, self.means_, self.covariances_, t, in_dims=(0,), reg=self.reg)
+        self._local_gmr = (t.copy(), mean, cov)
+        return mean, cov
+
     def reproduce(self, t, A, b, method="product-then-gmr"):
         """Retrieve the trajectory for new frames.
 
@@ -140,8 +154,7 @@ class TaskParameterizedGMM:
             sigma = np.matmul(np.matmul(A_, self.covariances_), np.swapaxes(A_, -1, -2)) + reg_eye
             mu, sigma = gaussian_product(mu, sigma, axis=-3)
             return gmr(self.priors_, mu, sigma, t, in_dims=(0,), reg=self.reg)
-        # gmr-then-product: local GMR does not depend on the frames, so it is shared by the batch.
-        local_mean, local_cov = gmr(self.priors_, self.means_, self.covariances_, t, in_dims=(0,), reg=self.reg)
+        local_mean, local_cov = self._local_regression(t)
         A_oo = A[..., :, None, 1:, 1:]  # (..., n_frames, 1, n_out, n_out)
         mu = np.matmul(A_oo, local_mean[..., None])[..., 0] + b[..., :, None, 1:]
         sigma = np.matmul(np.matmul(A_oo, local_cov), np.swapaxes(A_oo, -1, -2))

@@ -83,7 +83,7 @@ def press_and_slide(station, plant_context, start_W, end_W, press_N: float, *, h
     knots = [(0.0, start_W + up, 0.0), (0.3, start_W + up, 0.0), (t_touch, start_W, 0.0),
              (t_pressed, start_W, press_N), (t_pressed + settle_s, start_W, press_N)]
     t_slide = knots[-1][0]
-    n_slide = max(1, int(np.ceil(slide_s / dt)))
+    n_slide = int(np.ceil(slide_s / dt))  # 0 for a press in place
     for k in range(1, n_slide + 1):
         s = k / n_slide
         knots.append((t_slide + s * slide_s, start_W + s * (end_W - start_W), press_N))
@@ -102,13 +102,17 @@ def press_and_slide(station, plant_context, start_W, end_W, press_N: float, *, h
     return press_motion(station, plant_context, np.array(times), np.array(path), np.array(press))
 
 
-def motion_diagram(station, motion: PressMotion):
+def motion_diagram(station, motion: PressMotion, camera_period: float | None = None):
     """A diagram of the station driven by `motion`; returns (diagram, station subsystem).
 
-    The arm's initial angles are set in a context by `start_context(diagram, station, motion)`.
+    With `camera_period` (s) the camera image is sampled by a zero-order hold at that period, so it is
+    rendered as often as a perception loop at that rate would. The arm's initial angles are set in a
+    context by `start_context(diagram, station, motion)`.
     """
+    from pydrake.common.value import Value
     from pydrake.systems.framework import DiagramBuilder
-    from pydrake.systems.primitives import TrajectorySource
+    from pydrake.systems.primitives import TrajectorySource, ZeroOrderHold
+    from pydrake.systems.sensors import ImageRgba8U
 
     builder = DiagramBuilder()
     sub = builder.AddSystem(station.diagram)
@@ -116,6 +120,10 @@ def motion_diagram(station, motion: PressMotion):
     tau_src = builder.AddNamedSystem("press_feedforward", TrajectorySource(motion.tau))
     builder.Connect(q_src.get_output_port(), sub.GetInputPort("right_arm.position_commanded"))
     builder.Connect(tau_src.get_output_port(), sub.GetInputPort("right_arm.torque_feedforward"))
+    if camera_period is not None:
+        cam = station.scenario.camera
+        hold = builder.AddNamedSystem("camera_sampler", ZeroOrderHold(camera_period, Value(ImageRgba8U(cam.width, cam.height))))
+        builder.Connect(sub.GetOutputPort("camera.rgb_image"), hold.get_input_port())
     diagram = builder.Build()
     diagram.set_name("press_motion")
     return diagram, sub

@@ -31,8 +31,7 @@ def test_one_identity_frame_tp_gmm_equals_gmr_package():
         n_components=4, priors=model.priors_, means=model.means_[0], covariances=model.covariances_[0]
     ).predict(np.array([0]), t[:, None])
     for method in ("product-then-gmr", "gmr-then-product"):
-        # With one identity frame both variants reduce to plain GMR (up to the regularisation placement,
-        # which only moves the means through the frame product, and A = I keeps them apart from it).
+        # With one identity frame both variants are plain GMR; they differ only in where reg goes.
         mean, _ = model.reproduce(t, A[0], b[0], method=method)
         if method == "gmr-then-product":
             np.testing.assert_allclose(mean, reference, rtol=0, atol=1e-10)

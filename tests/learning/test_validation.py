@@ -142,3 +142,18 @@ def test_random_init_is_seeded(demos):
     m2 = TaskParameterizedGMM(3, init="random", random_state=4).fit(*demos)
     np.testing.assert_array_equal(m1.means_, m2.means_)
     assert np.all(np.isfinite(m1.log_likelihoods_))
+
+
+def test_local_gmr_cache_follows_time_grid_and_refit(demos):
+    X, A, b = demos
+    model = TaskParameterizedGMM(n_components=3).fit(*demos)
+    t1, t2 = X[0, :, 0], X[0, :, 0] * 0.5 + 0.1
+    first, _ = model.reproduce(t1, A[0], b[0], method="gmr-then-product")
+    other, _ = model.reproduce(t2, A[0], b[0], method="gmr-then-product")
+    assert np.abs(other - first).max() > 1e-3
+    again, _ = model.reproduce(t1, A[0], b[0], method="gmr-then-product")
+    np.testing.assert_array_equal(again, first)
+    model.fit(X[:2], A[:2], b[:2])  # refitting must not serve the old model's regression
+    refit, _ = model.reproduce(t1, A[0], b[0], method="gmr-then-product")
+    fresh, _ = TaskParameterizedGMM(n_components=3).fit(X[:2], A[:2], b[:2]).reproduce(t1, A[0], b[0], method="gmr-then-product")
+    np.testing.assert_array_equal(refit, fresh)

@@ -1,0 +1,109 @@
+"""Strict scenario loading: every error names the key and what was expected."""
+
+import dataclasses
+
+import pytest
+import yaml
+
+from icub_drake.config import SCENARIO_DIR, ScenarioError, load_scenario, scenario_from_dict, scenario_to_dict
+
+
+def write(tmp_path, data):
+    path = tmp_path / "s.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+def default_dict():
+    return scenario_to_dict(load_scenario("default"))
+
+
+def test_every_shipped_scenario_loads_and_builds():
+    from icub_drake.station import build_station
+
+    names = sorted(p.stem for p in SCENARIO_DIR.glob("*.yaml"))
+    assert "default" in names
+    for name in names:
+        station = build_station(load_scenario(name), camera=False)
+        assert station.plant.num_actuators() == 7
+
+
+def test_round_trip_through_yaml_is_exact(tmp_path):
+    data = default_dict()
+    again = load_scenario(write(tmp_path, data))
+    assert scenario_to_dict(again) == data
+
+
+def test_unknown_key_is_named(tmp_path):
+    data = default_dict()
+    data["contact"]["spnge_modulus"] = 1.0
+    with pytest.raises(ScenarioError, match=r"unknown key contact\.'spnge_modulus'; expected one of"):
+        load_scenario(write(tmp_path, data))
+
+
+def test_unknown_top_level_key_is_named():
+    with pytest.raises(ScenarioError, match=r"unknown key 'tabel'"):
+        scenario_from_dict({"tabel": {}})
+
+
+@pytest.mark.parametrize(
+    "path, value, message",
+    [
+        (("contact", "time_step"), "fast", r"contact\.time_step: expected a number, got str 'fast'"),
+        (("camera", "width"), 320.5, r"camera\.width: expected int, got float 320\.5"),
+        (("camera", "distortion"), "yes", r"camera\.distortion: expected bool, got str 'yes'"),
+        (("arm", "kp"), 40.0, r"arm\.kp: expected a list of float, got 40\.0"),
+        (("table",), "table.urdf", r"table: expected a mapping for PlacementConfig"),
+    ],
+)
+def test_wrong_type_is_named(tmp_path, path, value, message):
+    data = default_dict()
+    node = data
+    for key in path[:-1]:
+        node = node[key]
+    node[path[-1]] = value
+    with pytest.raises(ScenarioError, match=message):
+        load_scenario(write(tmp_path, data))
+
+
+def test_missing_model_file_is_named(tmp_path):
+    data = default_dict()
+    data["bin"]["model"] = "models/urdf/no_such_bin.urdf"
+    with pytest.raises(ScenarioError, match=r"bin\.model: model file 'models/urdf/no_such_bin\.urdf' not found"):
+        load_scenario(write(tmp_path, data))
+
+
+def test_semantic_errors_are_named():
+    data = default_dict()
+    data["arm"]["kp"] = [1.0, 2.0]
+    with pytest.raises(ScenarioError, match=r"arm\.kp: expected 7 values"):
+        scenario_from_dict(data)
+    data = default_dict()
+    data["contact"]["discrete_contact_approximation"] = "magic"
+    with pytest.raises(ScenarioError, match=r"expected sap, lagged, similar or tamsi, got 'magic'"):
+        scenario_from_dict(data)
+    data = default_dict()
+    data["fixed_joints_deg"]["r_elbow"] = 10.0
+    with pytest.raises(ScenarioError, match=r"fixed_joints_deg\.r_elbow: a right-arm joint cannot be fixed"):
+        scenario_from_dict(data)
+
+
+def test_joint_errors_are_named_when_building():
+    from icub_drake.station import build_station
+
+    scenario = load_scenario("default")
+    scenario.fixed_joints_deg["neck_pitch"] = -80.0
+    with pytest.raises(ScenarioError, match=r"fixed_joints_deg\.neck_pitch: -80\.00° is outside the joint's limits \[-40\.00, 30\.00\]°"):
+        build_station(scenario, camera=False)
+    scenario = dataclasses.replace(load_scenario("default"), fixed_joints_deg={"nek_pitch": 0.0})
+    with pytest.raises(ScenarioError, match=r"fixed_joints_deg\.nek_pitch: no such joint in iCubLisboa01"):
+        build_station(scenario, camera=False)
+
+
+def test_missing_scenario_and_bad_yaml_are_named(tmp_path):
+    with pytest.raises(ScenarioError, match=r"scenario 'nowhere' not found .* known scenarios: \[.*'default'"):
+        load_scenario("nowhere")
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("contact: [unclosed")
+    with pytest.raises(ScenarioError, match="not valid YAML"):
+        load_scenario(bad)
