@@ -7,6 +7,7 @@ inputs
   are their discrete derivative); ``right_arm.torque_feedforward`` (7,) N·m — added to the gravity
   compensation, e.g. Jᵀ·F for a press.
 outputs
+  ``table_dirt.ink`` (ny·nx,) ink amounts of the table's grid, ``table_dirt.ink_removed_fraction`` (1,);
   ``camera.rgb_image``, ``camera.depth_image``, ``camera.label_image`` (320×240, distorted unless the
   scenario says not; a label is the body index of the geometry seen, as MultibodyPlant assigns it);
   ``plant.state``, ``plant.contact_results``, ``plant.body_poses``, ``scene_graph.query_object``;
@@ -58,7 +59,11 @@ from icub_drake.robot.icub import (
     add_icub,
     filter_robot_self_collisions,
 )
+from icub_drake.dirt.ink import InkGrid, rasterize
+from icub_drake.dirt.spec import DirtSpec
+from icub_drake.systems.inked_image import InkCompositor
 from icub_drake.systems.lens_distortion import LensDistortion
+from icub_drake.systems.table_dirt import TableDirt
 
 # The arm's PD set-points change at this rate at most (the iCub's position interface runs at 100 Hz).
 COMMAND_PERIOD = 0.01
@@ -74,6 +79,8 @@ class Station:
     robot: RobotHandles
     scenario: Scenario
     X_WC: RigidTransform  # camera pose in the world (= robot root) frame
+    table_dirt: TableDirt
+    lentils: list  # the free lentil bodies
 
     @property
     def home_positions(self) -> np.ndarray:
@@ -119,7 +126,7 @@ def camera_pose(scenario: Scenario) -> RigidTransform:
 
 
 def _add_camera(builder: DiagramBuilder, scene_graph, scenario: Scenario, X_WC: RigidTransform):
-    """The camera sub-diagram: RgbdSensor (+ LensDistortion); returns it for wiring."""
+    """The camera sub-diagram: RgbdSensor → InkCompositor (→ LensDistortion); returns it for wiring."""
     cam = scenario.camera
     margin = required_margin(cam.width, cam.height, cam.fx, cam.fy, cam.cx, cam.cy, cam.k1, cam.k2) if cam.distortion else 0
     info = CameraInfo(cam.width + 2 * margin, cam.height + 2 * margin, cam.fx, cam.fy, cam.cx + margin, cam.cy + margin)
@@ -130,15 +137,19 @@ def _add_camera(builder: DiagramBuilder, scene_graph, scenario: Scenario, X_WC: 
         RgbdSensor(scene_graph.world_frame_id(), X_WC, ColorRenderCamera(core, False), DepthRenderCamera(core, DepthRange(cam.near, cam.far))),
     )
     sub.ExportInput(sensor.query_object_input_port(), "query_object")
+    ink = sub.AddNamedSystem("ink_compositor", InkCompositor(info, X_WC, scenario.table.xyz[2]))
+    sub.Connect(sensor.color_image_output_port(), ink.GetInputPort("rgb_image_rendered"))
+    sub.Connect(sensor.depth_image_32F_output_port(), ink.GetInputPort("depth_image_rendered"))
+    sub.ExportInput(ink.GetInputPort("ink"), "ink")
     if cam.distortion:
         lens = sub.AddNamedSystem("lens_distortion", LensDistortion(cam.width, cam.height, cam.fx, cam.fy, cam.cx, cam.cy, cam.k1, cam.k2, margin))
-        sub.Connect(sensor.color_image_output_port(), lens.GetInputPort("rgb_image_pinhole"))
+        sub.Connect(ink.GetOutputPort("rgb_image"), lens.GetInputPort("rgb_image_pinhole"))
         sub.Connect(sensor.depth_image_32F_output_port(), lens.GetInputPort("depth_image_pinhole"))
         sub.Connect(sensor.label_image_output_port(), lens.GetInputPort("label_image_pinhole"))
         for name in ("rgb_image", "depth_image", "label_image"):
             sub.ExportOutput(lens.GetOutputPort(name), name)
     else:
-        sub.ExportOutput(sensor.color_image_output_port(), "rgb_image")
+        sub.ExportOutput(ink.GetOutputPort("rgb_image"), "rgb_image")
         sub.ExportOutput(sensor.depth_image_32F_output_port(), "depth_image")
         sub.ExportOutput(sensor.label_image_output_port(), "label_image")
     camera = sub.Build()
@@ -184,8 +195,28 @@ def _add_right_arm(builder: DiagramBuilder, plant: MultibodyPlant, scenario: Sce
     return builder.AddSystem(arm)
 
 
-def build_station(scenario: Scenario, *, camera: bool = True, feedforward_input: bool = True) -> Station:
-    """Build the station diagram named ``"station"`` (see the module docstring for its ports)."""
+def _add_lentils(plant: MultibodyPlant, scenario: Scenario, count: int) -> list:
+    """`count` free lentil bodies, parked in a row under the table until `set_dirt` places them."""
+    bodies = []
+    for k in range(count):
+        (instance,) = Parser(plant, f"lentil_{k:03d}").AddModels(str(scenario.model_path(scenario.lentil_model)))
+        body = plant.get_body(plant.GetBodyIndices(instance)[0])
+        plant.SetDefaultFloatingBaseBodyPose(body, RigidTransform(_parking(k)))
+        bodies.append(body)
+    return bodies
+
+
+def _parking(k: int) -> np.ndarray:
+    # Under the table top, far from the robot and out of the eye's view.
+    return np.array([-0.6 - 0.01 * (k % 20), -0.3 + 0.01 * (k // 20), -0.5])
+
+
+def build_station(scenario: Scenario, *, camera: bool = True, feedforward_input: bool = True, lentils: int = 0) -> Station:
+    """Build the station diagram named ``"station"`` (see the module docstring for its ports).
+
+    `lentils` free lentil bodies are added (parked out of view until `set_dirt` places them); with
+    `camera=False` there is no camera (faster, for control and contact work).
+    """
     builder = DiagramBuilder()
     c = scenario.contact
     config = MultibodyPlantConfig(
@@ -199,6 +230,7 @@ def build_station(scenario: Scenario, *, camera: bool = True, feedforward_input:
     robot = add_icub(plant, Parser(plant), scenario)
     _add_scene(plant, scene_graph, scenario, robot)
     filter_robot_self_collisions(plant, scene_graph, robot)
+    lentil_bodies = _add_lentils(plant, scenario, lentils)
     plant.Finalize()
     for joint, q in zip(robot.arm_joints, np.deg2rad(scenario.arm.home_deg)):
         joint.set_default_angle(q)
@@ -215,11 +247,21 @@ def build_station(scenario: Scenario, *, camera: bool = True, feedforward_input:
     builder.ExportOutput(arm.GetOutputPort("position_measured"), "right_arm.position_measured")
     builder.ExportOutput(arm.GetOutputPort("velocity_estimated"), "right_arm.velocity_estimated")
 
+    dirt = builder.AddNamedSystem(
+        "table_dirt",
+        TableDirt(plant, plant.GetBodyByName("sponge", robot.tool_instance), plant.GetBodyByName("table_top")),
+    )
+    builder.Connect(plant.get_contact_results_output_port(), dirt.GetInputPort("contact_results"))
+    builder.Connect(plant.get_body_poses_output_port(), dirt.GetInputPort("body_poses"))
+    builder.ExportOutput(dirt.GetOutputPort("ink"), "table_dirt.ink")
+    builder.ExportOutput(dirt.GetOutputPort("ink_removed_fraction"), "table_dirt.ink_removed_fraction")
+
     X_WC = camera_pose(scenario)
     if camera:
         scene_graph.AddRenderer(EYE_RENDERER, MakeRenderEngineVtk(RenderEngineVtkParams()))
         cam = _add_camera(builder, scene_graph, scenario, X_WC)
         builder.Connect(scene_graph.get_query_output_port(), cam.GetInputPort("query_object"))
+        builder.Connect(dirt.GetOutputPort("ink"), cam.GetInputPort("ink"))
         builder.ExportOutput(cam.GetOutputPort("rgb_image"), "camera.rgb_image")
         builder.ExportOutput(cam.GetOutputPort("depth_image"), "camera.depth_image")
         builder.ExportOutput(cam.GetOutputPort("label_image"), "camera.label_image")
@@ -230,7 +272,25 @@ def build_station(scenario: Scenario, *, camera: bool = True, feedforward_input:
     builder.ExportOutput(scene_graph.get_query_output_port(), "scene_graph.query_object")
     diagram = builder.Build()
     diagram.set_name("station")
-    return Station(diagram, plant, scene_graph, robot, scenario, X_WC)
+    return Station(diagram, plant, scene_graph, robot, scenario, X_WC, dirt, lentil_bodies)
+
+
+def set_dirt(station: Station, context, spec: DirtSpec | None) -> None:
+    """Put `spec`'s dirt on the table in `context` (a context of `station.diagram` or of a diagram
+    containing it): the scribble's ink into TableDirt, the lentils resting on the table; `None` cleans."""
+    dirt_context = station.table_dirt.GetMyMutableContextFromRoot(context)
+    plant_context = station.plant.GetMyMutableContextFromRoot(context)
+    grid = rasterize(spec.scribble) if spec is not None and spec.scribble is not None else InkGrid.empty()
+    station.table_dirt.set_ink(dirt_context, grid)
+    xy = spec.lentils if spec is not None and spec.lentils is not None else np.zeros((0, 2))
+    if len(xy) > len(station.lentils):
+        raise ValueError(f"the dirt has {len(xy)} lentils but the station was built with {len(station.lentils)}; "
+                         f"build it with lentils={len(xy)} or more")
+    # A lentil lies flat (its disc axis is the body's z), its centre 1 mm above the table top.
+    z = station.scenario.table.xyz[2] + 0.001
+    for k, body in enumerate(station.lentils):
+        p = np.array([xy[k, 0], xy[k, 1], z]) if k < len(xy) else _parking(k)
+        station.plant.SetFreeBodyPose(plant_context, body, RigidTransform(p))
 
 
 def sponge_face_frame(station: Station):

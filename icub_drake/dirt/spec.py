@@ -1,0 +1,170 @@
+"""The dirt spec: the one way a user hands the simulator a dirty table (JSON, DESIGN.md §4).
+
+Positions are in the robot root frame, metres, on the table plane::
+
+    {"task": "wipe",  "scribble": {"strokes": [[[-0.22, 0.05], [-0.20, 0.09], ...], ...], "width": 0.006}}
+    {"task": "sweep", "lentils": [[-0.21, 0.12], [-0.215, 0.125], ...]}
+
+Dirt outside the workspace the robot can clean is an error (never silently clipped): a spec file is a
+statement of the experiment, and moving its dirt would change the experiment without saying so.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+TASKS = ("wipe", "sweep")
+
+
+class DirtSpecError(ValueError):
+    """A dirt spec that is malformed, empty or outside the cleanable workspace."""
+
+
+@dataclass(frozen=True)
+class Workspace:
+    """An axis-aligned rectangle on the table, root frame, metres."""
+
+    x: tuple[float, float]
+    y: tuple[float, float]
+
+    def contains(self, points: np.ndarray) -> np.ndarray:
+        """(n,) bool for points (n, 2)."""
+        p = np.asarray(points, dtype=float).reshape(-1, 2)
+        return (p[:, 0] >= self.x[0]) & (p[:, 0] <= self.x[1]) & (p[:, 1] >= self.y[0]) & (p[:, 1] <= self.y[1])
+
+    @property
+    def center(self) -> np.ndarray:
+        return np.array([np.mean(self.x), np.mean(self.y)])
+
+
+# Where the sponge centre reaches the table flat-faced (README, "Workspace of the sponge"), kept 1 cm
+# inside that region and above y = 0.03, where the wrist must turn the sponge by more than ~25° about the
+# vertical to reach: dirt here can be wiped or swept by the robot.
+WORKSPACE = Workspace(x=(-0.27, -0.19), y=(0.03, 0.25))
+
+
+@dataclass(frozen=True)
+class Scribble:
+    """Marker strokes: each stroke (n_points, 2) a polyline on the table; `width` the pen width, m."""
+
+    strokes: tuple[np.ndarray, ...]
+    width: float = 0.006
+
+
+@dataclass(frozen=True)
+class DirtSpec:
+    """What is on the table: a scribble (task "wipe") or lentils (task "sweep", positions (n_lentils, 2))."""
+
+    task: str
+    scribble: Scribble | None = None
+    lentils: np.ndarray | None = None
+    meta: dict = field(default_factory=dict)
+
+    def points(self) -> np.ndarray:
+        """Every dirt point (n, 2): stroke vertices or lentil centres."""
+        if self.task == "wipe":
+            return np.concatenate(self.scribble.strokes, axis=0)
+        return self.lentils
+
+    def to_dict(self) -> dict:
+        out: dict = {"task": self.task}
+        if self.scribble is not None:
+            out["scribble"] = {"strokes": [np.round(s, 6).tolist() for s in self.scribble.strokes],
+                               "width": float(self.scribble.width)}
+        if self.lentils is not None:
+            out["lentils"] = np.round(self.lentils, 6).tolist()
+        if self.meta:
+            out["meta"] = self.meta
+        return out
+
+
+def _points(value, where: str) -> np.ndarray:
+    try:
+        array = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise DirtSpecError(f"{where}: expected a list of [x, y] points in metres, got {str(value)[:60]}") from None
+    if array.ndim != 2 or array.shape[1] != 2:
+        raise DirtSpecError(f"{where}: expected a list of [x, y] points (shape (n, 2)), got shape {array.shape}")
+    if not np.all(np.isfinite(array)):
+        raise DirtSpecError(f"{where}: points must be finite numbers")
+    return array
+
+
+def dirt_from_dict(data, workspace: Workspace = WORKSPACE) -> DirtSpec:
+    """Validate and build a DirtSpec; errors name the key and what was expected."""
+    if not isinstance(data, dict):
+        raise DirtSpecError(f"a dirt spec must be a JSON object, got {type(data).__name__}")
+    task = data.get("task")
+    if task not in TASKS:
+        raise DirtSpecError(f"task: expected one of {list(TASKS)}, got {task!r}")
+    allowed = {"task", "meta", "scribble" if task == "wipe" else "lentils"}
+    unknown = sorted(set(data) - allowed)
+    if unknown:
+        raise DirtSpecError(f"unknown key {unknown[0]!r} for task {task!r}; expected {sorted(allowed)}")
+    meta = data.get("meta", {})
+    if not isinstance(meta, dict):
+        raise DirtSpecError(f"meta: expected an object, got {type(meta).__name__}")
+    if task == "wipe":
+        scribble = data.get("scribble")
+        if not isinstance(scribble, dict) or "strokes" not in scribble:
+            raise DirtSpecError('scribble: expected {"strokes": [[[x, y], ...], ...], "width": w}')
+        extra = sorted(set(scribble) - {"strokes", "width"})
+        if extra:
+            raise DirtSpecError(f"unknown key scribble.{extra[0]!r}; expected 'strokes' and 'width'")
+        strokes_in = scribble["strokes"]
+        if not isinstance(strokes_in, list) or not strokes_in:
+            raise DirtSpecError("scribble.strokes: expected at least one stroke, got none")
+        strokes = tuple(_points(s, f"scribble.strokes[{i}]") for i, s in enumerate(strokes_in))
+        for i, s in enumerate(strokes):
+            if len(s) < 2:
+                raise DirtSpecError(f"scribble.strokes[{i}]: a stroke needs at least 2 points, got {len(s)}")
+        width = scribble.get("width", 0.006)
+        if isinstance(width, bool) or not isinstance(width, (int, float)) or not 0.001 <= width <= 0.03:
+            raise DirtSpecError(f"scribble.width: expected a pen width between 0.001 and 0.03 m, got {width!r}")
+        spec = DirtSpec("wipe", scribble=Scribble(strokes, float(width)), meta=meta)
+    else:
+        if "lentils" not in data:
+            raise DirtSpecError("lentils: expected a list of [x, y] lentil centres, got no 'lentils' key")
+        lentils = _points(data["lentils"], "lentils") if data["lentils"] else np.zeros((0, 2))
+        if len(lentils) == 0:
+            raise DirtSpecError("lentils: expected at least one lentil, got none")
+        spec = DirtSpec("sweep", lentils=lentils, meta=meta)
+    check_in_workspace(spec, workspace)
+    return spec
+
+
+def check_in_workspace(spec: DirtSpec, workspace: Workspace = WORKSPACE) -> None:
+    """Raise DirtSpecError naming the first dirt point outside `workspace`."""
+    points = spec.points()
+    inside = workspace.contains(points)
+    if not inside.all():
+        bad = points[np.argmin(inside)]
+        raise DirtSpecError(
+            f"dirt point ({bad[0]:.3f}, {bad[1]:.3f}) m is outside the workspace the robot can clean, "
+            f"x in [{workspace.x[0]}, {workspace.x[1]}], y in [{workspace.y[0]}, {workspace.y[1]}] (root frame)"
+        )
+
+
+def load_dirt_spec(path: str | Path, workspace: Workspace = WORKSPACE) -> DirtSpec:
+    path = Path(path)
+    try:
+        data = json.loads(path.read_text())
+    except FileNotFoundError:
+        raise DirtSpecError(f"dirt spec {path} not found") from None
+    except json.JSONDecodeError as exc:
+        raise DirtSpecError(f"{path}: not valid JSON ({exc})") from None
+    try:
+        return dirt_from_dict(data, workspace)
+    except DirtSpecError as exc:
+        raise DirtSpecError(f"{path.name}: {exc}") from None
+
+
+def save_dirt_spec(spec: DirtSpec, path: str | Path) -> Path:
+    """Write `spec` as JSON, atomically."""
+    from icub_drake.io import write_atomic
+
+    return write_atomic(path, json.dumps(spec.to_dict(), indent=None, separators=(",", ":")) + "\n")

@@ -1,0 +1,33 @@
+"""`EyeView`: what the right eye sees of a dirty table with the arm raised at home, as one call.
+
+For data sets: the station is built once (with a pool of parked lentil bodies) and each dirt spec is a
+new state of the same context, so an image costs one render, not a rebuild.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from icub_drake.config import Scenario, load_scenario
+from icub_drake.dirt.spec import DirtSpec
+from icub_drake.station import build_station, set_dirt
+
+LENTIL_POOL = 60  # the samplers put at most 60 lentils on the table
+
+
+class EyeView:
+    """Renders the right-eye image (240, 320, 3) uint8 of a dirt spec, arm at home, nothing moving."""
+
+    def __init__(self, scenario: Scenario | None = None, lentil_pool: int = LENTIL_POOL):
+        self.scenario = load_scenario() if scenario is None else scenario
+        self.station = build_station(self.scenario, lentils=lentil_pool)
+        diagram = self.station.diagram
+        self.context = diagram.CreateDefaultContext()
+        diagram.GetInputPort("right_arm.position_commanded").FixValue(self.context, self.station.home_positions)
+        diagram.GetInputPort("right_arm.torque_feedforward").FixValue(self.context, np.zeros(7))
+        self._rgb = diagram.GetOutputPort("camera.rgb_image")
+
+    def render(self, spec: DirtSpec | None) -> np.ndarray:
+        """The image of the table holding `spec` (None: a clean table)."""
+        set_dirt(self.station, self.context, spec)
+        return np.ascontiguousarray(self._rgb.Eval(self.context).data[:, :, :3])

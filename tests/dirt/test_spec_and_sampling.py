@@ -1,0 +1,99 @@
+import json
+
+import numpy as np
+import pytest
+
+from icub_drake.dirt.ink import CELL, InkGrid, rasterize
+from icub_drake.dirt.sampling import LENTIL_DIAMETER, sample_dirt, sample_lentils, sample_scribble
+from icub_drake.dirt.spec import WORKSPACE, DirtSpecError, Scribble, dirt_from_dict, load_dirt_spec, save_dirt_spec
+
+
+@pytest.mark.parametrize("task", ["wipe", "sweep"])
+def test_round_trip_through_a_spec_file_is_exact(tmp_path, task):
+    spec = sample_dirt(np.random.default_rng(7), task)
+    path = save_dirt_spec(spec, tmp_path / "dirt.json")
+    again = load_dirt_spec(path)
+    assert again.to_dict() == spec.to_dict()
+    # Saving the loaded spec gives the same bytes.
+    assert save_dirt_spec(again, tmp_path / "again.json").read_bytes() == path.read_bytes()
+
+
+def test_the_design_doc_examples_load():
+    wipe = dirt_from_dict({"task": "wipe", "scribble": {"strokes": [[[-0.22, 0.05], [-0.20, 0.09]]], "width": 0.006}})
+    sweep = dirt_from_dict({"task": "sweep", "lentils": [[-0.21, 0.12], [-0.215, 0.125]]})
+    assert wipe.scribble.width == 0.006 and len(sweep.lentils) == 2
+
+
+@pytest.mark.parametrize(
+    "data, message",
+    [
+        ([1, 2], "a dirt spec must be a JSON object, got list"),
+        ({"task": "mop"}, r"task: expected one of \['wipe', 'sweep'\], got 'mop'"),
+        ({"task": "sweep", "lentils": []}, "lentils: expected at least one lentil, got none"),
+        ({"task": "sweep"}, "got no 'lentils' key"),
+        ({"task": "sweep", "lentils": [[-0.2, 0.1, 0.0]]}, r"lentils: expected a list of \[x, y\] points \(shape \(n, 2\)\), got shape \(1, 3\)"),
+        ({"task": "sweep", "lentils": [["a", 0.1]]}, r"lentils: expected a list of \[x, y\] points in metres"),
+        ({"task": "sweep", "lentils": [[-0.2, 0.1]], "scribble": {}}, r"unknown key 'scribble' for task 'sweep'"),
+        ({"task": "wipe", "scribble": {"strokes": []}}, "scribble.strokes: expected at least one stroke"),
+        ({"task": "wipe", "scribble": {"strokes": [[[-0.2, 0.1]]]}}, r"scribble.strokes\[0\]: a stroke needs at least 2 points"),
+        ({"task": "wipe", "scribble": {"strokes": [[[-0.2, 0.1], [-0.21, 0.1]]], "width": 0.5}}, "scribble.width: expected a pen width between"),
+        ({"task": "wipe", "scribble": {"strokes": [[[-0.2, 0.1], [-0.21, 0.1]]], "colour": "red"}}, r"unknown key scribble.'colour'"),
+        ({"task": "sweep", "lentils": [[-0.2, 0.1], [-0.40, 0.1]]}, r"dirt point \(-0.400, 0.100\) m is outside the workspace the robot can clean"),
+        ({"task": "sweep", "lentils": [[float("nan"), 0.1]]}, "points must be finite"),
+    ],
+)
+def test_bad_specs_are_named(data, message):
+    with pytest.raises(DirtSpecError, match=message):
+        dirt_from_dict(data)
+
+
+def test_bad_files_are_named(tmp_path):
+    with pytest.raises(DirtSpecError, match="not found"):
+        load_dirt_spec(tmp_path / "none.json")
+    bad = tmp_path / "bad.json"
+    bad.write_text("{")
+    with pytest.raises(DirtSpecError, match="bad.json: not valid JSON"):
+        load_dirt_spec(bad)
+    bad.write_text(json.dumps({"task": "sweep", "lentils": [[0.5, 0.5]]}))
+    with pytest.raises(DirtSpecError, match="bad.json: dirt point"):
+        load_dirt_spec(bad)
+
+
+def test_scribbles_are_inside_the_workspace_and_pen_sized():
+    rng = np.random.default_rng(0)
+    for _ in range(30):
+        spec = sample_scribble(rng)
+        assert WORKSPACE.contains(spec.points()).all()
+        assert 0.005 <= spec.scribble.width <= 0.008
+        lengths = [np.linalg.norm(np.diff(s, axis=0), axis=1).sum() for s in spec.scribble.strokes]
+        assert all(0.025 <= length <= 0.205 for length in lengths)
+
+
+def test_lentils_are_inside_separate_and_counted():
+    rng = np.random.default_rng(1)
+    for _ in range(30):
+        spec = sample_lentils(rng)
+        assert 20 <= len(spec.lentils) <= 60
+        assert WORKSPACE.contains(spec.lentils).all()
+        gaps = np.linalg.norm(spec.lentils[:, None] - spec.lentils[None], axis=-1) + np.eye(len(spec.lentils))
+        assert gaps.min() >= LENTIL_DIAMETER
+
+
+def test_sampling_is_repeatable_for_a_seed():
+    a = sample_dirt(np.random.default_rng(5), "wipe").to_dict()
+    b = sample_dirt(np.random.default_rng(5), "wipe").to_dict()
+    c = sample_dirt(np.random.default_rng(6), "wipe").to_dict()
+    assert a == b and a != c
+
+
+def test_rasterised_ink_has_the_pen_width_and_length():
+    # A straight 10 cm stroke, 6 mm wide, along y: about 10 cm × 6 mm of ink.
+    x = -0.22
+    grid = rasterize(Scribble((np.array([[x, 0.05], [x, 0.15]]),), 0.006))
+    area = grid.total() * CELL**2
+    assert area == pytest.approx(0.10 * 0.006, rel=0.15)
+    xs, ys = grid.cell_centers()
+    column = grid.amount[:, np.argmin(abs(xs - x))]
+    assert column[(ys > 0.06) & (ys < 0.14)].min() == pytest.approx(1.0)
+    assert grid.amount[:, abs(xs - x) > 0.006].max() == 0.0
+    assert InkGrid.empty().total() == 0.0
