@@ -15,19 +15,22 @@ from pydrake.solvers import Solve
 # posture to stay near (shoulder pitch, roll, yaw, elbow, wrist prosup, pitch, yaw; degrees).
 TABLE_POSTURE_DEG = np.array([-45.0, 30.0, 30.0, 70.0, 0.0, -20.0, 0.0])
 PALM_DOWN = np.array([[-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]])
-YAW_WEIGHT = 1000.0
+YAW_WEIGHT = 10.0
+# The sponge's preferred rotation about the vertical, from palm-down-fingers-forward, towards the robot's
+# left: the iCub's palm-down hand points inwards. At 0° the wrist yaw sits at its 25° limit and
+# differential IK stalls on some 20 cm wipes; at 30° the wrist is centred and every test line tracks.
+NATURAL_YAW_DEG = 30.0
 
 
 def sponge_ik(plant, plant_context, sponge_face, arm_joints, p_W: np.ndarray, *,
               tilt_tol_deg: float = 0.2, position_tol: float = 1e-4, q_seed: np.ndarray | None = None,
-              yaw_weight: float = YAW_WEIGHT) -> np.ndarray:
+              yaw_weight: float = YAW_WEIGHT, yaw_deg: float = None) -> np.ndarray:
     """Right-arm angles (7,) that put the sponge face centre at `p_W` (3,) with the face horizontal.
 
     The face normal (+z of the sponge face frame) points down within `tilt_tol_deg`. Rotation about the
-    vertical is not constrained but costs `yaw_weight`·(1 − cos Δψ) away from palm-down-fingers-forward
-    (`PALM_DOWN`): without it the posture cost alone turns the sponge by tens of degrees, and its 13 cm
-    width would no longer lie across the root's y axis. Raises ValueError naming the point when no
-    in-limit solution is found.
+    vertical is not constrained but costs `yaw_weight`·(1 − cos Δψ) away from `yaw_deg` (default
+    `NATURAL_YAW_DEG`) past palm-down-fingers-forward (`PALM_DOWN`): without it the posture cost alone
+    turns the sponge by up to 60°. Raises ValueError naming the point when no in-limit solution is found.
     """
     p_W = np.asarray(p_W, dtype=float)
     if p_W.shape != (3,) or not np.all(np.isfinite(p_W)):
@@ -38,7 +41,7 @@ def sponge_ik(plant, plant_context, sponge_face, arm_joints, p_W: np.ndarray, *,
     ik.AddPositionConstraint(sponge_face, np.zeros(3), world, p_W - tol, p_W + tol)
     ik.AddAngleBetweenVectorsConstraint(world, [0.0, 0.0, -1.0], sponge_face, [0.0, 0.0, 1.0], 0.0, np.deg2rad(tilt_tol_deg))
     if yaw_weight > 0:
-        ik.AddOrientationCost(world, RotationMatrix(PALM_DOWN), sponge_face, RotationMatrix(), yaw_weight)
+        ik.AddOrientationCost(world, RotationMatrix.MakeZRotation(np.deg2rad(NATURAL_YAW_DEG if yaw_deg is None else yaw_deg)) @ RotationMatrix(PALM_DOWN), sponge_face, RotationMatrix(), yaw_weight)
     q = ik.q()
     q_nominal = np.deg2rad(TABLE_POSTURE_DEG)
     indices = [j.position_start() for j in arm_joints]

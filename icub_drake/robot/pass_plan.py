@@ -1,0 +1,141 @@
+"""One cleaning pass as a timeline of set-points: look, approach, descend, follow the path, lift, return.
+
+The arm's home (raised to the side, out of the eye's view) is far from the table in joint space and
+Cartesian interpolation from it gets stuck at the shoulder's limit, so the approach and the return are
+joint-space minimum-jerk moves between home and an IK posture above the path's end points; everything
+near the table is Cartesian, for differential IK: straight descent into contact, the path at a human
+speed, straight lift. The sponge face stays palm-down (`PALM_DOWN`); its rotation about the vertical is
+left to the controller.
+
+`PassPlan.at(t)` is pure numpy once built (IK runs in the constructor).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from icub_drake.robot.press_motion import sponge_compression
+
+
+@dataclass(frozen=True)
+class PassTiming:
+    """Durations (s), the hover height (m) and the path speed (m/s) of a pass."""
+
+    look: float = 0.5  # at home while the eye looks (the arm is out of view)
+    approach: float = 2.5
+    descend: float = 1.0
+    lift: float = 0.6
+    ret: float = 2.5
+    hover: float = 0.04
+    # A person wipes at 10–25 cm/s; 0.12 m/s keeps the arm within its joint-speed limits everywhere.
+    speed: float = 0.12
+    min_path: float = 1.5
+    max_path: float = 5.0
+
+    @property
+    def fixed(self) -> float:
+        return self.look + self.approach + self.descend + self.lift + self.ret
+
+    @property
+    def period(self) -> float:
+        """The longest pass: every pass is given this much time, so passes start at fixed times."""
+        return self.fixed + self.max_path
+
+
+def min_jerk(s: np.ndarray | float) -> np.ndarray | float:
+    """The minimum-jerk profile 10s³ − 15s⁴ + 6s⁵ on s clipped to [0, 1]."""
+    s = np.clip(s, 0.0, 1.0)
+    return s**3 * (10 - 15 * s + 6 * s * s)
+
+
+@dataclass
+class Setpoint:
+    """What the arm should do at one instant."""
+
+    cartesian: bool  # True: track p_W (and PALM_DOWN) with differential IK; False: follow q
+    q: np.ndarray  # (7,) rad, the joint-space set-point (meaningful when not cartesian)
+    p_W: np.ndarray  # (3,) m, the sponge-face set-point (meaningful when cartesian)
+    press_N: float  # the normal force to press with (feedforward), N
+
+
+class PassPlan:
+    """The set-points of one pass along `path_xy` (n_steps, 2) on the table.
+
+    ik: p_W (3,) → arm angles (7,) putting the sponge face flat at p_W; q_home (7,); table_z: the table
+    top's height; press_N: the press while on the path; modulus: the sponge's (for the compression the
+    set-points sink by, see press_motion).
+    """
+
+    def __init__(self, path_xy: np.ndarray, ik, q_home: np.ndarray, table_z: float, press_N: float, modulus: float,
+                 timing: PassTiming = PassTiming()):
+        path_xy = np.asarray(path_xy, dtype=float)
+        if path_xy.ndim != 2 or path_xy.shape[1] != 2 or len(path_xy) < 2 or not np.all(np.isfinite(path_xy)):
+            raise ValueError(f"path_xy has shape {path_xy.shape}; expected (n_steps ≥ 2, 2) finite table points")
+        self.timing = timing
+        self.press_N = float(press_N)
+        self.q_home = np.asarray(q_home, dtype=float)
+        z_contact = table_z - sponge_compression(press_N, modulus)
+        self.path_W = np.c_[path_xy, np.full(len(path_xy), z_contact)]
+        up = np.array([0.0, 0.0, timing.hover + (table_z - z_contact)])
+        self.start_above, self.end_above = self.path_W[0] + up, self.path_W[-1] + up
+        self.q_start_above = ik(self.start_above)
+        self.q_end_above = ik(self.end_above)
+        # Arc-length timing along the path at the plan's speed.
+        seg = np.linalg.norm(np.diff(self.path_W[:, :2], axis=0), axis=1)
+        self.arc = np.r_[0.0, np.cumsum(seg)]
+        self.path_duration = float(np.clip(self.arc[-1] / timing.speed, timing.min_path, timing.max_path))
+        t = timing
+        self.t_approach = t.look
+        self.t_descend = self.t_approach + t.approach
+        self.t_path = self.t_descend + t.descend
+        self.t_lift = self.t_path + self.path_duration
+        self.t_return = self.t_lift + t.lift
+        self.t_home = self.t_return + t.ret
+
+    @property
+    def duration(self) -> float:
+        return self.t_home
+
+    def in_contact(self, t: float) -> bool:
+        """Whether the sponge is meant to be on the table (path and its press ramps) at pass time t."""
+        return self.t_path <= t <= self.t_lift
+
+    def at(self, t: float) -> Setpoint:
+        """The set-point at pass time t (s from the pass start); home before and after the pass."""
+        if t < self.t_approach or t >= self.t_home:
+            return Setpoint(False, self.q_home, self.start_above, 0.0)
+        if t < self.t_descend:
+            s = min_jerk((t - self.t_approach) / self.timing.approach)
+            return Setpoint(False, self.q_home + s * (self.q_start_above - self.q_home), self.start_above, 0.0)
+        if t < self.t_path:
+            s = min_jerk((t - self.t_descend) / self.timing.descend)
+            p = self.start_above + s * (self.path_W[0] - self.start_above)
+            # The press builds over the last fifth of the descent, once the face has touched down.
+            return Setpoint(True, self.q_start_above, p, self.press_N * min_jerk((s - 0.8) / 0.2))
+        if t < self.t_lift:
+            # Constant speed along the arc, easing in and out over the first and last tenth.
+            s = (t - self.t_path) / self.path_duration
+            length = self.arc[-1] * _eased(s)
+            p = np.array([np.interp(length, self.arc, self.path_W[:, k]) for k in range(3)])
+            return Setpoint(True, self.q_start_above, p, self.press_N)
+        if t < self.t_return:
+            s = min_jerk((t - self.t_lift) / self.timing.lift)
+            p = self.path_W[-1] + s * (self.end_above - self.path_W[-1])
+            return Setpoint(True, self.q_end_above, p, self.press_N * (1.0 - min_jerk(s / 0.2)))
+        s = min_jerk((t - self.t_return) / self.timing.ret)
+        return Setpoint(False, self.q_end_above + s * (self.q_home - self.q_end_above), self.end_above, 0.0)
+
+
+def _eased(s: float) -> float:
+    """Progress in [0, 1] along the path for time fraction s: constant speed between short blends."""
+    s = float(np.clip(s, 0.0, 1.0))
+    a = 0.1  # blend fraction at each end
+    v = 1.0 / (1.0 - a)  # cruising speed so that the total is 1
+    if s < a:
+        return 0.5 * v * s * s / a
+    if s > 1 - a:
+        r = 1 - s
+        return 1.0 - 0.5 * v * r * r / a
+    return 0.5 * v * a + v * (s - a)

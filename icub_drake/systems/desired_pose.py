@@ -1,0 +1,131 @@
+"""`TpGmrTrajectorySource`: the sponge's desired pose along each pass, from the latched task frames.
+
+On new ``task_frames`` it retrieves the task's 200-point GMR path with the four frames (root + the three
+predicted) and turns it into a `PassPlan` (look, joint-space approach, descent into a controlled press,
+the path at a human speed, lift, joint-space return). The plan is a cache entry of the frames, so it is
+computed once per pass, not per port read. Frames or path points the robot cannot reach are clipped to
+`REACH` with a warning rather than driving the arm into a limit.
+"""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+from pydrake.common.value import AbstractValue, Value
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
+
+from icub_drake.dirt.spec import Workspace
+from icub_drake.learning.postprocess import phase_time
+from icub_drake.learning.task_frames import task_frames as frames_to_tp
+from icub_drake.robot.ik import PALM_DOWN
+from icub_drake.robot.pass_plan import PassPlan, PassTiming
+from icub_drake.systems.task_frames import TASK_FRAMES_SIZE, unpack_task_frames
+
+# Where the sponge centre can follow a path with the face flat (differential IK tracks 20 cm lines
+# anywhere in it, tests/systems/test_position_command.py); x up to −0.175 puts the sponge's robot-side
+# edge on the table's front edge, where swept lentils drop into the bin.
+REACH = Workspace(x=(-0.28, -0.175), y=(0.03, 0.26))
+N_PATH = 200
+
+
+def clip_to_reach(points: np.ndarray, reach: Workspace = REACH) -> tuple[np.ndarray, bool]:
+    """Points (n, ≥2) with x, y clipped into `reach`; and whether any was moved."""
+    points = np.array(points, dtype=float)
+    clipped = points.copy()
+    clipped[:, 0] = np.clip(points[:, 0], *reach.x)
+    clipped[:, 1] = np.clip(points[:, 1], *reach.y)
+    return clipped, bool(np.any(np.abs(clipped - points) > 1e-12))
+
+
+class TpGmrTrajectorySource(LeafSystem):
+    """Desired sponge-face pose, joint set-point, mode and press along the passes.
+
+    .. pydrake_system::
+
+        name: TpGmrTrajectorySource
+        input_ports:
+        - task_frames
+        output_ports:
+        - X_WE_desired
+        - q_desired
+        - cartesian
+        - press_force
+        - planned_path
+
+    models: {"wipe": TaskParameterizedGMM, "sweep": ...} fitted on data [t, x, y, z] with frames root +
+    3 poses; ik: p_W (3,) → arm angles (7,); q_home (7,); table_z; press_N: {"wipe": N, "sweep": N};
+    modulus: the sponge's; timing: a PassTiming; passes start every ``timing.period`` s from t = 0.
+    Outputs: ``X_WE_desired`` RigidTransform, ``q_desired`` (7,), ``cartesian`` (1,), ``press_force``
+    (1,) N, ``planned_path`` (600,) the (200, 3) contact path row-major.
+    """
+
+    def __init__(self, models: dict, ik, q_home, table_z: float, press_N: dict, modulus: float,
+                 timing: PassTiming = PassTiming(), method: str = "product-then-gmr"):
+        super().__init__()
+        missing = sorted({"wipe", "sweep"} - set(models))
+        if missing:
+            raise ValueError(f"models lack a TP-GMM for task {missing[0]!r}; expected one for 'wipe' and 'sweep'")
+        self._models, self._ik, self._q_home = models, ik, np.asarray(q_home, float)
+        self._table_z, self._press, self._modulus = table_z, press_N, modulus
+        self._timing, self._method = timing, method
+        self._t = phase_time(N_PATH)
+        self._frames = self.DeclareVectorInputPort("task_frames", BasicVector(TASK_FRAMES_SIZE))
+        self._plan = self.DeclareCacheEntry(
+            "pass plan",
+            ValueProducer(allocate=lambda: AbstractValue.Make(None), calc=self._calc_plan),
+            {self.input_port_ticket(self._frames.get_index())},
+        )
+        n = len(self._q_home)
+        deps = {self._plan.ticket(), self.time_ticket()}
+        self.DeclareAbstractOutputPort("X_WE_desired", lambda: Value(RigidTransform()), self._calc_pose, deps)
+        self.DeclareVectorOutputPort("q_desired", BasicVector(n), self._calc_q, deps)
+        self.DeclareVectorOutputPort("cartesian", BasicVector(1), self._calc_mode, deps)
+        self.DeclareVectorOutputPort("press_force", BasicVector(1), self._calc_press, deps)
+        self.DeclareVectorOutputPort("planned_path", BasicVector(3 * N_PATH), self._calc_path, {self._plan.ticket()})
+
+    @property
+    def period(self) -> float:
+        return self._timing.period
+
+    def path_for(self, task: str, frames: np.ndarray) -> np.ndarray:
+        """The GMR path (200, 3) for frames (3, 3) rows (x, y, θ), before clipping."""
+        A, b = frames_to_tp(np.asarray(frames, float)[None], z=self._table_z)
+        mean, _ = self._models[task].reproduce(self._t, A[0], b[0], method=self._method)
+        return mean
+
+    def _calc_plan(self, context, value):
+        vector = self._frames.Eval(context)
+        if not np.all(np.isfinite(vector)):
+            raise ValueError(f"task_frames holds non-finite values {vector}; the estimator must latch real frames")
+        task, frames = unpack_task_frames(vector)
+        clipped_frames, moved_frames = clip_to_reach(frames)
+        path = self.path_for(task, clipped_frames)
+        clipped_path, moved_path = clip_to_reach(path)
+        if moved_frames or moved_path:
+            warnings.warn(f"predicted frames {np.round(frames[:, :2], 3).tolist()} or their path leave the reachable "
+                          f"region x in {REACH.x}, y in {REACH.y}; clipped to it", RuntimeWarning, stacklevel=2)
+        plan = PassPlan(clipped_path[:, :2], self._ik, self._q_home, self._table_z, self._press[task], self._modulus,
+                        self._timing)
+        value.set_value(plan)
+
+    def _setpoint(self, context):
+        plan = self._plan.Eval(context)
+        t_pass = context.get_time() % self._timing.period
+        return plan.at(t_pass)
+
+    def _calc_pose(self, context, output):
+        output.set_value(RigidTransform(RotationMatrix(PALM_DOWN), self._setpoint(context).p_W))
+
+    def _calc_q(self, context, output):
+        output.SetFromVector(self._setpoint(context).q)
+
+    def _calc_mode(self, context, output):
+        output.SetAtIndex(0, float(self._setpoint(context).cartesian))
+
+    def _calc_press(self, context, output):
+        output.SetAtIndex(0, self._setpoint(context).press_N)
+
+    def _calc_path(self, context, output):
+        output.SetFromVector(self._plan.Eval(context).path_W.ravel())

@@ -1,0 +1,98 @@
+"""TpGmrTrajectorySource alone: fixed task frames in, the pass timeline out."""
+
+import numpy as np
+import pytest
+
+from icub_drake.learning.synthetic import make_wipe_demos
+from icub_drake.learning.tp_gmm import TaskParameterizedGMM
+from icub_drake.robot.ik import sponge_ik
+from icub_drake.robot.press_motion import sponge_compression
+from icub_drake.station import build_station, sponge_face_frame
+from icub_drake.systems.desired_pose import REACH, TpGmrTrajectorySource
+from icub_drake.systems.task_frames import pack_task_frames
+
+TABLE_Z = -0.03
+FRAMES = np.array([[-0.25, 0.06, 1.2], [-0.22, 0.13, 1.0], [-0.21, 0.21, 1.4]])
+
+
+@pytest.fixture(scope="module")
+def source(scenario):
+    station = build_station(scenario, camera=False)
+    plant, face, joints = station.plant, sponge_face_frame(station), station.robot.arm_joints
+    context = plant.CreateDefaultContext()
+    wipe = TaskParameterizedGMM(n_components=5).fit(*make_wipe_demos(40, random_state=0, table_height=TABLE_Z))
+    # A stand-in for sweeps: plain arcs, no zig-zag, so that the two tasks' paths differ.
+    sweep = TaskParameterizedGMM(n_components=5).fit(
+        *make_wipe_demos(40, random_state=1, table_height=TABLE_Z, amplitude=(0.0, 0.0)))
+    system = TpGmrTrajectorySource(
+        {"wipe": wipe, "sweep": sweep}, lambda p: sponge_ik(plant, context, face, joints, p),
+        station.home_positions, TABLE_Z, {"wipe": 6.0, "sweep": 3.0}, scenario.contact.sponge_hydroelastic_modulus,
+    )
+    return system, station
+
+
+def at(system, frames, t, task="wipe"):
+    context = system.CreateDefaultContext()
+    system.GetInputPort("task_frames").FixValue(context, pack_task_frames(task, frames))
+    context.SetTime(t)
+    return context
+
+
+def test_pass_timeline_home_approach_contact_path_lift_home(source, scenario):
+    system, station = source
+    context = at(system, FRAMES, 0.0)
+    plan = system._plan.Eval(context)
+    timeline = [(0.1, 0.0, 0.0), (plan.t_descend - 0.5, 0.0, 0.0), (0.5 * (plan.t_path + plan.t_lift), 1.0, 6.0),
+                (plan.t_home + 0.1, 0.0, 0.0)]
+    for t, cartesian, press in timeline:
+        context.SetTime(t)
+        assert system.GetOutputPort("cartesian").Eval(context)[0] == cartesian, t
+        assert system.GetOutputPort("press_force").Eval(context)[0] == pytest.approx(press), t
+    context.SetTime(0.1)
+    np.testing.assert_allclose(system.GetOutputPort("q_desired").Eval(context), station.home_positions)
+    # On the path the face is sunk by the compression of the press: the contact height counts the sponge.
+    context.SetTime(0.5 * (plan.t_path + plan.t_lift))
+    z = system.GetOutputPort("X_WE_desired").Eval(context).translation()[2]
+    assert z == pytest.approx(TABLE_Z - sponge_compression(6.0, scenario.contact.sponge_hydroelastic_modulus))
+    # The pass fits its period, so the next one starts at home.
+    assert plan.duration <= system.period
+
+
+def test_path_is_the_gmr_reproduction_for_the_latched_frames(source):
+    system, _ = source
+    path = system.GetOutputPort("planned_path").Eval(at(system, FRAMES, 1.0)).reshape(200, 3)
+    expected = system.path_for("wipe", FRAMES)
+    np.testing.assert_allclose(path[:, :2], expected[:, :2], atol=1e-12)  # inside REACH: unclipped
+    # It runs from the initial frame's side to the final frame's.
+    d = lambda p, k: np.linalg.norm(p[:2] - FRAMES[k, :2])  # noqa: E731
+    assert d(path[0], 0) < d(path[0], 2) and d(path[-1], 2) < d(path[-1], 0)
+    # A different latched task uses the other model.
+    other = system.GetOutputPort("planned_path").Eval(at(system, FRAMES, 1.0, task="sweep")).reshape(200, 3)
+    np.testing.assert_allclose(other[:, :2], system.path_for("sweep", FRAMES)[:, :2], atol=1e-12)
+    assert np.abs(other - path).max() > 0.005
+
+
+def test_descent_is_vertical_and_reaches_the_table_through_the_path(source):
+    system, _ = source
+    context = at(system, FRAMES, 0.0)
+    plan = system._plan.Eval(context)
+    xy = []
+    for t in np.linspace(plan.t_descend, plan.t_path, 20):
+        context.SetTime(t)
+        xy.append(system.GetOutputPort("X_WE_desired").Eval(context).translation()[:2])
+    assert np.ptp(np.array(xy), axis=0).max() < 1e-9  # straight down, no sideways slide into contact
+
+
+def test_unreachable_frames_are_clipped_with_a_warning(source):
+    system, _ = source
+    far = FRAMES.copy()
+    far[0, :2] = [-0.45, -0.20]
+    context = at(system, far, 1.0)
+    with pytest.warns(RuntimeWarning, match="leave the reachable region"):
+        path = system.GetOutputPort("planned_path").Eval(context).reshape(200, 3)
+    assert REACH.contains(path[:, :2]).all()
+
+
+def test_missing_task_model_is_named(scenario):
+    with pytest.raises(ValueError, match="models lack a TP-GMM for task 'sweep'"):
+        TpGmrTrajectorySource({"wipe": None}, None, np.zeros(7), TABLE_Z, {}, 1e4)
