@@ -71,8 +71,8 @@ class ContactConfig:
 class ArmConfig:
     """PD gains of the 7 right-arm actuators (iCub position-control mode) and the home pose, in degrees."""
 
-    kp: list[float] = field(default_factory=lambda: [40.0, 40.0, 30.0, 30.0, 6.0, 6.0, 6.0])
-    kd: list[float] = field(default_factory=lambda: [2.0, 2.0, 1.5, 1.5, 0.1, 0.1, 0.1])
+    kp: list[float] = field(default_factory=lambda: [120.0, 120.0, 90.0, 90.0, 18.0, 18.0, 18.0])
+    kd: list[float] = field(default_factory=lambda: [3.5, 3.5, 2.6, 2.6, 0.17, 0.17, 0.17])
     home_deg: list[float] = field(default_factory=lambda: [-95.0, 110.0, 0.0, 20.0, 0.0, 0.0, 0.0])
     gravity_compensation: bool = True
 

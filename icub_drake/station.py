@@ -55,6 +55,7 @@ from icub_drake.robot.eye_camera import required_margin, right_eye_pose
 from icub_drake.robot.icub import (
     END_EFFECTOR_FRAME,
     EYE_RENDERER,
+    OVERVIEW_RENDERER,
     RobotHandles,
     add_icub,
     filter_robot_self_collisions,
@@ -157,6 +158,36 @@ def _add_camera(builder: DiagramBuilder, scene_graph, scenario: Scenario, X_WC: 
     return builder.AddSystem(camera)
 
 
+OVERVIEW_SIZE = (480, 360)
+# In front of the robot and to its right, above the table, looking at the workspace and the robot.
+OVERVIEW_EYE, OVERVIEW_TARGET = np.array([-0.95, 0.75, 0.45]), np.array([-0.15, 0.10, -0.05])
+
+
+def look_at(eye: np.ndarray, target: np.ndarray) -> RigidTransform:
+    """X_WC of a camera at `eye` looking at `target` (z forward, x right, y down; world z up)."""
+    z = (target - eye) / np.linalg.norm(target - eye)
+    x = np.cross(z, [0.0, 0.0, 1.0])
+    x /= np.linalg.norm(x)
+    y = np.cross(z, x)
+    from pydrake.math import RotationMatrix
+
+    return RigidTransform(RotationMatrix(np.column_stack([x, y, z])), eye)
+
+
+def _add_overview_camera(builder: DiagramBuilder, scene_graph):
+    """A colour camera that sees the whole scene (head included), for episode videos."""
+    scene_graph.AddRenderer(OVERVIEW_RENDERER, MakeRenderEngineVtk(RenderEngineVtkParams()))
+    w, h = OVERVIEW_SIZE
+    core = RenderCameraCore(OVERVIEW_RENDERER, CameraInfo(w, h, np.deg2rad(50.0)), ClippingRange(0.05, 5.0), RigidTransform())
+    sensor = builder.AddNamedSystem(
+        "overview_camera",
+        RgbdSensor(scene_graph.world_frame_id(), look_at(OVERVIEW_EYE, OVERVIEW_TARGET), ColorRenderCamera(core, False),
+                   DepthRenderCamera(core, DepthRange(0.05, 5.0))),
+    )
+    builder.Connect(scene_graph.get_query_output_port(), sensor.query_object_input_port())
+    return sensor
+
+
 def _add_right_arm(builder: DiagramBuilder, plant: MultibodyPlant, scenario: Scenario, robot: RobotHandles, feedforward: bool):
     """The arm's interface sub-diagram: set-points → PD desired state, gravity compensation + feedforward."""
     n = len(robot.arm_joints)
@@ -211,11 +242,13 @@ def _parking(k: int) -> np.ndarray:
     return np.array([-0.6 - 0.01 * (k % 20), -0.3 + 0.01 * (k // 20), -0.5])
 
 
-def build_station(scenario: Scenario, *, camera: bool = True, feedforward_input: bool = True, lentils: int = 0) -> Station:
+def build_station(scenario: Scenario, *, camera: bool = True, feedforward_input: bool = True, lentils: int = 0,
+                  overview: bool = False) -> Station:
     """Build the station diagram named ``"station"`` (see the module docstring for its ports).
 
     `lentils` free lentil bodies are added (parked out of view until `set_dirt` places them); with
-    `camera=False` there is no camera (faster, for control and contact work).
+    `camera=False` there is no right-eye camera (faster, for control and contact work); `overview` adds
+    a camera on the whole scene, exported as ``overview_camera.rgb_image``.
     """
     builder = DiagramBuilder()
     c = scenario.contact
@@ -265,6 +298,10 @@ def build_station(scenario: Scenario, *, camera: bool = True, feedforward_input:
         builder.ExportOutput(cam.GetOutputPort("rgb_image"), "camera.rgb_image")
         builder.ExportOutput(cam.GetOutputPort("depth_image"), "camera.depth_image")
         builder.ExportOutput(cam.GetOutputPort("label_image"), "camera.label_image")
+
+    if overview:
+        sensor = _add_overview_camera(builder, scene_graph)
+        builder.ExportOutput(sensor.color_image_output_port(), "overview_camera.rgb_image")
 
     builder.ExportOutput(plant.get_state_output_port(), "plant.state")
     builder.ExportOutput(plant.get_contact_results_output_port(), "plant.contact_results")

@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from pydrake.geometry import Box, Cylinder
+from pydrake.geometry import Box, Sphere
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
 from pydrake.systems.framework import DiagramBuilder
@@ -60,7 +60,34 @@ def test_lentil_is_a_5_mm_disc_of_about_60_mg():
     plant.Finalize()
     body = plant.GetBodyByName("lentil")
     assert 5e-5 <= body.default_mass() <= 7e-5
-    (gid,) = plant.GetCollisionGeometriesForBody(body)
-    shape = scene_graph.model_inspector().GetShape(gid)
-    assert isinstance(shape, Cylinder)
-    assert shape.radius() == pytest.approx(0.0025) and shape.length() == pytest.approx(0.002)
+    inspector = scene_graph.model_inspector()
+    spheres = plant.GetCollisionGeometriesForBody(body)
+    assert len(spheres) == 3
+    extent = []
+    for gid in spheres:
+        shape, p = inspector.GetShape(gid), inspector.GetPoseInFrame(gid).translation()
+        assert isinstance(shape, Sphere) and p[2] == 0.0
+        extent.append(np.hypot(p[0], p[1]) + shape.radius())
+        assert shape.radius() == pytest.approx(0.001)  # 2 mm thick
+    assert np.allclose(extent, 0.0025, atol=1e-5)  # 5 mm across
+
+
+def test_a_lentil_rests_still_on_the_table(fresh_scenario):
+    from pydrake.systems.analysis import Simulator
+
+    from icub_drake.dirt.spec import DirtSpec
+    from icub_drake.station import build_station, set_dirt
+
+    station = build_station(fresh_scenario, camera=False, lentils=2)
+    diagram = station.diagram
+    context = diagram.CreateDefaultContext()
+    diagram.GetInputPort("right_arm.position_commanded").FixValue(context, station.home_positions)
+    diagram.GetInputPort("right_arm.torque_feedforward").FixValue(context, np.zeros(7))
+    set_dirt(station, context, DirtSpec("sweep", lentils=np.array([[-0.22, 0.10], [-0.22, 0.106]])))
+    Simulator(diagram, context).AdvanceTo(0.5)
+    plant_context = station.plant.GetMyContextFromRoot(context)
+    for body, xy in zip(station.lentils, [[-0.22, 0.10], [-0.22, 0.106]]):
+        X = station.plant.EvalBodyPoseInWorld(plant_context, body)
+        assert np.linalg.norm(X.translation()[:2] - xy) < 1e-4
+        assert X.translation()[2] == pytest.approx(fresh_scenario.table.xyz[2] + 0.001, abs=1e-4)
+        assert np.abs(station.plant.EvalBodySpatialVelocityInWorld(plant_context, body).rotational()).max() < 1e-3

@@ -3,8 +3,9 @@
 Inference runs in events, never on a port read: at initialization and at the start of every pass
 (``t = offset + k · pass_period``) the system samples ``rgb_image``, calls its estimator and stores the
 result in its discrete state; the output only reads that state. The estimator is any callable from an
-image to (task, frames) — the CNN of `icub_drake.perception` or, to separate perception from control
-errors, the frames the teacher would choose for the true dirt.
+image to (task, frames) — the CNN of `icub_drake.perception` — or, to separate perception from control
+errors, a callable of the image and the true remaining dirt (``uses_dirt=True``, the ``dirt`` input:
+see `RemainingDirt`) giving the frames the teacher would choose.
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ TASKS = ("wipe", "sweep")
 # Layout of the task_frames vector: [task index, x1, y1, θ1, x2, y2, θ2, x3, y3, θ3].
 TASK_FRAMES_SIZE = 10
 
-Estimator = Callable[[np.ndarray], tuple[str, np.ndarray]]
+Estimator = Callable[..., tuple[str, np.ndarray]]
 
 
 def pack_task_frames(task: str, frames: np.ndarray) -> np.ndarray:
@@ -50,17 +51,19 @@ class FrameEstimator(LeafSystem):
         output_ports:
         - task_frames
 
-    estimator: image (H, W, 3) uint8 → (task, frames (3, 3)); pass_period: s between looks (the length
-    of a pass); offset: s of the first periodic look after the one at initialization (default one period).
+    estimator: image (H, W, 3) uint8 → (task, frames (3, 3)) (with ``uses_dirt``: (image, DirtSpec or
+    None) → ...); pass_period: s between looks (the length of a pass); offset: s of the first periodic
+    look after the one at initialization (default one period).
     """
 
     def __init__(self, estimator: Estimator, pass_period: float, width: int = 320, height: int = 240,
-                 offset: float | None = None):
+                 offset: float | None = None, uses_dirt: bool = False):
         super().__init__()
         if not pass_period > 0:
             raise ValueError(f"pass_period = {pass_period!r}; expected a positive duration in seconds")
         self._estimator = estimator
         self._image = self.DeclareAbstractInputPort("rgb_image", Value(ImageRgba8U(width, height)))
+        self._dirt = self.DeclareAbstractInputPort("dirt", Value[object](None)) if uses_dirt else None
         self._state = self.DeclareDiscreteState(np.r_[0.0, np.zeros(9)])
         self.DeclareStateOutputPort("task_frames", self._state)
         self.DeclareInitializationDiscreteUpdateEvent(self._look)
@@ -68,5 +71,8 @@ class FrameEstimator(LeafSystem):
 
     def _look(self, context, discrete_state):
         rgb = np.ascontiguousarray(self._image.Eval(context).data[:, :, :3])
-        task, frames = self._estimator(rgb)
+        if self._dirt is None:
+            task, frames = self._estimator(rgb)
+        else:
+            task, frames = self._estimator(rgb, self._dirt.Eval(context))
         discrete_state.get_mutable_vector(self._state).SetFromVector(pack_task_frames(task, frames))

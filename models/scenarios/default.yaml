@@ -18,9 +18,10 @@ fixed_joints_deg:
 arm:
   # PD set-point gains of the 7 right-arm actuators (N·m/rad, N·m·s/rad): shoulder pitch, roll, yaw,
   # elbow, wrist prosup, pitch, yaw. Gravity is compensated (as the iCub's controllers do), so the PD
-  # only resists the press and tracking errors.
-  kp: [40.0, 40.0, 30.0, 30.0, 6.0, 6.0, 6.0]
-  kd: [2.0, 2.0, 1.5, 1.5, 0.1, 0.1, 0.1]
+  # only resists the press, friction and tracking errors. Measured on a wipe episode (seed 5): a third
+  # of these gains tracked the path with 7.4 mm RMS error in contact, these with 3.4 mm (target 5 mm).
+  kp: [120.0, 120.0, 90.0, 90.0, 18.0, 18.0, 18.0]
+  kd: [3.5, 3.5, 2.6, 2.6, 0.17, 0.17, 0.17]
   # Raised to the side, out of the camera's view (shoulder roll near 30° would hang in front of the eye).
   home_deg: [-95.0, 110.0, 0.0, 20.0, 0.0, 0.0, 0.0]
   gravity_compensation: true

@@ -5,8 +5,10 @@
 <robot name="bin" xmlns:drake="http://drake.mit.edu">
   <material name="grey"><color rgba="0.35 0.37 0.40 1"/></material>
   <link name="bin">
-    <visual><origin xyz="0 0 -0.1525"/><geometry><box size="0.07 0.37 0.005"/></geometry><material name="grey"/></visual>
-    <collision name="bottom"><origin xyz="0 0 -0.1525"/><geometry><box size="0.07 0.37 0.005"/></geometry></collision>
+    <!-- The bottom is 3 cm thick below the inside, so a falling lentil (1.7 m/s after 15 cm, 3.4 mm a
+         2 ms step) cannot pass through it between two steps. -->
+    <visual><origin xyz="0 0 -0.165"/><geometry><box size="0.07 0.37 0.03"/></geometry><material name="grey"/></visual>
+    <collision name="bottom"><origin xyz="0 0 -0.165"/><geometry><box size="0.07 0.37 0.03"/></geometry></collision>
     <visual><origin xyz="-0.0325 0 -0.075"/><geometry><box size="0.005 0.37 0.15"/></geometry><material name="grey"/></visual>
     <collision name="wall_table_side"><origin xyz="-0.0325 0 -0.075"/><geometry><box size="0.005 0.37 0.15"/></geometry></collision>
     <visual><origin xyz="0.0325 0 -0.075"/><geometry><box size="0.005 0.37 0.15"/></geometry><material name="grey"/></visual>

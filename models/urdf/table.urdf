@@ -27,4 +27,15 @@
     <visual><origin xyz="-0.67 -0.57 -0.39"/><geometry><box size="0.04 0.04 0.72"/></geometry><material name="wood"/></visual>
     <visual><origin xyz="-0.67 0.57 -0.39"/><geometry><box size="0.04 0.04 0.72"/></geometry><material name="wood"/></visual>
   </link>
+  <!-- The floor, 75 cm below the top: what falls off the table lands somewhere. -->
+  <link name="floor">
+    <collision name="floor">
+      <origin xyz="-0.35 0 -0.775"/>
+      <geometry><box size="3.0 3.0 0.05"/></geometry>
+    </collision>
+  </link>
+  <joint name="floor_under_table" type="fixed">
+    <parent link="table_top"/>
+    <child link="floor"/>
+  </joint>
 </robot>

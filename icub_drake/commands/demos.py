@@ -1,0 +1,57 @@
+"""`icub-drake demos`: generate the demonstration dataset (see icub_drake.demonstrations.dataset).
+
+    icub-drake demos --count 1000 --seed 0 --out datasets/icub1000 [--workers 2]
+    icub-drake demos --out datasets/icub1000 --fig4 FILE.npz      # export the Fig. 4 split of a dataset
+
+A rerun with the same arguments completes an interrupted dataset (done demos are skipped).
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--count", type=int, default=1000, help="number of demonstrations, even (default 1000)")
+    parser.add_argument("--seed", type=int, default=0, help="dataset seed (default 0)")
+    parser.add_argument("--out", type=Path, required=True, metavar="DIR", help="dataset folder")
+    parser.add_argument("--workers", type=int, default=2, help="worker processes (default 2)")
+    parser.add_argument("--scenario", default="default", help="scenario name (default: default)")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    parser.add_argument("--fig4", type=Path, metavar="FILE", help="instead: export the dataset's 500/200 split as the "
+                        "npz `icub-drake tpgmm-study --dataset` reads")
+    parser.add_argument("--task", default="wipe", choices=("wipe", "sweep", "both"), help="task of the --fig4 export (default wipe)")
+
+
+def run(args) -> int:
+    import datetime
+    import json
+    import platform
+    import time
+
+    import icub_drake
+    from icub_drake.io import write_atomic
+
+    if args.fig4 is not None:
+        from icub_drake.demonstrations.export import export_fig4
+
+        info = export_fig4(args.out, args.fig4, task=args.task)
+        print(f"wrote {args.fig4}: {info['n_train']} fit / {info['n_val']} val {args.task} demonstrations")
+        return 0
+    if args.workers < 1:
+        raise ValueError(f"--workers {args.workers}: expected at least 1")
+    from icub_drake.demonstrations.dataset import generate
+
+    start = time.perf_counter()
+    result = generate(args.out, args.count, args.seed, args.workers, args.scenario, progress=not args.no_progress)
+    wall = time.perf_counter() - start
+    provenance = {
+        "command": f"icub-drake demos --count {args.count} --seed {args.seed} --out {args.out} --workers {args.workers}",
+        "created": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
+        "machine": platform.platform(), "processor": platform.processor(), "python": platform.python_version(),
+        "package_version": icub_drake.__version__, "wall_time_s": round(wall, 2), **result,
+    }
+    write_atomic(Path(args.out) / "provenance.json", json.dumps(provenance, indent=1) + "\n")
+    print(f"{result['made']} demos made, {result['skipped']} already done, in {wall:.1f} s; wrote {args.out}")
+    return 0

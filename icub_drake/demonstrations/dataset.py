@@ -1,0 +1,285 @@
+"""The demonstration dataset on disk: writing (parallel, resumable, deterministic) and loading (validated).
+
+Layout of DIR::
+
+    manifest.json            what the dataset is: seed, count, splits, one summary per demo (no dates)
+    provenance.json          how this copy was made: date, machine, versions, wall time (varies)
+    demos/000123/image.png   initial right-eye image, 320×240, arm at home
+    demos/000123/trajectory.npz  the Recording's arrays (times, X_hand, p_face, q, p_desired, phase, yaw)
+    demos/000123/dirt.json   the dirt spec
+    demos/000123/demo.json   task, frames (3, 3) as (x, y, θ), the 200-point [t, x, y, z] segment, stats
+
+``demo.json`` is written last: a demo is done when it exists and validates, so a rerun skips done demos
+and an interrupted run leaves a valid partial dataset. Demo i draws everything from
+``SeedSequence(seed).spawn(count)[i]``: the result does not depend on the number of workers or the order.
+Tasks are balanced (a seeded permutation of count/2 of each); splits are stratified by task: 70 % train,
+30 % test, and the train part 5/7 "fit" and 2/7 "val" (the paper's 500/200 for Fig. 4).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import io
+import json
+import zipfile
+from pathlib import Path
+
+import numpy as np
+
+from icub_drake.io import write_atomic, write_png
+
+FORMAT = "icub_drake demonstrations v1"
+ARRAYS = {"times": 1, "X_hand": 7, "p_face": 3, "q": 7, "p_desired": 3, "phase": 1, "yaw": 1}
+MAX_ATTEMPTS = 6  # per demo: plans tried (new dirt after every second failure)
+SPEED_SCALES = (1.0, 0.7)
+
+
+def demo_id(index: int) -> str:
+    return f"{index:06d}"
+
+
+def dataset_plan(count: int, seed: int) -> list[dict]:
+    """Per demo: index, id, task, split ('train'/'test'), fig4 ('fit'/'val'/None)."""
+    if count < 2 or count % 2:
+        raise ValueError(f"--count {count}: expected an even number >= 2 (tasks are balanced half and half)")
+    rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(2**31,)))
+    tasks = np.array(["wipe"] * (count // 2) + ["sweep"] * (count // 2))[rng.permutation(count)]
+    split, fig4 = np.empty(count, object), np.full(count, None, object)
+    for task in ("wipe", "sweep"):
+        idx = rng.permutation(np.flatnonzero(tasks == task))
+        n_train = int(round(0.7 * len(idx)))
+        n_fit = int(round(n_train * 5 / 7))
+        split[idx[:n_train]], split[idx[n_train:]] = "train", "test"
+        fig4[idx[:n_fit]], fig4[idx[n_fit:n_train]] = "fit", "val"
+    return [{"index": i, "id": demo_id(i), "task": str(tasks[i]), "split": split[i], "fig4": fig4[i]} for i in range(count)]
+
+
+def save_npz(path: Path, arrays: dict[str, np.ndarray]) -> Path:
+    """An uncompressed npz with fixed zip timestamps, so the same arrays give the same bytes; atomic."""
+    buf = io.BytesIO()
+    with zipfile.ZipFile(buf, "w", zipfile.ZIP_STORED) as zf:
+        for name in sorted(arrays):
+            member = io.BytesIO()
+            np.lib.format.write_array(member, np.ascontiguousarray(arrays[name]), allow_pickle=False)
+            zf.writestr(zipfile.ZipInfo(f"{name}.npy", date_time=(1980, 1, 1, 0, 0, 0)), member.getvalue())
+    return write_atomic(path, buf.getvalue())
+
+
+def _sha(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def _r(a, digits=6):
+    return np.round(np.asarray(a, float), digits).tolist()
+
+
+class DemoMaker:
+    """Makes demos in one process: a Recorder and an EyeView, built once."""
+
+    def __init__(self, scenario):
+        from icub_drake.demonstrations.recording import Recorder
+        from icub_drake.eye_view import EyeView
+
+        self.scenario = scenario
+        self.recorder = Recorder(scenario)
+        self.view = EyeView(scenario)
+
+    def make(self, out: Path, entry: dict, seed: int) -> dict:
+        """Record and write demo `entry` into out/demos/<id>/; returns its summary."""
+        from icub_drake.demonstrations.recording import RecordingError, postprocess
+        from icub_drake.demonstrations.teacher import Teacher
+        from icub_drake.dirt.sampling import sample_dirt
+        from icub_drake.dirt.spec import save_dirt_spec
+
+        ss = np.random.SeedSequence(seed, spawn_key=(entry["index"],))  # = SeedSequence(seed).spawn(n)[index]
+        rng = np.random.default_rng(ss)
+        z = self.recorder.table_z
+        failures: list[str] = []
+        for attempt in range(MAX_ATTEMPTS):
+            if attempt % len(SPEED_SCALES) == 0:
+                spec = sample_dirt(rng, entry["task"])
+            scale = SPEED_SCALES[attempt % len(SPEED_SCALES)]
+            try:
+                plan = Teacher(z, scale).plan(spec, rng)
+                rec = self.recorder.record(plan)
+                X, poses = postprocess(rec, z)
+                break
+            except (RecordingError, ValueError) as exc:
+                failures.append(f"attempt {attempt} (speed x{scale}): {exc}")
+        else:
+            raise RuntimeError(f"demo {entry['id']}: no executable demonstration in {MAX_ATTEMPTS} attempts: {failures}")
+        folder = out / "demos" / entry["id"]
+        image = self.view.render(spec)
+        write_png(folder / "image.png", image)
+        save_npz(folder / "trajectory.npz", rec.arrays())
+        save_dirt_spec(spec, folder / "dirt.json")
+        seg = X[:, 1:]
+        record = {
+            "id": entry["id"], "index": entry["index"], "task": entry["task"], "split": entry["split"],
+            "fig4": entry["fig4"], "frames": _r(poses), "trajectory": _r(X),
+            "length_m": round(float(np.linalg.norm(np.diff(seg, axis=0), axis=1).sum()), 6),
+            "duration_s": round(float(rec.times[-1]), 6), "n_samples": len(rec.times),
+            "tracking_error_m": round(rec.tracking_error, 7),
+            "attempts": len(failures) + 1, "failures": failures, "speed_scale": scale,
+            "teacher": {k: (_r(v) if isinstance(v, (list, np.ndarray)) else (round(v, 6) if isinstance(v, float) else v))
+                        for k, v in plan.params.items()},
+            "files": {name: _sha(folder / name) for name in ("image.png", "trajectory.npz", "dirt.json")},
+        }
+        write_atomic(folder / "demo.json", json.dumps(record, indent=1) + "\n")
+        return summary(record)
+
+
+def summary(record: dict) -> dict:
+    """What the manifest keeps of a demo."""
+    keys = ("id", "task", "split", "fig4", "frames", "length_m", "attempts", "files")
+    return {k: record[k] for k in keys}
+
+
+def read_demo(folder: Path) -> dict:
+    """demo.json of a demo folder, validated (files present, hashes, shapes); raises ValueError."""
+    path = folder / "demo.json"
+    try:
+        record = json.loads(path.read_text())
+    except FileNotFoundError:
+        raise ValueError(f"{folder.name}: demo.json missing (demo not done)") from None
+    except json.JSONDecodeError as exc:
+        raise ValueError(f"{folder.name}: demo.json is not valid JSON ({exc})") from None
+    for key in ("task", "frames", "trajectory", "files"):
+        if key not in record:
+            raise ValueError(f"{folder.name}: demo.json lacks {key!r}")
+    if record["task"] not in ("wipe", "sweep"):
+        raise ValueError(f"{folder.name}: task {record['task']!r}; expected 'wipe' or 'sweep'")
+    frames = np.asarray(record["frames"], float)
+    if frames.shape != (3, 3) or not np.all(np.isfinite(frames)):
+        raise ValueError(f"{folder.name}: frames has shape {frames.shape}; expected (3, 3) finite (x, y, θ)")
+    if not (np.all((frames[:, 0] > -0.35) & (frames[:, 0] < -0.1)) and np.all((frames[:, 1] > -0.1) & (frames[:, 1] < 0.35))
+            and np.all(np.abs(frames[:, 2]) <= np.pi + 1e-6)):
+        raise ValueError(f"{folder.name}: frames {np.round(frames, 3).tolist()} outside the table region "
+                         "x in (-0.35, -0.1), y in (-0.1, 0.35), |θ| <= π")
+    traj = np.asarray(record["trajectory"], float)
+    if traj.shape != (200, 4) or not np.all(np.isfinite(traj)):
+        raise ValueError(f"{folder.name}: trajectory has shape {traj.shape}; expected (200, 4) finite [t, x, y, z]")
+    for name, digest in record["files"].items():
+        f = folder / name
+        if not f.exists():
+            raise ValueError(f"{folder.name}: {name} missing")
+        if _sha(f) != digest:
+            raise ValueError(f"{folder.name}: {name} does not match its recorded sha256 (corrupt or replaced)")
+    return record
+
+
+def is_done(folder: Path) -> bool:
+    try:
+        read_demo(folder)
+        return True
+    except ValueError:
+        return False
+
+
+_WORKER: DemoMaker | None = None
+
+
+def _init_worker(scenario_name: str) -> None:
+    global _WORKER
+    from icub_drake.config import load_scenario
+
+    _WORKER = DemoMaker(load_scenario(scenario_name))
+
+
+def _work(job):
+    out, entry, seed = job
+    return _WORKER.make(Path(out), entry, seed)
+
+
+def manifest_bytes(meta: dict, entries: list[dict], summaries: dict) -> bytes:
+    demos = [dict(e, **({"done": True, **summaries[e["id"]]} if e["id"] in summaries else {"done": False})) for e in entries]
+    return (json.dumps(dict(meta, complete=all(d["done"] for d in demos), demos=demos), indent=1) + "\n").encode()
+
+
+def generate(out, count: int, seed: int, workers: int = 1, scenario_name: str = "default", progress: bool = True) -> dict:
+    """Write (or complete) the dataset in `out`; returns {'made', 'skipped', 'attempts'}."""
+    import multiprocessing as mp
+
+    from tqdm import tqdm
+
+    out = Path(out)
+    entries = dataset_plan(count, seed)
+    meta = {"format": FORMAT, "seed": seed, "count": count, "scenario": scenario_name,
+            "splits": {"train": sum(e["split"] == "train" for e in entries), "test": sum(e["split"] == "test" for e in entries),
+                       "fit": sum(e["fig4"] == "fit" for e in entries), "val": sum(e["fig4"] == "val" for e in entries)}}
+    old = out / "manifest.json"
+    if old.exists():
+        prev = json.loads(old.read_text())
+        if (prev.get("seed"), prev.get("count"), prev.get("scenario")) != (seed, count, scenario_name):
+            raise ValueError(f"{out} holds a dataset with seed {prev.get('seed')}, count {prev.get('count')}, scenario "
+                             f"{prev.get('scenario')!r}; expected seed {seed}, count {count}, {scenario_name!r}: use another --out")
+    summaries = {}
+    for e in entries:
+        folder = out / "demos" / e["id"]
+        if folder.exists() and is_done(folder):
+            summaries[e["id"]] = summary(read_demo(folder))
+    todo = [e for e in entries if e["id"] not in summaries]
+    write_atomic(old, manifest_bytes(meta, entries, summaries))
+    skipped = len(summaries)
+    jobs = [(str(out), e, seed) for e in todo]
+    bar = tqdm(total=count, initial=skipped, desc="demos", unit="demo", disable=not progress)
+    try:
+        if workers <= 1:
+            _init_worker(scenario_name)
+            results = map(_work, jobs)
+            for s in results:
+                summaries[s["id"]] = s
+                bar.update()
+        else:
+            with mp.get_context("spawn").Pool(workers, initializer=_init_worker, initargs=(scenario_name,)) as pool:
+                for s in pool.imap_unordered(_work, jobs):
+                    summaries[s["id"]] = s
+                    bar.update()
+    finally:
+        bar.close()
+        # Whatever happened, the manifest says which demos are done.
+        write_atomic(old, manifest_bytes(meta, entries, summaries))
+    return {"made": len(todo), "skipped": skipped, "attempts": sum(s["attempts"] for s in summaries.values())}
+
+
+def load_dataset(path, require_complete: bool = True) -> list[dict]:
+    """Every demo's record (demo.json content plus 'folder'), in index order, validated.
+
+    Raises ValueError naming the first bad record and what is wrong.
+    """
+    path = Path(path)
+    try:
+        manifest = json.loads((path / "manifest.json").read_text())
+    except FileNotFoundError:
+        raise ValueError(f"{path}: no manifest.json; expected a dataset written by `icub-drake demos`") from None
+    if manifest.get("format") != FORMAT:
+        raise ValueError(f"{path}/manifest.json: format {manifest.get('format')!r}; expected {FORMAT!r}")
+    records = []
+    for entry in manifest["demos"]:
+        folder = path / "demos" / entry["id"]
+        if not entry.get("done"):
+            if require_complete:
+                raise ValueError(f"demo {entry['id']}: not done (interrupted dataset; rerun `icub-drake demos` to finish)")
+            continue
+        try:
+            record = read_demo(folder)
+        except ValueError as exc:
+            raise ValueError(f"demo {exc}") from None
+        if record["task"] != entry["task"] or record["frames"] != entry["frames"]:
+            raise ValueError(f"demo {entry['id']}: demo.json disagrees with manifest.json (task/frames)")
+        record["folder"] = folder
+        records.append(record)
+    return records
+
+
+def load_trajectory(record: dict) -> dict[str, np.ndarray]:
+    """The recorded arrays of a loaded record, shape-checked."""
+    with np.load(Path(record["folder"]) / "trajectory.npz") as data:
+        arrays = {k: data[k] for k in data.files}
+    T = len(arrays.get("times", []))
+    for name, width in ARRAYS.items():
+        a = arrays.get(name)
+        want = (T,) if width == 1 else (T, width)
+        if a is None or a.shape != want:
+            raise ValueError(f"demo {record['id']}: trajectory.npz {name} has shape {None if a is None else a.shape}; expected {want}")
+    return arrays

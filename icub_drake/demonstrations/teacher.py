@@ -1,0 +1,355 @@
+"""The scripted teacher: what a person guiding the iCub's arm does to clean a given dirt spec (pure numpy).
+
+A plan is the sponge-face path of one kinesthetic demonstration, from the approach point above the first
+contact to the point the sponge is lifted to (the transfers between the raised home posture and those two
+points are joint-space moves, made by the recorder):
+
+- **wipe**: back-and-forth strokes along the scribble's main direction (PCA of its points); when the
+  scribble is wider than the sponge's reach across that direction, parallel lanes joined by short shifts.
+- **sweep**: strokes from behind each lane of the cluster (more negative x) to the table's front edge, where
+  the bin stands; the sponge's robot-side edge reaches the edge at x = −0.15 (centre at x ≈ −0.175);
+  between strokes the sponge is lifted and brought back behind the next lane.
+
+Human variability, drawn from the generator: number of strokes, start end and start direction (the
+sponge glides in at up to ±60° from the first stroke: the paper's demonstrators varied the initial
+direction a lot), amplitude and overshoot past the dirt, per-demo speed (mean 7–14 cm/s, minimum-jerk
+segments, so peaks of 13–26 cm/s) and per-stroke speed changes, lateral jitter of a few mm.
+
+The sponge's yaw is not planned: the arm takes what its wrist allows (diff IK leaves rotation about the
+vertical free). Measured with ``sponge_ik`` it lies in YAW_RANGE; the teacher plans lane spacing for the
+sponge's smallest reach over that range, so coverage holds whatever yaw the arm takes.
+
+Root frame: x backward, y to the robot's right, z up; the sponge's 13 cm side lies along the hand's y.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from icub_drake.dirt.spec import DirtSpec
+
+SPONGE_HALF = np.array([0.025, 0.065])  # m, half the face along the hand's x (fingers) and y
+# Sponge yaw (about +z, 0 = palm down, fingers forward) that the arm takes flat on the table, measured
+# with sponge_ik over the reachable region: 0 on the right, up to ~50° near the robot on the left.
+YAW_RANGE = np.deg2rad([-10.0, 55.0])
+TABLE_EDGE_X = -0.15
+SWEEP_END_X = -0.175  # sponge centre when its robot-side edge is at the table edge
+HOVER = 0.03  # m above the table: approach and lift height
+
+# Where the sponge face reaches the table flat (sponge_ik maps, 1 cm inside what was found): x range and
+# y bounds interpolated over x. Lifted, the arm cannot reach the front: see `reachable`.
+CONTACT_X = (-0.29, -0.175)
+_YB_X = np.array([-0.29, -0.27, -0.25, -0.175])
+_YB_LO = np.array([0.03, -0.01, -0.03, -0.03])
+_YB_HI = np.array([0.19, 0.23, 0.27, 0.27])
+# (height above table, largest reachable x): near the robot the flat sponge cannot be lifted far.
+_LIFT_X = ((0.003, -0.175), (0.013, -0.185), (0.04, -0.205))
+LIFTED_MIN_X = -0.295
+
+_TURNS = np.deg2rad([0, 30, -30, 60, -60, 90, -90, 120, -120, 150, -150, 180])
+PHASES = {"descend": 1, "stroke": 2, "lift": 3, "air": 4}
+
+
+def y_bounds(x) -> tuple[np.ndarray, np.ndarray]:
+    """Reachable y interval of the flat sponge at root x (any shape)."""
+    return np.interp(x, _YB_X, _YB_LO), np.interp(x, _YB_X, _YB_HI)
+
+
+def reachable(p, table_z: float) -> np.ndarray:
+    """(n,) bool: sponge-face points p (n, 3) the arm reaches with the face flat."""
+    p = np.atleast_2d(np.asarray(p, dtype=float))
+    h = p[:, 2] - table_z
+    lo, hi = y_bounds(p[:, 0])
+    ok = (p[:, 1] >= lo) & (p[:, 1] <= hi) & (h >= -0.005) & (h <= _LIFT_X[-1][0])
+    x_max = np.select([h <= lim for lim, _ in _LIFT_X], [x for _, x in _LIFT_X], -np.inf)
+    x_min = np.where(h <= _LIFT_X[0][0], CONTACT_X[0], LIFTED_MIN_X)
+    return ok & (p[:, 0] <= x_max) & (p[:, 0] >= x_min)
+
+
+def clip_to_contact(xy, margin: float = 0.005, front_margin: float | None = None) -> np.ndarray:
+    """Table points (n, 2) moved into the flat-reachable region shrunk by `margin` (along x, then y).
+
+    The margin leaves room for the strokes' lateral jitter; `front_margin` (default `margin`) is the one
+    at the robot side, 0 for a sweep's end at the table edge."""
+    xy = np.atleast_2d(np.asarray(xy, dtype=float)).copy()
+    front = margin if front_margin is None else front_margin
+    xy[:, 0] = np.clip(xy[:, 0], CONTACT_X[0] + margin, CONTACT_X[1] - front)
+    lo, hi = y_bounds(xy[:, 0])
+    xy[:, 1] = np.clip(xy[:, 1], lo + margin, hi - margin)
+    return xy
+
+
+def sponge_reach(direction) -> float:
+    """The sponge's smallest half-extent (m) along a table direction (2,), over the yaws in YAW_RANGE."""
+    d = np.asarray(direction, float) / np.linalg.norm(direction)
+    psi = np.linspace(*YAW_RANGE, 27)
+    e_x = np.stack([-np.cos(psi), -np.sin(psi)], 1)  # the hand's x (5 cm side) at yaw psi
+    e_y = np.stack([-np.sin(psi), np.cos(psi)], 1)  # the hand's y (13 cm side)
+    return float(np.min(SPONGE_HALF[0] * np.abs(e_x @ d) + SPONGE_HALF[1] * np.abs(e_y @ d)))
+
+
+def min_jerk(s):
+    """Minimum-jerk time scaling of s in [0, 1]: 10s³ − 15s⁴ + 6s⁵."""
+    s = np.clip(s, 0.0, 1.0)
+    return s**3 * (10.0 - 15.0 * s + 6.0 * s * s)
+
+
+@dataclass
+class Segment:
+    """One piece of the path: `kind` in PHASES; `shape(s)` -> (n, 3) for s (n,) in [0, 1]."""
+
+    kind: str
+    duration: float
+    shape: object
+    end: np.ndarray
+
+
+@dataclass
+class Plan:
+    """A demonstration plan. Sampled fields (see `sample`) are created on demand."""
+
+    task: str
+    segments: list
+    table_z: float
+    transfer_in_s: float
+    transfer_out_s: float
+    params: dict = field(default_factory=dict)
+
+    @property
+    def approach(self) -> np.ndarray:
+        """(3,) the first point, where the joint-space transfer from home ends."""
+        return self.segments[0].shape(np.zeros(1))[0]
+
+    @property
+    def duration(self) -> float:
+        return float(sum(s.duration for s in self.segments))
+
+    def sample(self, dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """times (n,), p_W (n, 3), phase (n,) int8, segment end flags (n,) bool, at step `dt` from 0."""
+        times, points, phase, ends = [np.zeros(1)], [self.approach[None]], [np.int8([PHASES[self.segments[0].kind]])], [np.ones(1, bool)]
+        t0 = 0.0
+        for seg in self.segments:
+            n = max(1, int(round(seg.duration / dt)))
+            s = np.arange(1, n + 1) / n
+            points.append(seg.shape(min_jerk(s)))
+            times.append(t0 + s * n * dt)
+            phase.append(np.full(n, PHASES[seg.kind], np.int8))
+            e = np.zeros(n, bool)
+            e[-1] = True
+            ends.append(e)
+            t0 += n * dt
+        return np.concatenate(times), np.concatenate(points), np.concatenate(phase), np.concatenate(ends)
+
+
+def _line(p0, p1, jitter=(0.0, 0.0)):
+    """Straight line p0 -> p1 (3,) with a lateral wobble jitter[0]·sin(πs) + jitter[1]·sin(2πs)."""
+    p0, p1 = np.asarray(p0, float), np.asarray(p1, float)
+    d = p1[:2] - p0[:2]
+    n = np.array([-d[1], d[0], 0.0]) / max(np.linalg.norm(d), 1e-9)
+
+    def shape(s):
+        s = np.asarray(s, float)[:, None]
+        wobble = jitter[0] * np.sin(np.pi * s) + jitter[1] * np.sin(2 * np.pi * s)
+        return p0 + s * (p1 - p0) + wobble * n
+
+    return shape
+
+
+def _bezier(p0, c, p1):
+    """Quadratic Bézier p0 -> p1 through control point c (all (3,))."""
+    p0, c, p1 = (np.asarray(v, float) for v in (p0, c, p1))
+    return lambda s: ((1 - np.asarray(s)[:, None]) ** 2 * p0 + 2 * (1 - np.asarray(s)[:, None]) * np.asarray(s)[:, None] * c
+                      + np.asarray(s)[:, None] ** 2 * p1)
+
+
+def _glide(p_air, p_table, down: bool):
+    """From p_air to p_table (down) or back (up): xy linear, height ∝ (1−s)² / s², so the sponge lands
+    and leaves tangentially, moving along the table while within a centimetre of it."""
+    p_air, p_table = np.asarray(p_air, float), np.asarray(p_table, float)
+    h = p_air[2] - p_table[2]
+
+    def shape(s):
+        s = np.asarray(s, float)[:, None]
+        f = 1 - s if down else s
+        xy = p_table[:2] + f * (p_air[:2] - p_table[:2])
+        return np.hstack([xy, p_table[2] + h * f**2])
+
+    return shape
+
+
+class Teacher:
+    """Plans demonstrations. `plan(spec, rng)` -> Plan; `speed_scale` < 1 slows every motion."""
+
+    def __init__(self, table_z: float, speed_scale: float = 1.0):
+        self.z = float(table_z)
+        self.speed_scale = float(speed_scale)
+
+    # -- building blocks -------------------------------------------------------------------------------
+    def _stroke_time(self, rng, p0, p1, v_mean):
+        length = np.linalg.norm(np.asarray(p1)[:2] - np.asarray(p0)[:2])
+        return max(0.35, length / (v_mean * rng.uniform(0.85, 1.15))) / self.speed_scale
+
+    def _descend(self, rng, p0_xy, heading, segs):
+        """Glide down onto p0 arriving along `heading` (rad); falls back towards arriving from behind."""
+        g = rng.uniform(0.015, 0.03)
+        p_table = np.array([*p0_xy, self.z])
+        # The wanted arrival direction first, then turned away from it by growing angles until the air
+        # point is reachable (near the workspace's border a person comes in from inside).
+        # Near the robot a lifted sponge is out of reach: glide in from farther away.
+        for turn, extra in ((t, e) for e in (0.0, 0.015, 0.03, 0.045) for t in _TURNS):
+            d = np.array([np.cos(heading + turn), np.sin(heading + turn)])
+            p_air = np.array([*(p0_xy - (g + extra) * d), self.z + HOVER])
+            shape = _glide(p_air, p_table, down=True)
+            if reachable(shape(np.linspace(0, 1, 30)), self.z).all():
+                segs.append(Segment("descend", rng.uniform(0.5, 0.8) / self.speed_scale, shape, p_table))
+                return
+        raise ValueError(f"no reachable glide onto the table point {np.round(p0_xy, 3).tolist()}")
+
+    def _lift(self, rng, p_xy, heading, segs):
+        """Lift off along `heading` (follow-through) or, near the robot, up and back."""
+        p_table = np.array([*p_xy, self.z])
+        g_follow, g_back = rng.uniform(0.01, 0.03), rng.uniform(0.05, 0.06)
+        options = [(np.array([np.cos(heading + t), np.sin(heading + t)]), g_follow) for t in _TURNS]
+        options += [(np.array([-np.cos(t), np.sin(t)]), g_back) for t in _TURNS]
+        for d, g in options:
+            p_air = np.array([*(p_xy + g * d), self.z + HOVER])
+            shape = _glide(p_air, p_table, down=False)
+            if reachable(shape(np.linspace(0, 1, 30)), self.z).all():
+                segs.append(Segment("lift", rng.uniform(0.5, 0.8) / self.speed_scale, shape, p_air))
+                return
+        raise ValueError(f"no reachable lift from the table point {np.round(p_xy, 3).tolist()}")
+
+    def _air(self, p_from, p_to, segs):
+        length = np.linalg.norm(p_to - p_from)
+        segs.append(Segment("air", (0.3 + length / 0.15) / self.speed_scale, _line(p_from, p_to), np.asarray(p_to)))
+
+    def _finish(self, rng, task, segs, params) -> Plan:
+        params = dict(params, speed_scale=self.speed_scale)
+        plan = Plan(task, segs, self.z, rng.uniform(1.3, 1.8), rng.uniform(1.3, 1.8), params)
+        _, p, _, _ = plan.sample(0.02)
+        bad = ~reachable(p, self.z)
+        if bad.any():
+            raise ValueError(f"planned {task} leaves the reachable sponge workspace at {np.round(p[np.argmax(bad)], 3).tolist()}")
+        return plan
+
+    # -- tasks -----------------------------------------------------------------------------------------
+    def plan(self, spec: DirtSpec, rng: np.random.Generator) -> Plan:
+        if spec.task == "wipe":
+            return self.plan_wipe(spec, rng)
+        if spec.task == "sweep":
+            return self.plan_sweep(spec, rng)
+        raise ValueError(f"spec.task = {spec.task!r}; expected 'wipe' or 'sweep'")
+
+    def plan_wipe(self, spec: DirtSpec, rng: np.random.Generator) -> Plan:
+        pts = spec.points()
+        m = pts.mean(axis=0)
+        _, vecs = np.linalg.eigh(np.cov((pts - m).T) + 1e-12 * np.eye(2))
+        u = vecs[:, 1]
+        if u[0] < 0:  # a canonical sign; the start end is drawn below
+            u = -u
+        w = np.array([-u[1], u[0]])
+        a, b = (pts - m) @ u, (pts - m) @ w
+        h_u, h_w = sponge_reach(u), sponge_reach(w)
+        # Stroke ends: past the ink by an overshoot, or short of it by less than the sponge's reach.
+        # (The rectangle's reach along u shrinks off its centre line, hence no stopping short.)
+        a_lo = a.min() - rng.uniform(0.2, 1.0) * h_u
+        a_hi = a.max() + rng.uniform(0.2, 1.0) * h_u
+        if a_hi - a_lo < 0.04:  # a blob: a person still wipes a few centimetres
+            mid = 0.5 * (a_hi + a_lo)
+            a_lo, a_hi = mid - 0.02, mid + 0.02
+        b_first, b_last = b.min() + 0.7 * h_w, b.max() - 0.7 * h_w
+        if b_first >= b_last:
+            lanes = np.array([0.5 * (b.min() + b.max())])
+        else:
+            n_lanes = 1 + int(np.ceil((b_last - b_first) / (1.7 * h_w)))
+            lanes = np.linspace(b_first, b_last, n_lanes)
+        if rng.random() < 0.5:
+            lanes = lanes[::-1]
+        ends = [a_lo, a_hi] if rng.random() < 0.5 else [a_hi, a_lo]
+        # Stroke k runs along lane k (extra strokes stay on the last lane); a short shift joins lanes.
+        n_strokes = int(rng.choice([2, 3, 4], p=[0.6, 0.3, 0.1])) if len(lanes) == 1 else len(lanes) + int(rng.random() < 0.3)
+        knots = [m + (ends[0] + rng.normal(0, 0.003)) * u + (lanes[0] + rng.normal(0, 0.002)) * w]
+        for k in range(n_strokes):
+            lane = min(k, len(lanes) - 1)
+            bj = lanes[lane] + rng.normal(0, 0.002)
+            if k > 0 and lane != min(k - 1, len(lanes) - 1):
+                knots.append(m + ends[k % 2] * u + bj * w)
+            knots.append(m + (ends[(k + 1) % 2] + rng.normal(0, 0.003)) * u + bj * w)
+        knots = clip_to_contact(np.array(knots))
+        v_mean = rng.uniform(0.07, 0.14)
+        first = knots[1] - knots[0]
+        start_dev = rng.uniform(-np.pi / 3, np.pi / 3)
+        segs: list[Segment] = []
+        self._descend(rng, knots[0], np.arctan2(first[1], first[0]) + start_dev, segs)
+        for k0, k1 in zip(knots[:-1], knots[1:]):
+            p0, p1 = np.array([*k0, self.z]), np.array([*k1, self.z])
+            jitter = rng.normal(0, 0.002, 2)
+            segs.append(Segment("stroke", self._stroke_time(rng, p0, p1, v_mean), _line(p0, p1, jitter), p1))
+        last = knots[-1] - knots[-2]
+        self._lift(rng, knots[-1], np.arctan2(last[1], last[0]), segs)
+        params = {"n_strokes": len(knots) - 1, "n_lanes": len(lanes), "v_mean": v_mean,
+                  "start_deviation": start_dev, "main_direction": u.tolist()}
+        return self._finish(rng, "wipe", segs, params)
+
+    def plan_sweep(self, spec: DirtSpec, rng: np.random.Generator) -> Plan:
+        lentils = spec.points()
+        h_y = sponge_reach([0.0, 1.0])
+        y0, y1 = lentils[:, 1].min() + h_y, lentils[:, 1].max() - h_y
+        if y0 >= y1:
+            lanes = np.array([0.5 * (lentils[:, 1].min() + lentils[:, 1].max())])
+        else:
+            lanes = np.linspace(y0, y1, 1 + int(np.ceil((y1 - y0) / (1.7 * h_y))))
+        order = list(rng.permutation(len(lanes)))
+        if rng.random() < 0.1:  # go over one lane twice
+            order.append(order[int(rng.integers(len(order)))])
+        v_mean = rng.uniform(0.07, 0.14)
+        segs: list[Segment] = []
+        deviations = []
+        for i, lane in enumerate(order):
+            y_l = lanes[lane] + rng.normal(0, 0.003)
+            near = np.abs(lentils[:, 1] - y_l) <= h_y + 0.01
+            x_behind = lentils[near, 0].min() if near.any() else lentils[:, 0].min()
+            start = clip_to_contact([x_behind - SPONGE_HALF[0] - rng.uniform(0.005, 0.02), y_l])[0]
+            end = clip_to_contact([SWEEP_END_X - rng.uniform(0.0, 0.004), y_l + rng.normal(0, 0.01)], front_margin=0.0)[0]
+            # The start direction varies: a control point off the line bends the first part sideways.
+            chord = end - start
+            normal = np.array([-chord[1], chord[0]])
+            c = start + 0.5 * chord + normal * rng.normal(0, 0.25)
+            c = clip_to_contact(c)[0]
+            d0 = c - start
+            heading0 = np.arctan2(d0[1], d0[0])
+            deviations.append(float(np.arctan2(d0[1], d0[0]) - np.arctan2(chord[1], chord[0])))
+            if i == 0:
+                self._descend(rng, start, heading0, segs)
+            else:
+                before = len(segs)
+                self._descend(rng, start, heading0, segs)
+                descend = segs.pop(before)
+                self._air(segs[-1].end, descend.shape(np.zeros(1))[0], segs)
+                segs.append(descend)
+            p0, pc, p1 = np.array([*start, self.z]), np.array([*c, self.z]), np.array([*end, self.z])
+            segs.append(Segment("stroke", self._stroke_time(rng, p0, p1, v_mean) * 1.1, _bezier(p0, pc, p1), p1))
+            d1 = p1[:2] - pc[:2]
+            self._lift(rng, end, np.arctan2(d1[1], d1[0]), segs)
+        params = {"n_strokes": len(order), "n_lanes": len(lanes), "v_mean": v_mean, "start_deviation": deviations[0]}
+        return self._finish(rng, "sweep", segs, params)
+
+
+def covered_fraction(points, path_xy, yaw, in_contact=None) -> float:
+    """Fraction of table points (n, 2) under the sponge face at some path sample.
+
+    path_xy (T, 2) face centres, yaw (T,) rad (0 = palm down, fingers forward), in_contact (T,) bool.
+    """
+    points = np.asarray(points, float)
+    path_xy, yaw = np.asarray(path_xy, float), np.broadcast_to(np.asarray(yaw, float), (len(path_xy),))
+    if in_contact is not None:
+        path_xy, yaw = path_xy[in_contact], yaw[in_contact]
+    covered = np.zeros(len(points), bool)
+    e_x = np.stack([-np.cos(yaw), -np.sin(yaw)], 1)
+    e_y = np.stack([-np.sin(yaw), np.cos(yaw)], 1)
+    for c, ex, ey in zip(path_xy, e_x, e_y):
+        d = points - c
+        covered |= (np.abs(d @ ex) <= SPONGE_HALF[0]) & (np.abs(d @ ey) <= SPONGE_HALF[1])
+    return float(covered.mean()) if len(points) else 1.0

@@ -1,0 +1,103 @@
+"""The dataset: determinism (1 vs 2 workers, byte-identical manifest), resume, loader errors, CLI."""
+
+import json
+import shutil
+
+import numpy as np
+import pytest
+
+from icub_drake.cli import main
+from icub_drake.demonstrations.dataset import dataset_plan, load_dataset, load_trajectory
+
+
+@pytest.fixture(scope="module")
+def tiny(tmp_path_factory):
+    out = tmp_path_factory.mktemp("ds") / "a"
+    assert main(["demos", "--count", "4", "--seed", "7", "--out", str(out), "--workers", "1", "--no-progress"]) == 0
+    return out
+
+
+def test_splits_and_balance():
+    plan = dataset_plan(1000, 0)
+    tasks = [e["task"] for e in plan]
+    assert tasks.count("wipe") == 500
+    assert sum(e["split"] == "train" for e in plan) == 700
+    assert sum(e["fig4"] == "fit" for e in plan) == 500 and sum(e["fig4"] == "val" for e in plan) == 200
+    assert all(e["fig4"] is None for e in plan if e["split"] == "test")
+    with pytest.raises(ValueError, match="expected an even number"):
+        dataset_plan(5, 0)
+
+
+def test_tiny_dataset_loads_with_valid_shapes(tiny):
+    records = load_dataset(tiny)
+    assert [r["index"] for r in records] == [0, 1, 2, 3]
+    assert sorted(r["task"] for r in records) == ["sweep", "sweep", "wipe", "wipe"]
+    for r in records:
+        arrays = load_trajectory(r)
+        assert arrays["X_hand"].shape[1] == 7 and arrays["q"].shape[1] == 7
+        assert np.asarray(r["trajectory"]).shape == (200, 4)
+        assert (r["folder"] / "image.png").exists() and (r["folder"] / "dirt.json").exists()
+    provenance = json.loads((tiny / "provenance.json").read_text())
+    assert provenance["made"] == 4 and "created" in provenance
+    assert "created" not in (tiny / "manifest.json").read_text()
+
+
+def test_two_workers_reproduce_the_manifest_and_another_seed_differs(tiny, tmp_path):
+    b = tmp_path / "b"
+    assert main(["demos", "--count", "4", "--seed", "7", "--out", str(b), "--workers", "2", "--no-progress"]) == 0
+    assert (b / "manifest.json").read_bytes() == (tiny / "manifest.json").read_bytes()
+    c = tmp_path / "c"
+    assert main(["demos", "--count", "4", "--seed", "8", "--out", str(c), "--workers", "1", "--no-progress"]) == 0
+    assert (c / "manifest.json").read_bytes() != (tiny / "manifest.json").read_bytes()
+
+
+def test_resume_after_interruption_and_corruption_is_named(tiny, tmp_path):
+    d = tmp_path / "d"
+    shutil.copytree(tiny, d)
+    (d / "demos" / "000002" / "demo.json").unlink()  # interrupted before the last file of demo 2
+    with pytest.raises(ValueError, match="demo 000002: demo.json missing"):
+        load_dataset(d)
+    assert main(["demos", "--count", "4", "--seed", "7", "--out", str(d), "--workers", "1", "--no-progress"]) == 0
+    assert json.loads((d / "provenance.json").read_text())["made"] == 1
+    assert (d / "manifest.json").read_bytes() == (tiny / "manifest.json").read_bytes()
+    # Corrupt demo 1's trajectory: the loader names the record and the problem.
+    (d / "demos" / "000001" / "trajectory.npz").write_bytes(b"garbage")
+    with pytest.raises(ValueError, match="demo 000001: trajectory.npz does not match its recorded sha256"):
+        load_dataset(d)
+    with pytest.raises(ValueError, match="holds a dataset with seed 7"):
+        main_raising(["demos", "--count", "4", "--seed", "9", "--out", str(d), "--workers", "1", "--no-progress"])
+
+
+def main_raising(argv):
+    from icub_drake.cli import build_parser
+
+    args = build_parser().parse_args(argv)
+    return args._run(args)
+
+
+def test_overlay_and_fig4_export_cli(tiny, tmp_path, capsys):
+    png = tmp_path / "overlay.png"
+    assert main(["overlay", "--dataset", str(tiny), "--index", "1", "--out", str(png)]) == 0
+    import cv2
+
+    img = cv2.imread(str(png))
+    assert img.shape == (480, 640, 3)
+    # The red initial-frame circle is drawn (pure red pixels exist only in the overlay).
+    assert np.any((img[:, :, 2] > 230) & (img[:, :, 1] < 30) & (img[:, :, 0] < 30))
+    assert main(["overlay", "--dataset", str(tiny), "--index", "9", "--out", str(png)]) == 2
+    assert "demo index 9 not found" in capsys.readouterr().err
+    # 4 demos leave no validation demos: the exporter says so.
+    assert main(["demos", "--out", str(tiny), "--fig4", str(tmp_path / "fig4.npz"), "--task", "both"]) == 2
+    assert "no both demonstrations in the 'val' split" in capsys.readouterr().err
+
+
+def test_fig4_split_format(tiny):
+    from icub_drake.demonstrations.export import fig4_split
+
+    records = load_dataset(tiny)
+    for r in records:
+        r["fig4"] = "fit" if r["index"] < 2 else "val"
+    split = fig4_split(records, -0.03, task="both")
+    assert split["X_train"].shape == (2, 200, 4) and split["A_val"].shape == (2, 4, 4, 4)
+    assert np.allclose(split["X_train"][0, :, 0], np.arange(1, 201) * 0.01)
+    assert np.allclose(split["b_train"][:, 1, 1:3], [r["frames"][0][:2] for r in records[:2]])
