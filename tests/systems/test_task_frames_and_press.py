@@ -1,0 +1,87 @@
+"""FrameEstimator and PressFeedforward alone, with FixValue/Eval."""
+
+import numpy as np
+import pytest
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.sensors import ImageRgba8U
+
+from icub_drake.robot.ik import sponge_ik
+from icub_drake.station import sponge_face_frame
+from icub_drake.systems.press_torque import PressFeedforward
+from icub_drake.systems.task_frames import FrameEstimator, pack_task_frames, unpack_task_frames
+
+
+class CountingEstimator:
+    """Reads the image's mean red level into x1, so the test sees which image was looked at."""
+
+    def __init__(self):
+        self.calls = 0
+
+    def __call__(self, rgb):
+        self.calls += 1
+        assert rgb.shape == (240, 320, 3) and rgb.dtype == np.uint8
+        frames = np.zeros((3, 3))
+        frames[0, 0] = rgb[:, :, 0].mean()
+        return ("sweep" if rgb[:, :, 2].mean() > 100 else "wipe"), frames
+
+
+def image(red, blue=0):
+    img = ImageRgba8U(320, 240)
+    img.mutable_data[:, :, 0] = red
+    img.mutable_data[:, :, 2] = blue
+    img.mutable_data[:, :, 3] = 255
+    return img
+
+
+def test_looks_once_per_pass_and_latches_between_looks():
+    estimator = CountingEstimator()
+    system = FrameEstimator(estimator, pass_period=10.0)
+    context = system.CreateDefaultContext()
+    system.GetInputPort("rgb_image").FixValue(context, image(50))
+    simulator = Simulator(system, context)
+    simulator.Initialize()  # the first look
+    task, frames = unpack_task_frames(system.GetOutputPort("task_frames").Eval(context))
+    assert (task, frames[0, 0], estimator.calls) == ("wipe", 50.0, 1)
+    system.GetInputPort("rgb_image").FixValue(context, image(120, blue=200))
+    simulator.AdvanceTo(9.9)  # the image changed, but nobody looks until the next pass
+    assert unpack_task_frames(system.GetOutputPort("task_frames").Eval(context))[1][0, 0] == 50.0
+    for _ in range(5):
+        system.GetOutputPort("task_frames").Eval(context)  # reading the port never runs the network
+    assert estimator.calls == 1
+    simulator.AdvanceTo(10.1)
+    task, frames = unpack_task_frames(system.GetOutputPort("task_frames").Eval(context))
+    assert (task, frames[0, 0], estimator.calls) == ("sweep", 120.0, 2)
+
+
+def test_task_frames_pack_round_trip_and_errors():
+    frames = np.arange(9.0).reshape(3, 3)
+    task, again = unpack_task_frames(pack_task_frames("sweep", frames))
+    assert task == "sweep" and np.array_equal(again, frames)
+    with pytest.raises(ValueError, match="task 'mop'"):
+        pack_task_frames("mop", frames)
+    with pytest.raises(ValueError, match=r"frames have shape \(2, 3\)"):
+        pack_task_frames("wipe", frames[:2])
+    with pytest.raises(ValueError, match="pass_period"):
+        FrameEstimator(CountingEstimator(), pass_period=0.0)
+
+
+def test_press_feedforward_is_the_jacobian_transpose_of_a_downward_force(station):
+    plant, face, joints = station.plant, sponge_face_frame(station), station.robot.arm_joints
+    context_plant = plant.CreateDefaultContext()
+    q = sponge_ik(plant, context_plant, face, joints, np.array([-0.22, 0.12, -0.03]))
+    system = PressFeedforward(plant, joints, face)
+    context = system.CreateDefaultContext()
+    system.GetInputPort("position_measured").FixValue(context, q)
+    system.GetInputPort("press_force").FixValue(context, [5.0])
+    Simulator(system, context).AdvanceTo(0.015)
+    tau = system.GetOutputPort("torque_feedforward").Eval(context)
+    # Virtual work: τ·δq equals the force's work on the face's displacement for any small δq.
+    plant.SetPositions(context_plant, q)
+    p0 = face.CalcPoseInWorld(context_plant).translation()
+    dq = np.full(7, 1e-6)
+    plant.SetPositions(context_plant, q + dq)
+    dp = face.CalcPoseInWorld(context_plant).translation() - p0
+    assert tau @ dq == pytest.approx(np.array([0, 0, -5.0]) @ dp, rel=1e-4)
+    system.GetInputPort("press_force").FixValue(context, [0.0])
+    Simulator(system, context).AdvanceTo(0.03)
+    assert np.all(system.GetOutputPort("torque_feedforward").Eval(context) == 0.0)
