@@ -99,7 +99,7 @@ class Scenario:
     camera: CameraConfig = field(default_factory=CameraConfig)
     contact: ContactConfig = field(default_factory=ContactConfig)
     table: PlacementConfig = field(default_factory=lambda: PlacementConfig("models/urdf/table.urdf", [-0.15, 0.0, -0.03]))
-    bin: PlacementConfig = field(default_factory=lambda: PlacementConfig("models/urdf/bin.urdf", [-0.11, 0.13, -0.04]))
+    bin: PlacementConfig = field(default_factory=lambda: PlacementConfig("models/urdf/bin.urdf", [-0.12, 0.13, -0.04]))
     tool: PlacementConfig = field(default_factory=lambda: PlacementConfig("models/urdf/sponge_tool.urdf"))
     lentil_model: str = "models/urdf/lentil.urdf"
 

@@ -49,7 +49,9 @@ def test_bin_stands_in_the_gap_below_the_table_top(station):
     plant = station.plant
     X_WB = plant.GetBodyByName("bin").EvalPoseInWorld(plant.CreateDefaultContext())
     x, y, z = X_WB.translation()
-    assert -0.15 < x - 0.035 and x + 0.035 < -0.07  # between the table edge and the robot's chest
+    # Its table-side wall stands just under the table's front edge (no gap a lentil could fall through),
+    # its robot-side wall before the robot's chest.
+    assert x - 0.035 < -0.15 < x - 0.025 and x + 0.035 < -0.07
     assert z < -0.03  # the rim is below the table top, so swept lentils fall in
 
 

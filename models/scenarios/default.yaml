@@ -69,7 +69,7 @@ table:
   xyz: [-0.15, 0.0, -0.03]
 bin:
   model: models/urdf/bin.urdf
-  xyz: [-0.11, 0.13, -0.04]
+  xyz: [-0.12, 0.13, -0.04]
 tool:
   model: models/urdf/sponge_tool.urdf
   xyz: [0.0, 0.0, 0.0]

@@ -1,16 +1,19 @@
 <?xml version="1.0"?>
 <!-- One lentil: a disc 5 mm across and 2 mm thick, 60 mg (a brown lentil weighs 50-70 mg).
      Drawn as a cylinder; it touches the world through three 1 mm spheres on a 1.5 mm ring (the disc's
-     5 mm footprint, its 2 mm thickness): rigid hydroelastic, so the compliant sponge deforms around it
-     with a pressure field, and point contact with the table, the bin and other lentils (rigid–rigid). A cylinder collides through one point only and rocked on its rim without end (measured: 8
-     rad/s of chatter at rest); the tripod rests still. The stiffness, 200 N/m, sinks a resting lentil by
-     3 micrometres: a lentil needs no more, and the default (sized for the arm) made the contact chatter. -->
+     5 mm footprint, its 2 mm thickness), point contact with the table, the bin, the sponge and other
+     lentils. A cylinder collides through one point only and rocked on its rim without end (measured: 8
+     rad/s of chatter at rest); the tripod rests still. The stiffness, 2000 N/m, sinks a resting lentil by
+     0.3 micrometres and one under the pressed sponge by a fraction of a millimetre. -->
 <robot name="lentil" xmlns:drake="http://drake.mit.edu">
   <material name="lentil"><color rgba="0.62 0.40 0.18 1"/></material>
   <link name="lentil">
     <inertial>
       <mass value="6.0e-5"/>
-      <!-- Solid cylinder r = 2.5 mm, h = 2 mm: Ixx = Iyy = m(3r^2 + h^2)/12, Izz = m r^2 / 2. -->
+      <!-- A solid cylinder r = 2.5 mm, h = 2 mm has Ixx = Iyy = m(3r^2 + h^2)/12 = 1.14e-10, Izz = m r^2 / 2
+           = 1.9e-10 kg m^2. Those are 100x larger here: with the real values a lentil caught under the
+           pressed sponge spun up without bound at the 2 ms step (measured: NaN within 1.5 s); a lentil's
+           spin does not matter to where it is swept. -->
       <inertia ixx="1.14e-8" iyy="1.14e-8" izz="1.875e-8" ixy="0" ixz="0" iyz="0"/>
     </inertial>
     <visual>
@@ -21,8 +24,6 @@
       <origin xyz="0.00150 0.00000 0"/>
       <geometry><sphere radius="0.001"/></geometry>
       <drake:proximity_properties>
-        <drake:rigid_hydroelastic/>
-        <drake:mesh_resolution_hint value="0.0005"/>
         <drake:point_contact_stiffness value="2000"/>
         <drake:hunt_crossley_dissipation value="5"/>
         <drake:mu_dynamic value="0.4"/>
@@ -33,8 +34,6 @@
       <origin xyz="-0.00075 0.00130 0"/>
       <geometry><sphere radius="0.001"/></geometry>
       <drake:proximity_properties>
-        <drake:rigid_hydroelastic/>
-        <drake:mesh_resolution_hint value="0.0005"/>
         <drake:point_contact_stiffness value="2000"/>
         <drake:hunt_crossley_dissipation value="5"/>
         <drake:mu_dynamic value="0.4"/>
@@ -45,8 +44,6 @@
       <origin xyz="-0.00075 -0.00130 0"/>
       <geometry><sphere radius="0.001"/></geometry>
       <drake:proximity_properties>
-        <drake:rigid_hydroelastic/>
-        <drake:mesh_resolution_hint value="0.0005"/>
         <drake:point_contact_stiffness value="2000"/>
         <drake:hunt_crossley_dissipation value="5"/>
         <drake:mu_dynamic value="0.4"/>
