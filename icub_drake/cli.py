@@ -16,6 +16,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "diagram": ("icub_drake.commands.diagram", "write the station diagram picture (SVG)"),
     "tpgmm-study": ("icub_drake.learning.fig4_study", "the paper's Fig. 4: GMR error vs number of demonstrations"),
     "demos": ("icub_drake.commands.demos", "generate the dataset of scripted kinesthetic demonstrations"),
+    "simulate": ("icub_drake.commands.simulate", "run a cleaning episode: look, predict, execute for each pass"),
     "overlay": ("icub_drake.commands.overlay", "draw a demonstration's frames and trajectory on its image (Fig. 5)"),
 }
 

@@ -1,4 +1,4 @@
-"""`icub-drake diagram`: write the station diagram's picture."""
+"""`icub-drake diagram`: write the station's or the episode's diagram picture."""
 
 from __future__ import annotations
 
@@ -8,9 +8,24 @@ from icub_drake.config import REPO_ROOT
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--which", choices=("station", "episode"), default="station")
     parser.add_argument("--scenario", default="default", help="scenario name or YAML path (default: default)")
-    parser.add_argument("--out", default=str(REPO_ROOT / "diagrams" / "station.svg"), help="SVG path (default: diagrams/station.svg)")
+    parser.add_argument("--out", help="SVG path (default: diagrams/<which>.svg)")
     parser.add_argument("--depth", type=int, default=1, help="how many levels of sub-diagrams to expand (default: 1)")
+
+
+def episode_diagram(scenario):
+    """The episode diagram on a sample wipe, with the ground-truth estimator (no network is loaded)."""
+    import numpy as np
+
+    from icub_drake.dirt.sampling import sample_dirt
+    from icub_drake.episode import build_episode
+    from icub_drake.simulate import load_models
+    from icub_drake.truth_frames import TruthEstimator
+
+    spec = sample_dirt(np.random.default_rng(0), "wipe")
+    estimator = TruthEstimator("wipe", scenario.table.xyz[2])
+    return build_episode(scenario, spec, estimator, load_models(), uses_dirt=True).diagram
 
 
 def run(args) -> int:
@@ -18,6 +33,8 @@ def run(args) -> int:
     from icub_drake.diagram_svg import write_diagram_svg
     from icub_drake.station import build_station
 
-    station = build_station(load_scenario(args.scenario))
-    print(f"wrote {write_diagram_svg(station.diagram, args.out, args.depth)}")
+    scenario = load_scenario(args.scenario)
+    diagram = build_station(scenario).diagram if args.which == "station" else episode_diagram(scenario)
+    out = args.out or REPO_ROOT / "diagrams" / f"{args.which}.svg"
+    print(f"wrote {write_diagram_svg(diagram, out, args.depth)}")
     return 0

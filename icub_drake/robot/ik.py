@@ -14,6 +14,8 @@ from pydrake.solvers import Solve
 # A posture with the palm down over the middle of the reachable band: a good IK seed and a
 # posture to stay near (shoulder pitch, roll, yaw, elbow, wrist prosup, pitch, yaw; degrees).
 TABLE_POSTURE_DEG = np.array([-45.0, 30.0, 30.0, 70.0, 0.0, -20.0, 0.0])
+EXTRA_SEEDS_DEG = ([-20.0, 55.0, 50.0, 90.0, 30.0, -10.0, 0.0], [-10.0, 90.0, 80.0, 85.0, -18.0, -50.0, 5.0],
+                   [-40.0, 30.0, 80.0, 98.0, 45.0, 0.0, -11.0], [-60.0, 20.0, 40.0, 100.0, 0.0, -30.0, 0.0])
 PALM_DOWN = np.array([[-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]])
 YAW_WEIGHT = 10.0
 # The sponge's preferred rotation about the vertical, from palm-down-fingers-forward, towards the robot's
@@ -41,15 +43,22 @@ def sponge_ik(plant, plant_context, sponge_face, arm_joints, p_W: np.ndarray, *,
     ik.AddPositionConstraint(sponge_face, np.zeros(3), world, p_W - tol, p_W + tol)
     ik.AddAngleBetweenVectorsConstraint(world, [0.0, 0.0, -1.0], sponge_face, [0.0, 0.0, 1.0], 0.0, np.deg2rad(tilt_tol_deg))
     if yaw_weight > 0:
-        ik.AddOrientationCost(world, RotationMatrix.MakeZRotation(np.deg2rad(NATURAL_YAW_DEG if yaw_deg is None else yaw_deg)) @ RotationMatrix(PALM_DOWN), sponge_face, RotationMatrix(), yaw_weight)
+        yaw = np.deg2rad(NATURAL_YAW_DEG if yaw_deg is None else yaw_deg)
+        R_W_preferred = RotationMatrix.MakeZRotation(yaw) @ RotationMatrix(PALM_DOWN)
+        ik.AddOrientationCost(world, R_W_preferred, sponge_face, RotationMatrix(), yaw_weight)
     q = ik.q()
     q_nominal = np.deg2rad(TABLE_POSTURE_DEG)
     indices = [j.position_start() for j in arm_joints]
     ik.prog().AddQuadraticErrorCost(np.eye(len(indices)), q_nominal, q[indices])
-    seed = plant.GetPositions(plant_context).copy()
-    seed[indices] = q_nominal if q_seed is None else q_seed
-    result = Solve(ik.prog(), seed)
-    if not result.is_success():
+    # The solver is local: when the given seed fails, the table posture and a few others are tried.
+    seeds = ([] if q_seed is None else [np.asarray(q_seed, float)]) + [q_nominal] + [np.deg2rad(s) for s in EXTRA_SEEDS_DEG]
+    start = plant.GetPositions(plant_context).copy()
+    for seed in seeds:
+        start[indices] = seed
+        result = Solve(ik.prog(), start)
+        if result.is_success():
+            break
+    else:
         raise ValueError(f"no in-limit arm configuration puts the sponge face flat at {p_W.round(4).tolist()} m")
     return result.GetSolution(q)[indices]
 

@@ -1,0 +1,49 @@
+"""`icub-drake simulate`: one cleaning episode — look, predict, execute, for each pass."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--task", choices=("wipe", "sweep"), required=True)
+    parser.add_argument("--dirt", help="dirt spec JSON (default: sampled from --seed)")
+    parser.add_argument("--seed", type=int, default=0, help="seeds the dirt and the ground-truth teacher (default 0)")
+    parser.add_argument("--passes", type=int, default=3)
+    parser.add_argument("--frames", choices=("cnn", "truth"), default="cnn",
+                        help="cnn: the shipped estimator; truth: the frames the teacher would choose")
+    parser.add_argument("--checkpoint", help="estimator checkpoint (default: models/estimator/default.safetensors)")
+    parser.add_argument("--tpgmm", help="TP-GMMs npz (default: models/estimator/tpgmm.npz)")
+    parser.add_argument("--scenario", default="default")
+    parser.add_argument("--no-video", action="store_true", help="skip the overview video")
+    parser.add_argument("--no-replay", action="store_true", help="skip the Meshcat replay")
+    parser.add_argument("--out", required=True, help="run folder")
+
+
+def run(args) -> int:
+    import numpy as np
+
+    from icub_drake.config import load_scenario
+    from icub_drake.dirt.sampling import sample_dirt
+    from icub_drake.dirt.spec import load_dirt_spec
+    from icub_drake.simulate import DEFAULT_CHECKPOINT, DEFAULT_TPGMM, load_models, make_estimator, simulate_episode
+
+    scenario = load_scenario(args.scenario)
+    if args.dirt:
+        spec = load_dirt_spec(args.dirt)
+        if spec.task != args.task:
+            raise ValueError(f"--dirt {args.dirt} holds a {spec.task!r} spec but --task is {args.task!r}")
+    else:
+        spec = sample_dirt(np.random.default_rng(args.seed), args.task)
+    models = load_models(args.tpgmm or DEFAULT_TPGMM)
+    estimator, uses_dirt = make_estimator(args.frames, args.task, scenario, args.seed, args.checkpoint or DEFAULT_CHECKPOINT)
+    metrics = simulate_episode(scenario, spec, estimator, uses_dirt, models, passes=args.passes, out=args.out,
+                               seed=args.seed, video=not args.no_video, replay=not args.no_replay,
+                               command=" ".join(["icub-drake", *sys.argv[1:]]))
+    key = "ink_removed_fraction" if args.task == "wipe" else "lentils_in_bin_fraction"
+    per_pass = ", ".join(f"{p[key]:.0%}" for p in metrics["passes"])
+    print(f"{args.task}: {key} after each pass: {per_pass}; peak force {max(p['max_contact_force_N'] for p in metrics['passes']):.1f} N; "
+          f"{metrics['realtime_factor']:.2f}x real time; {metrics['status']}")
+    print(f"wrote {args.out}/metrics.json and the run folder")
+    return 130 if metrics["status"] == "interrupted" else 0

@@ -1,0 +1,196 @@
+"""The episode: the robot cleans the table by itself — look, predict, execute, for each pass.
+
+``build_episode`` wires camera → FrameEstimator → TpGmrTrajectorySource → DiffIkController → station, with
+PressFeedforward, TableDirt and the lentils, into one Diagram named ``episode``; ``run_episode`` simulates
+it pass by pass and measures what the paper's robot experiments report, plus the physics figures.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import Diagram, DiagramBuilder
+
+from icub_drake.config import Scenario
+from icub_drake.dirt.ink import InkGrid
+from icub_drake.dirt.spec import DirtSpec
+from icub_drake.robot.ik import sponge_ik
+from icub_drake.robot.pass_plan import PassTiming
+from icub_drake.station import Station, build_station, set_dirt, sponge_face_frame
+from icub_drake.systems.desired_pose import TpGmrTrajectorySource
+from icub_drake.systems.position_command import DiffIkController
+from icub_drake.systems.press_torque import PressFeedforward
+from icub_drake.systems.remaining_dirt import RemainingDirt, lentils_on_table
+from icub_drake.systems.task_frames import FrameEstimator, unpack_task_frames
+
+# The press of each task (N): a firm wipe that removes marker, a light sweep that pushes lentils without
+# pinning them under the sponge. Both well inside the 2–10 N the sponge model is made for.
+PRESS_N = {"wipe": 6.0, "sweep": 2.5}
+
+
+@dataclass
+class Episode:
+    """A built episode: its diagram and the parts the runner measures."""
+
+    diagram: Diagram
+    station: Station
+    estimator: FrameEstimator
+    source: TpGmrTrajectorySource
+    controller: DiffIkController
+    spec: DirtSpec
+    timing: PassTiming
+    context: object = None
+    visualizer: object = None  # the MeshcatVisualizer, when built with one
+
+
+def build_episode(scenario: Scenario, spec: DirtSpec, estimator, models: dict, *, uses_dirt: bool = False,
+                  timing: PassTiming = PassTiming(), overview: bool = False, press_N: dict = PRESS_N,
+                  meshcat=None) -> Episode:
+    """The episode diagram for the dirt `spec`.
+
+    estimator: image → (task, frames (3, 3)) (with ``uses_dirt``: (image, remaining DirtSpec) → ...);
+    models: {"wipe": TP-GMM, "sweep": TP-GMM}; `overview` adds the overview camera (videos); `meshcat`
+    a MeshcatVisualizer (replays). Returns an Episode whose context holds the dirt.
+    """
+    n_lentils = 0 if spec.lentils is None else len(spec.lentils)
+    station = build_station(scenario, lentils=n_lentils, overview=overview)
+    plant, joints, face = station.plant, station.robot.arm_joints, sponge_face_frame(station)
+    ik_context = plant.CreateDefaultContext()
+
+    def ik(p_W):
+        return sponge_ik(plant, ik_context, face, joints, np.asarray(p_W, float))
+
+    table_z = scenario.table.xyz[2]
+    q_mid = ik([-0.23, 0.14, table_z])
+    builder = DiagramBuilder()
+    sub = builder.AddSystem(station.diagram)
+    look = builder.AddNamedSystem("frame_estimator", FrameEstimator(estimator, timing.period, uses_dirt=uses_dirt))
+    source = builder.AddNamedSystem("trajectory_source", TpGmrTrajectorySource(
+        models, ik, station.home_positions, table_z, press_N, scenario.contact.sponge_hydroelastic_modulus, timing))
+    controller = builder.AddNamedSystem("diff_ik", DiffIkController(plant, joints, face, station.home_positions, q_nominal=q_mid))
+    press = builder.AddNamedSystem("press", PressFeedforward(plant, joints, face))
+    builder.Connect(sub.GetOutputPort("camera.rgb_image"), look.GetInputPort("rgb_image"))
+    builder.Connect(look.GetOutputPort("task_frames"), source.GetInputPort("task_frames"))
+    for name in ("X_WE_desired", "q_desired", "cartesian"):
+        builder.Connect(source.GetOutputPort(name), controller.GetInputPort(name))
+    builder.Connect(controller.GetOutputPort("position_commanded"), sub.GetInputPort("right_arm.position_commanded"))
+    builder.Connect(source.GetOutputPort("press_force"), press.GetInputPort("press_force"))
+    builder.Connect(sub.GetOutputPort("right_arm.position_measured"), press.GetInputPort("position_measured"))
+    builder.Connect(press.GetOutputPort("torque_feedforward"), sub.GetInputPort("right_arm.torque_feedforward"))
+    if uses_dirt:
+        remaining = builder.AddNamedSystem("remaining_dirt", RemainingDirt(
+            spec.task, InkGrid.empty(), [b.index() for b in station.lentils], table_z, scenario.table.xyz[0]))
+        builder.Connect(sub.GetOutputPort("table_dirt.ink"), remaining.GetInputPort("ink"))
+        builder.Connect(sub.GetOutputPort("plant.body_poses"), remaining.GetInputPort("body_poses"))
+        builder.Connect(remaining.GetOutputPort("dirt"), look.GetInputPort("dirt"))
+    for name in ("table_dirt.ink_removed_fraction", "plant.contact_results", "plant.body_poses",
+                 "right_arm.position_measured", "camera.rgb_image"):
+        builder.ExportOutput(sub.GetOutputPort(name), name)
+    if overview:
+        builder.ExportOutput(sub.GetOutputPort("overview_camera.rgb_image"), "overview_camera.rgb_image")
+    builder.ExportOutput(source.GetOutputPort("X_WE_desired"), "trajectory_source.X_WE_desired")
+    builder.ExportOutput(source.GetOutputPort("planned_path"), "trajectory_source.planned_path")
+    builder.ExportOutput(look.GetOutputPort("task_frames"), "frame_estimator.task_frames")
+    visualizer = None
+    if meshcat is not None:
+        from pydrake.geometry import MeshcatVisualizer, MeshcatVisualizerParams
+
+        params = MeshcatVisualizerParams()
+        params.publish_period = 1.0 / 30.0
+        visualizer = MeshcatVisualizer.AddToBuilder(builder, sub.GetOutputPort("scene_graph.query_object"), meshcat, params)
+    diagram = builder.Build()
+    diagram.set_name("episode")
+    context = diagram.CreateDefaultContext()
+    set_dirt(station, context, spec)
+    return Episode(diagram, station, look, source, controller, spec, timing, context, visualizer)
+
+
+def lentil_fractions(episode: Episode, context) -> tuple[float, float]:
+    """(in the bin, off the table elsewhere) as fractions of the episode's lentils."""
+    station = episode.station
+    if not station.lentils:
+        return 0.0, 0.0
+    poses = episode.diagram.GetOutputPort("plant.body_poses").Eval(context)
+    p = np.array([poses[int(b.index())].translation() for b in station.lentils])
+    scenario = station.scenario
+    bx, by, bz = scenario.bin.xyz
+    # The bin's inside: 6 cm × 36 cm, from its bottom up to its rim (see models/urdf/bin.urdf).
+    in_bin = (np.abs(p[:, 0] - bx) < 0.03) & (np.abs(p[:, 1] - by) < 0.18) & (p[:, 2] < bz + 0.005) & (p[:, 2] > bz - 0.16)
+    on_table = lentils_on_table(p, scenario.table.xyz[2], scenario.table.xyz[0])
+    return float(in_bin.mean()), float((~in_bin & ~on_table).mean())
+
+
+@dataclass
+class PassRecord:
+    """What one pass did, sampled along the way."""
+
+    frames: list
+    task: str
+    forces: list = field(default_factory=list)
+    tracking: list = field(default_factory=list)
+    arm_table_contacts: int = 0
+
+
+def _contact_sample(episode: Episode, context, record: PassRecord) -> None:
+    """Sponge–table normal force, and any other robot body touching the table."""
+    diagram, station = episode.diagram, episode.station
+    results = diagram.GetOutputPort("plant.contact_results").Eval(context)
+    sponge = set(station.plant.GetCollisionGeometriesForBody(station.plant.GetBodyByName("sponge")))
+    table = set(station.plant.GetCollisionGeometriesForBody(station.plant.GetBodyByName("table_top")))
+    force = 0.0
+    for i in range(results.num_hydroelastic_contacts()):
+        info = results.hydroelastic_contact_info(i)
+        surface = info.contact_surface()
+        pair = {surface.id_M(), surface.id_N()}
+        if pair & sponge and pair & table:
+            force += abs(info.F_Ac_W().translational()[2])
+    for i in range(results.num_point_pair_contacts()):
+        info = results.point_pair_contact_info(i)
+        a, b = info.bodyA_index(), info.bodyB_index()
+        names = {station.plant.get_body(a).name(), station.plant.get_body(b).name()}
+        if "table_top" in names and not names & {"sponge", "lentil"}:
+            record.arm_table_contacts += 1
+    record.forces.append(force)
+
+
+def _tracking_sample(episode: Episode, context, record: PassRecord) -> None:
+    station = episode.station
+    plant_context = station.plant.GetMyContextFromRoot(context)
+    actual = sponge_face_frame(station).CalcPoseInWorld(plant_context).translation()
+    desired = episode.diagram.GetOutputPort("trajectory_source.X_WE_desired").Eval(context).translation()
+    record.tracking.append(float(np.linalg.norm(actual - desired)))
+
+
+def run_pass(episode: Episode, simulator: Simulator, k: int, sample_dt: float = 0.02, on_sample=None) -> dict:
+    """Simulate pass k (0-based) to its end; returns its metrics."""
+    diagram, context = episode.diagram, simulator.get_mutable_context()
+    t0 = k * episode.timing.period
+    task, frames = unpack_task_frames(diagram.GetOutputPort("frame_estimator.task_frames").Eval(context))
+    plan = episode.source._plan.Eval(episode.source.GetMyContextFromRoot(context))
+    record = PassRecord(frames=np.round(frames, 5).tolist(), task=task)
+    t = t0
+    while t < t0 + episode.timing.period - 1e-9:
+        t = min(t + sample_dt, t0 + episode.timing.period)
+        simulator.AdvanceTo(t)
+        _contact_sample(episode, context, record)
+        if plan.in_contact(t - t0):
+            _tracking_sample(episode, context, record)
+        if on_sample is not None:
+            on_sample(t)
+    in_bin, off_table = lentil_fractions(episode, context)
+    contact_forces = [f for f in record.forces if f > 0.05]
+    out = {
+        "task_predicted": task,
+        "frames_predicted": record.frames,
+        "lentils_in_bin_fraction": in_bin,
+        "lentils_off_table_fraction": off_table,
+        "max_contact_force_N": float(max(record.forces, default=0.0)),
+        "mean_contact_force_N": float(np.mean(contact_forces)) if contact_forces else 0.0,
+        "tracking_error_rms_m": float(np.sqrt(np.mean(np.square(record.tracking)))) if record.tracking else 0.0,
+        "arm_table_contact_samples": record.arm_table_contacts,
+    }
+    if episode.spec.task == "wipe":
+        out["ink_removed_fraction"] = float(diagram.GetOutputPort("table_dirt.ink_removed_fraction").Eval(context)[0])
+    return out

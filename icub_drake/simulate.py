@@ -1,0 +1,196 @@
+"""Run a cleaning episode and write its run folder: metrics, per-pass images, video, Meshcat replay.
+
+The run folder (every file written atomically):
+
+- ``metrics.json`` — the keys of DESIGN.md §4: task_true, task_predicted, passes (one entry per pass),
+  final, sim_time_s, wall_time_s, realtime_factor, seed, scenario, package_version; plus status
+  ("complete" or "interrupted") and how the run was made.
+- ``pass_<k>.png`` — what the eye saw at the start of pass k with the predicted frames and the planned
+  path drawn on it (the paper's Fig. 7), 2× upscaled.
+- ``episode.mp4`` — the overview camera at 10 frames per simulated second (with ``video``).
+- ``replay.html`` — a self-contained Meshcat replay (with ``replay``).
+- ``scenario.yaml``, ``dirt.json`` — the resolved inputs.
+
+Ctrl-C stops the simulation, and what was simulated so far is written as a valid partial run.
+"""
+
+from __future__ import annotations
+
+import datetime
+import json
+import platform
+import time
+import warnings
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+import icub_drake
+from icub_drake.config import REPO_ROOT, Scenario, scenario_to_dict
+from icub_drake.dirt.spec import DirtSpec, save_dirt_spec
+from icub_drake.episode import Episode, build_episode, run_pass
+from icub_drake.io import write_atomic, write_png
+
+DEFAULT_TPGMM = REPO_ROOT / "models" / "estimator" / "tpgmm.npz"
+DEFAULT_CHECKPOINT = REPO_ROOT / "models" / "estimator" / "default.safetensors"
+VIDEO_FPS = 10.0
+
+
+def load_models(path=DEFAULT_TPGMM) -> dict:
+    from icub_drake.learning.model_io import load_tp_gmms
+
+    return load_tp_gmms(path)[0]
+
+
+def make_estimator(frames: str, task: str, scenario: Scenario, seed: int, checkpoint=DEFAULT_CHECKPOINT):
+    """(estimator callable, uses_dirt) for ``--frames cnn|truth``."""
+    if frames == "truth":
+        from icub_drake.truth_frames import TruthEstimator
+
+        return TruthEstimator(task, scenario.table.xyz[2], seed), True
+    if frames == "cnn":
+        from icub_drake.perception.estimator import load_estimator
+
+        return load_estimator(checkpoint, num_threads=1), False
+    raise ValueError(f"frames must be 'cnn' or 'truth', got {frames!r}")
+
+
+class _Video:
+    """Collects overview frames; writes an MP4 (OpenCV's mp4v codec) atomically."""
+
+    def __init__(self, episode: Episode):
+        self._port = episode.diagram.GetOutputPort("overview_camera.rgb_image")
+        self.frames: list[np.ndarray] = []
+
+    def grab(self, context) -> None:
+        self.frames.append(np.ascontiguousarray(self._port.Eval(context).data[:, :, :3]))
+
+    def write(self, path: Path) -> Path | None:
+        import cv2
+
+        if not self.frames:
+            return None
+        h, w = self.frames[0].shape[:2]
+        tmp = path.with_name(f".{path.stem}.tmp.mp4")
+        writer = cv2.VideoWriter(str(tmp), cv2.VideoWriter_fourcc(*"mp4v"), VIDEO_FPS, (w, h))
+        for frame in self.frames:
+            writer.write(cv2.cvtColor(frame, cv2.COLOR_RGB2BGR))
+        writer.release()
+        if not tmp.is_file() or tmp.stat().st_size == 0:
+            tmp.unlink(missing_ok=True)
+            warnings.warn("OpenCV could not write an MP4 here; the episode video is skipped")
+            return None
+        tmp.replace(path)
+        return path
+
+
+def _pass_image(episode: Episode, context, scenario: Scenario) -> np.ndarray:
+    """The eye's image now, with the latched frames and the planned path drawn, 2× upscaled."""
+    import cv2
+
+    from icub_drake.demonstrations.overlay import draw_overlay
+    from icub_drake.systems.task_frames import unpack_task_frames
+
+    diagram = episode.diagram
+    rgb = np.ascontiguousarray(diagram.GetOutputPort("camera.rgb_image").Eval(context).data[:, :, :3])
+    _, frames = unpack_task_frames(diagram.GetOutputPort("frame_estimator.task_frames").Eval(context))
+    path = diagram.GetOutputPort("trajectory_source.planned_path").Eval(context).reshape(-1, 3)
+    return cv2.resize(draw_overlay(rgb, frames, path, scenario), None, fx=2, fy=2, interpolation=cv2.INTER_NEAREST)
+
+
+def simulate_episode(scenario: Scenario, spec: DirtSpec, estimator, uses_dirt: bool, models: dict, *, passes: int = 3,
+                     out=None, seed: int = 0, video: bool = True, replay: bool = True, progress: bool = True,
+                     command: str = "", timing=None) -> dict:
+    """Simulate `passes` passes on the dirt `spec`; write the run folder `out` (if given); return the metrics."""
+    from pydrake.systems.analysis import Simulator
+
+    if passes < 1:
+        raise ValueError(f"passes = {passes}; expected at least 1")
+    out = None if out is None else Path(out)
+    meshcat = None
+    if replay and out is not None:
+        from pydrake.geometry import Meshcat
+
+        meshcat = Meshcat()
+    from icub_drake.robot.pass_plan import PassTiming
+
+    episode = build_episode(scenario, spec, estimator, models, uses_dirt=uses_dirt, overview=video and out is not None,
+                            meshcat=meshcat, timing=PassTiming() if timing is None else timing)
+    simulator = Simulator(episode.diagram, episode.context)
+    context = simulator.get_mutable_context()
+    if meshcat is not None:
+        episode.visualizer.StartRecording(False)
+    wall0 = time.perf_counter()
+    simulator.Initialize()
+    clip = _Video(episode) if video and out is not None else None
+    records, status = [], "complete"
+    bar = _progress(passes * episode.timing.period, progress)
+    images = []
+
+    def on_sample(t):
+        bar.update(t - bar.n)
+        if clip is not None and t >= len(clip.frames) / VIDEO_FPS - 1e-9:
+            clip.grab(context)
+
+    try:
+        for k in range(passes):
+            if out is not None:
+                images.append(_pass_image(episode, context, scenario))
+            records.append(run_pass(episode, simulator, k, on_sample=on_sample))
+    except KeyboardInterrupt:
+        status = "interrupted"
+    finally:
+        bar.close()
+    wall = time.perf_counter() - wall0
+    sim_time = context.get_time()
+    metrics = _metrics(episode, records, status, sim_time, wall, seed, scenario, command)
+    if out is not None:
+        _write_run(out, metrics, images, clip, meshcat, episode, scenario, spec)
+    return metrics
+
+
+def _progress(total: float, enabled: bool):
+    from tqdm import tqdm
+
+    return tqdm(total=round(total, 3), unit="sim s", disable=not enabled, mininterval=2.0,
+                bar_format="{l_bar}{bar}| {n:.1f}/{total:.1f} sim s [{elapsed}<{remaining}]")
+
+
+def _metrics(episode: Episode, records: list, status: str, sim_time: float, wall: float, seed: int,
+             scenario: Scenario, command: str) -> dict:
+    key = "ink_removed_fraction" if episode.spec.task == "wipe" else "lentils_in_bin_fraction"
+    final = records[-1] if records else {}
+    return {
+        "task_true": episode.spec.task,
+        "task_predicted": [r["task_predicted"] for r in records],
+        "passes": records,
+        "final": final,
+        "headline": {key: final.get(key)},
+        "status": status,
+        "sim_time_s": round(sim_time, 4),
+        "wall_time_s": round(wall, 3),
+        "realtime_factor": round(sim_time / wall, 4) if wall > 0 else None,
+        "seed": seed,
+        "scenario": scenario.name,
+        "package_version": icub_drake.__version__,
+        "command": command,
+        "created": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
+        "machine": platform.platform(),
+    }
+
+
+def _write_run(out: Path, metrics: dict, images: list, clip, meshcat, episode: Episode, scenario: Scenario,
+               spec: DirtSpec) -> None:
+    out.mkdir(parents=True, exist_ok=True)
+    write_atomic(out / "scenario.yaml", yaml.safe_dump(scenario_to_dict(scenario), sort_keys=False))
+    save_dirt_spec(spec, out / "dirt.json")
+    for k, image in enumerate(images):
+        write_png(out / f"pass_{k + 1}.png", image)
+    if clip is not None:
+        clip.write(out / "episode.mp4")
+    if meshcat is not None:
+        episode.visualizer.StopRecording()
+        episode.visualizer.PublishRecording()
+        write_atomic(out / "replay.html", meshcat.StaticHtml())
+    write_atomic(out / "metrics.json", json.dumps(metrics, indent=1))

@@ -1,0 +1,70 @@
+"""Ground-truth frames: the three reference frames the scripted teacher would choose for a dirt.
+
+`--frames truth` drives the robot with these instead of the CNN's, to separate perception errors from
+control errors. The teacher plans a demonstration for the dirt as it is now; the paper's post-processing
+of that plan's sponge path gives the frames, exactly as for the recorded demonstrations.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from icub_drake.demonstrations.teacher import Teacher
+from icub_drake.dirt.spec import WORKSPACE, DirtSpec
+from icub_drake.learning.postprocess import process_recording
+
+SAMPLE_DT = 0.02  # s, the recording rate of the demonstrations
+
+
+def teacher_frames(spec: DirtSpec, table_z: float, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+    """(frames (3, 3) rows (x, y, θ), X (200, 4) the post-processed path) the teacher would demonstrate."""
+    plan = Teacher(table_z).plan(spec, rng)
+    times, p_W, _, _ = plan.sample(SAMPLE_DT)
+    X, poses = process_recording(times, p_W, table_height=table_z)
+    return poses, X
+
+
+class TruthEstimator:
+    """FrameEstimator callable (image, remaining dirt) → (task, frames): the teacher's frames.
+
+    When nothing is left to clean it returns the previous frames (the robot repeats its last pass, as the
+    paper's robot did three passes regardless); before any dirt was seen, a short wipe at the workspace
+    centre. Seeded, so episodes repeat.
+    """
+
+    def __init__(self, task: str, table_z: float, seed: int = 0):
+        self.task, self.table_z = task, table_z
+        self._rng = np.random.default_rng(seed)
+        c = WORKSPACE.center
+        self._last = np.array([[c[0], c[1] - 0.05, np.pi / 2], [c[0], c[1], np.pi / 2], [c[0], c[1] + 0.05, np.pi / 2]])
+
+    def __call__(self, rgb: np.ndarray, dirt: DirtSpec | None):
+        if dirt is not None:
+            self._last, _ = teacher_frames(dirt, self.table_z, self._rng)
+        return self.task, self._last.copy()
+
+
+def teacher_tp_gmms(n_per_task: int, table_z: float, seed: int = 0, n_components: int = 5) -> dict:
+    """TP-GMMs fitted on `n_per_task` teacher plans per task (post-processed, not executed on the robot).
+
+    A quick model for tests and for trying the loop without a dataset; the shipped models are fitted on
+    recorded demonstrations (`icub-drake train`).
+    """
+    from icub_drake.dirt.sampling import sample_dirt
+    from icub_drake.learning.task_frames import task_frames
+    from icub_drake.learning.tp_gmm import TaskParameterizedGMM
+
+    rng = np.random.default_rng(seed)
+    models = {}
+    for task in ("wipe", "sweep"):
+        X, poses = [], []
+        while len(X) < n_per_task:
+            try:
+                p, x = teacher_frames(sample_dirt(rng, task), table_z, rng)
+            except ValueError:  # the teacher found no reachable plan for this dirt: draw another
+                continue
+            X.append(x)
+            poses.append(p)
+        A, b = task_frames(np.array(poses), z=table_z)
+        models[task] = TaskParameterizedGMM(n_components=n_components).fit(np.array(X), A, b)
+    return models

@@ -1,0 +1,101 @@
+"""End to end: a short episode through `simulate_episode` and the CLI, and its bad inputs."""
+
+import json
+
+import numpy as np
+import pytest
+
+from icub_drake.cli import main
+from icub_drake.dirt.spec import DirtSpec, Scribble, save_dirt_spec
+from icub_drake.robot.pass_plan import PassTiming
+from icub_drake.simulate import simulate_episode
+from icub_drake.truth_frames import TruthEstimator, teacher_tp_gmms
+
+# A short pass: 5.7 s of simulated time.
+SHORT = PassTiming(look=0.2, approach=1.5, descend=0.6, lift=0.4, ret=1.0, max_path=2.0)
+DESIGN_KEYS = {"task_true", "task_predicted", "passes", "final", "sim_time_s", "wall_time_s", "realtime_factor",
+               "seed", "scenario", "package_version"}
+PASS_KEYS = {"lentils_off_table_fraction", "max_contact_force_N", "mean_contact_force_N", "tracking_error_rms_m",
+             "frames_predicted"}
+
+
+@pytest.fixture(scope="module")
+def models(scenario):
+    return teacher_tp_gmms(12, scenario.table.xyz[2], seed=3)
+
+
+def small_scribble():
+    stroke = np.array([[-0.23, 0.12], [-0.22, 0.13], [-0.21, 0.15]])
+    return DirtSpec("wipe", scribble=Scribble((stroke,), 0.006))
+
+
+def test_a_short_wipe_episode_removes_ink_and_writes_a_complete_run(tmp_path, scenario, models):
+    out = tmp_path / "run"
+    estimator = TruthEstimator("wipe", scenario.table.xyz[2], seed=0)
+    metrics = simulate_episode(scenario, small_scribble(), estimator, True, models, passes=1, out=out, timing=SHORT,
+                               progress=False)
+    assert DESIGN_KEYS <= set(metrics) and metrics["status"] == "complete"
+    (p,) = metrics["passes"]
+    assert PASS_KEYS | {"ink_removed_fraction"} <= set(p)
+    assert p["ink_removed_fraction"] > 0.3
+    assert 0 < p["max_contact_force_N"] < 20 and p["arm_table_contact_samples"] == 0
+    assert metrics["sim_time_s"] == pytest.approx(SHORT.period)
+    on_disk = json.loads((out / "metrics.json").read_text())
+    assert on_disk["passes"][0]["ink_removed_fraction"] == p["ink_removed_fraction"]
+    for name in ("pass_1.png", "episode.mp4", "replay.html", "scenario.yaml", "dirt.json"):
+        assert (out / name).stat().st_size > 0, name
+    assert "<html" in (out / "replay.html").read_text()[:2000].lower()
+    assert not list(out.glob(".*"))
+
+
+def test_interrupting_an_episode_leaves_a_valid_partial_run(tmp_path, scenario, models):
+    class Interrupt:
+        """Raises KeyboardInterrupt (as Ctrl-C does) on the second look, i.e. after pass 1."""
+
+        def __init__(self):
+            self.inner = TruthEstimator("wipe", scenario.table.xyz[2], seed=0)
+            self.calls = 0
+
+        def __call__(self, rgb, dirt):
+            self.calls += 1
+            if self.calls == 2:
+                raise KeyboardInterrupt
+            return self.inner(rgb, dirt)
+
+    out = tmp_path / "run"
+    metrics = simulate_episode(scenario, small_scribble(), Interrupt(), True, models, passes=2, out=out, timing=SHORT,
+                               progress=False, video=False, replay=False)
+    assert metrics["status"] == "interrupted"
+    written = json.loads((out / "metrics.json").read_text())
+    assert written["status"] == "interrupted" and len(written["passes"]) == 1
+
+
+@pytest.mark.parametrize(
+    "content, message",
+    [
+        ("{", "not valid JSON"),
+        ('{"task": "wipe", "scribble": {"strokes": []}}', "expected at least one stroke"),
+        ('{"task": "wipe", "scribble": {"strokes": [[[-0.5, 0.1], [-0.5, 0.12]]]}}', "outside the workspace"),
+    ],
+)
+def test_simulate_rejects_a_bad_dirt_spec_in_one_line(tmp_path, capsys, content, message):
+    spec = tmp_path / "dirt.json"
+    spec.write_text(content)
+    code = main(["simulate", "--task", "wipe", "--dirt", str(spec), "--frames", "truth", "--out", str(tmp_path / "r")])
+    err = capsys.readouterr().err
+    assert code == 2 and err.startswith("icub-drake simulate: error:") and message in err
+    assert not (tmp_path / "r").exists()
+
+
+def test_simulate_names_a_missing_model_file(tmp_path, capsys):
+    save_dirt_spec(small_scribble(), tmp_path / "dirt.json")
+    code = main(["simulate", "--task", "wipe", "--dirt", str(tmp_path / "dirt.json"), "--frames", "truth",
+                 "--tpgmm", str(tmp_path / "none.npz"), "--out", str(tmp_path / "r")])
+    assert code == 2 and "TP-GMM file" in capsys.readouterr().err
+
+
+def test_simulate_names_a_task_mismatch(tmp_path, capsys):
+    save_dirt_spec(small_scribble(), tmp_path / "dirt.json")
+    code = main(["simulate", "--task", "sweep", "--dirt", str(tmp_path / "dirt.json"), "--frames", "truth",
+                 "--out", str(tmp_path / "r")])
+    assert code == 2 and "holds a 'wipe' spec but --task is 'sweep'" in capsys.readouterr().err
