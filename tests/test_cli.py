@@ -16,9 +16,9 @@ def test_help_lists_every_command(capsys):
     assert all(name in out for name in COMMANDS)
 
 
-def test_demo_writes_a_complete_run_folder(tmp_path, capsys):
-    out = tmp_path / "run"
-    assert main(["demo", "--out", str(out)]) == 0
+def test_demo_station_writes_a_complete_run_folder(tmp_path, capsys):
+    assert main(["demo", "--station-only", "--out", str(tmp_path / "run")]) == 0
+    out = tmp_path / "run" / "station"
     for name in ("rgb.png", "depth.png", "scenario.yaml", "run.json"):
         assert (out / name).stat().st_size > 0
     info = json.loads((out / "run.json").read_text())

@@ -1,37 +1,40 @@
-"""`icub-drake demo`: build the station, render the right eye at home, write a run folder.
+"""`icub-drake demo`: what `make demo` runs — the station's view, then one wipe and one sweep episode.
 
-The run folder holds the camera image (`rgb.png`), the depth image (`depth.png`, near = bright), the
-diagram picture (`station.svg`), the resolved scenario (`scenario.yaml`) and `run.json` saying how the
-run was made. Later issues turn this into a full cleaning episode.
+Writes ``<out>/station/`` (the right eye's image at home, its depth image, the diagram, the resolved
+scenario, ``run.json``) and ``<out>/wipe/``, ``<out>/sweep/`` (episode run folders, see
+`icub_drake.simulate`), driven by the shipped estimator and TP-GMMs, and prints the headline figures.
 """
 
 from __future__ import annotations
 
 import argparse
 
+DEMO_SEEDS = {"wipe": 11, "sweep": 12}
+
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--scenario", default="default", help="scenario name or YAML path (default: default)")
     parser.add_argument("--out", default="runs/demo", help="run folder (default: runs/demo)")
+    parser.add_argument("--frames", choices=("cnn", "truth"), default="cnn", help="cnn (default): the shipped estimator")
+    parser.add_argument("--passes", type=int, default=3)
+    parser.add_argument("--station-only", action="store_true", help="only render the station (no episodes)")
 
 
-def run(args) -> int:
+def render_station(scenario, out) -> list:
+    """The station folder: rgb.png, depth.png, station.svg, scenario.yaml, run.json; returns the paths."""
     import datetime
     import json
     import platform
-    from pathlib import Path
 
     import numpy as np
     import yaml
 
     import icub_drake
-    from icub_drake.config import load_scenario, scenario_to_dict
+    from icub_drake.config import scenario_to_dict
     from icub_drake.diagram_svg import GraphvizMissing, write_diagram_svg
     from icub_drake.io import write_atomic, write_png
     from icub_drake.station import build_station
 
-    out = Path(args.out)
-    scenario = load_scenario(args.scenario)
     station = build_station(scenario)
     diagram = station.diagram
     context = diagram.CreateDefaultContext()
@@ -42,7 +45,6 @@ def run(args) -> int:
     finite = np.isfinite(depth)
     near, far = (np.nanmin(depth[finite]), np.nanmax(depth[finite])) if finite.any() else (0.0, 1.0)
     depth_u8 = np.where(finite, 255 * (far - depth) / max(far - near, 1e-9), 0).clip(0, 255).astype(np.uint8)
-
     written = [write_png(out / "rgb.png", np.ascontiguousarray(rgb)),
                write_png(out / "depth.png", np.repeat(depth_u8[:, :, None], 3, axis=2))]
     try:
@@ -60,6 +62,39 @@ def run(args) -> int:
         "image_mean_rgb": rgb.reshape(-1, 3).mean(axis=0).round(2).tolist(),
     }
     written.append(write_atomic(out / "run.json", json.dumps(info, indent=1)))
-    for path in written:
+    return written
+
+
+def run(args) -> int:
+    from pathlib import Path
+
+    import numpy as np
+
+    from icub_drake.config import load_scenario
+    from icub_drake.dirt.sampling import sample_dirt
+    from icub_drake.simulate import load_models, make_estimator, simulate_episode
+
+    out = Path(args.out)
+    scenario = load_scenario(args.scenario)
+    for path in render_station(scenario, out / "station"):
         print(f"wrote {path}")
+    if args.station_only:
+        return 0
+    models = load_models()
+    lines = []
+    for task, seed in DEMO_SEEDS.items():
+        spec = sample_dirt(np.random.default_rng(seed), task)
+        estimator, uses_dirt = make_estimator(args.frames, task, scenario, seed)
+        print(f"{task}: simulating {args.passes} passes ({args.frames} frames, seed {seed}) ...")
+        metrics = simulate_episode(scenario, spec, estimator, uses_dirt, models, passes=args.passes, out=out / task,
+                                   seed=seed, command=f"icub-drake demo --frames {args.frames}")
+        key = "ink_removed_fraction" if task == "wipe" else "lentils_in_bin_fraction"
+        per_pass = " → ".join(f"{p[key]:.0%}" for p in metrics["passes"])
+        lines.append(f"  {task}: {key.replace('_', ' ')} {per_pass}; predicted task {metrics['task_predicted'][0]}; "
+                     f"peak force {max(p['max_contact_force_N'] for p in metrics['passes']):.1f} N; "
+                     f"{metrics['realtime_factor']:.2f}× real time → {out / task}/")
+        if metrics["status"] != "complete":
+            break
+    print("results:")
+    print("\n".join(lines))
     return 0

@@ -26,7 +26,8 @@ from dataclasses import dataclass
 import numpy as np
 from pydrake.math import RigidTransform, RotationMatrix
 
-from icub_drake.demonstrations.teacher import Plan, min_jerk
+from icub_drake.demonstrations.teacher import Plan
+from icub_drake.motion import min_jerk
 from icub_drake.learning.postprocess import CONTACT_TOLERANCE, process_recording
 from icub_drake.robot.diff_ik import ARM_VELOCITY_LIMIT, SpongeDiffIk
 from icub_drake.robot.ik import PALM_DOWN, TABLE_POSTURE_DEG, sponge_ik

@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from icub_drake.dirt.spec import DirtSpec
+from icub_drake.motion import min_jerk
 
 SPONGE_HALF = np.array([0.025, 0.065])  # m, half the face along the hand's x (fingers) and y
 # Sponge yaw (about +z, 0 = palm down, fingers forward) that the arm takes flat on the table, measured
@@ -88,12 +89,6 @@ def sponge_reach(direction) -> float:
     e_x = np.stack([-np.cos(psi), -np.sin(psi)], 1)  # the hand's x (5 cm side) at yaw psi
     e_y = np.stack([-np.sin(psi), np.cos(psi)], 1)  # the hand's y (13 cm side)
     return float(np.min(SPONGE_HALF[0] * np.abs(e_x @ d) + SPONGE_HALF[1] * np.abs(e_y @ d)))
-
-
-def min_jerk(s):
-    """Minimum-jerk time scaling of s in [0, 1]: 10s³ − 15s⁴ + 6s⁵."""
-    s = np.clip(s, 0.0, 1.0)
-    return s**3 * (10.0 - 15.0 * s + 6.0 * s * s)
 
 
 @dataclass

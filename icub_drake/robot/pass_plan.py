@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from icub_drake.motion import min_jerk
 from icub_drake.robot.press_motion import sponge_compression
 
 
@@ -42,12 +43,6 @@ class PassTiming:
     def period(self) -> float:
         """The longest pass: every pass is given this much time, so passes start at fixed times."""
         return self.fixed + self.max_path
-
-
-def min_jerk(s: np.ndarray | float) -> np.ndarray | float:
-    """The minimum-jerk profile 10s³ − 15s⁴ + 6s⁵ on s clipped to [0, 1]."""
-    s = np.clip(s, 0.0, 1.0)
-    return s**3 * (10 - 15 * s + 6 * s * s)
 
 
 @dataclass
