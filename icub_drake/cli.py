@@ -15,6 +15,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "demo": ("icub_drake.commands.demo", "render the station and write the camera image and diagram to a run folder"),
     "diagram": ("icub_drake.commands.diagram", "write the station diagram picture (SVG)"),
     "tpgmm-study": ("icub_drake.learning.fig4_study", "the paper's Fig. 4: GMR error vs number of demonstrations"),
+    "train": ("icub_drake.commands.train", "train the CNN frame estimator (paper or default architecture) on a dataset"),
+    "evaluate-estimator": ("icub_drake.commands.evaluate_estimator", "Table I, task accuracy, trajectory AME and Fig. 6 of a checkpoint"),
     "demos": ("icub_drake.commands.demos", "generate the dataset of scripted kinesthetic demonstrations"),
     "simulate": ("icub_drake.commands.simulate", "run a cleaning episode: look, predict, execute for each pass"),
     "overlay": ("icub_drake.commands.overlay", "draw a demonstration's frames and trajectory on its image (Fig. 5)"),

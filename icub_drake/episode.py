@@ -28,6 +28,7 @@ from icub_drake.systems.task_frames import FrameEstimator, unpack_task_frames
 # The press of each task (N): a firm wipe that removes marker, a light sweep that pushes lentils without
 # pinning them under the sponge. Both well inside the 2–10 N the sponge model is made for.
 PRESS_N = {"wipe": 6.0, "sweep": 2.5}
+LOOK_SETTLE = 1e-3  # s after a pass starts at which its look has run
 
 
 @dataclass
@@ -163,14 +164,22 @@ def _tracking_sample(episode: Episode, context, record: PassRecord) -> None:
     record.tracking.append(float(np.linalg.norm(actual - desired)))
 
 
-def run_pass(episode: Episode, simulator: Simulator, k: int, sample_dt: float = 0.02, on_sample=None) -> dict:
-    """Simulate pass k (0-based) to its end; returns its metrics."""
+def run_pass(episode: Episode, simulator: Simulator, k: int, sample_dt: float = 0.02, on_sample=None,
+             on_look=None) -> dict:
+    """Simulate pass k (0-based) to its end; returns its metrics.
+
+    on_look(context) is called once the pass's look has latched its frames; on_sample(t) at every sample.
+    """
     diagram, context = episode.diagram, simulator.get_mutable_context()
     t0 = k * episode.timing.period
+    # The look at t0 is a discrete event: it runs when the simulation steps past t0, not at t0 itself.
+    simulator.AdvanceTo(t0 + LOOK_SETTLE)
+    if on_look is not None:
+        on_look(context)
     task, frames = unpack_task_frames(diagram.GetOutputPort("frame_estimator.task_frames").Eval(context))
-    plan = episode.source._plan.Eval(episode.source.GetMyContextFromRoot(context))
+    plan = episode.source.plan(episode.source.GetMyContextFromRoot(context))
     record = PassRecord(frames=np.round(frames, 5).tolist(), task=task)
-    t = t0
+    t = t0 + LOOK_SETTLE
     while t < t0 + episode.timing.period - 1e-9:
         t = min(t + sample_dt, t0 + episode.timing.period)
         simulator.AdvanceTo(t)

@@ -134,10 +134,12 @@ def simulate_episode(scenario: Scenario, spec: DirtSpec, estimator, uses_dirt: b
             clip.grab(context)
 
     try:
-        for k in range(passes):
+        def on_look(ctx):
             if out is not None:
-                images.append(_pass_image(episode, context, scenario))
-            records.append(run_pass(episode, simulator, k, on_sample=on_sample))
+                images.append(_pass_image(episode, ctx, scenario))
+
+        for k in range(passes):
+            records.append(run_pass(episode, simulator, k, on_sample=on_sample, on_look=on_look))
     except KeyboardInterrupt:
         status = "interrupted"
     finally:

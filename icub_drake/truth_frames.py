@@ -7,6 +7,8 @@ of that plan's sponge path gives the frames, exactly as for the recorded demonst
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 
 from icub_drake.demonstrations.teacher import Teacher
@@ -14,11 +16,20 @@ from icub_drake.dirt.spec import WORKSPACE, DirtSpec
 from icub_drake.learning.postprocess import process_recording
 
 SAMPLE_DT = 0.02  # s, the recording rate of the demonstrations
+ATTEMPTS = 6  # the teacher's random choices sometimes leave the reachable region: it draws again, as for the dataset
 
 
 def teacher_frames(spec: DirtSpec, table_z: float, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
-    """(frames (3, 3) rows (x, y, θ), X (200, 4) the post-processed path) the teacher would demonstrate."""
-    plan = Teacher(table_z).plan(spec, rng)
+    """(frames (3, 3) rows (x, y, θ), X (200, 4) the post-processed path) the teacher would demonstrate.
+
+    Raises ValueError when none of `ATTEMPTS` plans stays reachable."""
+    for attempt in range(ATTEMPTS):
+        try:
+            plan = Teacher(table_z).plan(spec, rng)
+            break
+        except ValueError:
+            if attempt == ATTEMPTS - 1:
+                raise
     times, p_W, _, _ = plan.sample(SAMPLE_DT)
     X, poses = process_recording(times, p_W, table_height=table_z)
     return poses, X
@@ -27,7 +38,8 @@ def teacher_frames(spec: DirtSpec, table_z: float, rng: np.random.Generator) -> 
 class TruthEstimator:
     """FrameEstimator callable (image, remaining dirt) → (task, frames): the teacher's frames.
 
-    When nothing is left to clean it returns the previous frames (the robot repeats its last pass, as the
+    When nothing is left to clean (or the teacher finds no reachable plan for it) it returns the previous
+    frames (the robot repeats its last pass, as the
     paper's robot did three passes regardless); before any dirt was seen, a short wipe at the workspace
     centre. Seeded, so episodes repeat.
     """
@@ -40,7 +52,10 @@ class TruthEstimator:
 
     def __call__(self, rgb: np.ndarray, dirt: DirtSpec | None):
         if dirt is not None:
-            self._last, _ = teacher_frames(dirt, self.table_z, self._rng)
+            try:
+                self._last, _ = teacher_frames(dirt, self.table_z, self._rng)
+            except ValueError as exc:  # what is left is out of the teacher's reach: repeat the last pass
+                warnings.warn(f"no reachable teacher plan for the remaining dirt ({exc}); repeating the last frames")
         return self.task, self._last.copy()
 
 

@@ -73,10 +73,8 @@ class PassPlan:
         self.q_home = np.asarray(q_home, dtype=float)
         z_contact = table_z - sponge_compression(press_N, modulus)
         self.path_W = np.c_[path_xy, np.full(len(path_xy), z_contact)]
-        up = np.array([0.0, 0.0, timing.hover + (table_z - z_contact)])
-        self.start_above, self.end_above = self.path_W[0] + up, self.path_W[-1] + up
-        self.q_start_above = ik(self.start_above)
-        self.q_end_above = ik(self.end_above)
+        self.start_above, self.q_start_above = _above(self.path_W[0], table_z, timing.hover, ik)
+        self.end_above, self.q_end_above = _above(self.path_W[-1], table_z, timing.hover, ik)
         # Arc-length timing along the path at the plan's speed.
         seg = np.linalg.norm(np.diff(self.path_W[:, :2], axis=0), axis=1)
         self.arc = np.r_[0.0, np.cumsum(seg)]
@@ -121,6 +119,22 @@ class PassPlan:
             return Setpoint(True, self.q_end_above, p, self.press_N * (1.0 - min_jerk(s / 0.2)))
         s = min_jerk((t - self.t_return) / self.timing.ret)
         return Setpoint(False, self.q_end_above + s * (self.q_home - self.q_end_above), self.end_above, 0.0)
+
+
+def _above(p_contact: np.ndarray, table_z: float, hover: float, ik) -> tuple[np.ndarray, np.ndarray]:
+    """The point to descend from / lift to over `p_contact`, and its arm angles.
+
+    Straight above at `hover` when the arm reaches it; near the robot the flat sponge cannot be raised
+    far (the shoulder is at its limit), so then lower and farther back, as a person lifts up and away.
+    """
+    for back in (0.0, 0.01, 0.02, 0.03, 0.04, 0.05, 0.06):
+        for height in (hover, 0.75 * hover, 0.5 * hover):
+            p = np.array([p_contact[0] - back, p_contact[1], table_z + height])
+            try:
+                return p, ik(p)
+            except ValueError:
+                continue
+    raise ValueError(f"no reachable point above the path end {np.round(p_contact, 3).tolist()} to descend from or lift to")
 
 
 def _eased(s: float) -> float:

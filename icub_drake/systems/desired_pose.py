@@ -89,6 +89,10 @@ class TpGmrTrajectorySource(LeafSystem):
     def period(self) -> float:
         return self._timing.period
 
+    def plan(self, context) -> PassPlan:
+        """The PassPlan for the task frames latched in `context` (this system's context)."""
+        return self._plan.Eval(context)
+
     def path_for(self, task: str, frames: np.ndarray) -> np.ndarray:
         """The GMR path (200, 3) for frames (3, 3) rows (x, y, θ), before clipping."""
         A, b = frames_to_tp(np.asarray(frames, float)[None], z=self._table_z)

@@ -41,7 +41,7 @@ def at(system, frames, t, task="wipe"):
 def test_pass_timeline_home_approach_contact_path_lift_home(source, scenario):
     system, station = source
     context = at(system, FRAMES, 0.0)
-    plan = system._plan.Eval(context)
+    plan = system.plan(context)
     timeline = [(0.1, 0.0, 0.0), (plan.t_descend - 0.5, 0.0, 0.0), (0.5 * (plan.t_path + plan.t_lift), 1.0, 6.0),
                 (plan.t_home + 0.1, 0.0, 0.0)]
     for t, cartesian, press in timeline:
@@ -75,7 +75,7 @@ def test_path_is_the_gmr_reproduction_for_the_latched_frames(source):
 def test_descent_is_vertical_and_reaches_the_table_through_the_path(source):
     system, _ = source
     context = at(system, FRAMES, 0.0)
-    plan = system._plan.Eval(context)
+    plan = system.plan(context)
     xy = []
     for t in np.linspace(plan.t_descend, plan.t_path, 20):
         context.SetTime(t)

@@ -1,0 +1,69 @@
+"""`icub-drake train`: fit the frame estimator (paper or default architecture) on a demonstration dataset.
+
+Writes CKPT (safetensors with its metadata) and beside it ``<stem>.curve.csv`` / ``.curve.png`` (the
+validation curve), ``<stem>.resume.pt`` (rerun the same command to resume) and ``<stem>.config.json``
+(the resolved run). Seeded: on CPU the same command gives the same weights.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import shlex
+import sys
+from pathlib import Path
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--dataset", type=Path, required=True, metavar="DIR", help="folder written by `icub-drake demos`")
+    parser.add_argument("--arch", choices=("paper", "default"), default="default", help="architecture (default: default)")
+    parser.add_argument("--out", type=Path, required=True, metavar="CKPT", help="checkpoint path (.safetensors)")
+    parser.add_argument("--epochs", type=int, default=None, help="epochs (default: the architecture's recipe)")
+    parser.add_argument("--seed", type=int, default=0, help="seed of initialisation, shuffling, dropout, augmentation")
+    parser.add_argument("--device", default="auto", help="auto (CUDA when available), cpu, cuda, cuda:1, ...")
+    parser.add_argument("--threads", type=int, default=None, help="torch CPU threads (default: torch's choice)")
+    parser.add_argument("--train-split", default="fit", help="split to fit on (default fit: the paper's 500)")
+    parser.add_argument("--val-split", default="val", help="split for the validation curve (default val: 200)")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bars")
+
+
+def resolve_device(name: str) -> str:
+    import torch
+
+    if name == "auto":
+        return "cuda" if torch.cuda.is_available() else "cpu"
+    if name.startswith("cuda") and not torch.cuda.is_available():
+        raise ValueError(f"--device {name}: CUDA is not available on this machine; use --device cpu or auto")
+    return name
+
+
+def run(args: argparse.Namespace) -> int:
+    import torch
+
+    from icub_drake.io import write_atomic
+    from icub_drake.perception.data import load_any
+    from icub_drake.perception.training import RECIPES, sidecar, train
+
+    if not str(args.out).endswith(".safetensors"):
+        raise ValueError(f"--out {args.out}: expected a path ending in .safetensors")
+    if args.epochs is not None and args.epochs < 1:
+        raise ValueError(f"--epochs {args.epochs}: expected at least 1")
+    if args.threads is not None:
+        torch.set_num_threads(args.threads)
+    device = resolve_device(args.device)
+    if device == "cpu":
+        torch.use_deterministic_algorithms(True)
+    data = load_any(args.dataset)
+    command = "icub-drake " + " ".join(shlex.quote(a) for a in sys.argv[1:]) if sys.argv[0].endswith("icub-drake") else \
+        f"icub-drake train --dataset {args.dataset} --arch {args.arch} --out {args.out} --seed {args.seed}" + \
+        (f" --epochs {args.epochs}" if args.epochs else "")
+    config = {"dataset": str(args.dataset), "arch": args.arch, "out": str(args.out), "seed": args.seed, "device": device,
+              "epochs": args.epochs or RECIPES[args.arch].epochs, "threads": torch.get_num_threads(),
+              "train_split": args.train_split, "val_split": args.val_split, "command": command}
+    write_atomic(sidecar(args.out, ".config.json"), json.dumps(config, indent=1) + "\n")
+    result = train(data, args.arch, args.out, epochs=args.epochs, seed=args.seed, device=device,
+                   train_split=args.train_split, val_split=args.val_split, progress=not args.no_progress, command=command)
+    v = result["final_val"]
+    print(f"{args.out}: val position AME {v['position_ame_m']:.4f} m, angle AME {v['angle_ame_rad']:.3f} rad, "
+          f"task accuracy {100 * v['task_accuracy']:.1f} %, {result['mean_epoch_seconds']:.1f} s/epoch")
+    return 0

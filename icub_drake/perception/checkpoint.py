@@ -1,0 +1,92 @@
+"""Checkpoints: weights as safetensors, with the metadata needed to use them in the file's own header.
+
+One file holds everything inference needs: the tensors of the model's state dict and, as safetensors
+string metadata, ``format`` (`FORMAT`), ``arch`` (a key of `networks.ARCHS`), ``normaliser`` (JSON of
+`data.Normaliser`) and ``training`` (JSON: seed, command, epochs, dataset, ...). safetensors holds no
+code, so loading a file from elsewhere executes nothing. `load_checkpoint` checks the file and names
+what is wrong: missing, truncated / not safetensors, another format, unknown architecture, or tensors
+that do not match the architecture.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import torch
+from torch import nn
+
+from icub_drake.io import write_atomic
+
+from .data import Normaliser
+from .networks import ARCHS, Arch
+
+FORMAT = "icub_drake.perception.checkpoint/1"
+
+
+class CheckpointError(ValueError):
+    """A checkpoint file that cannot be used, with the reason."""
+
+
+def save_checkpoint(path, model: nn.Module, arch: Arch, normaliser: Normaliser, training: dict) -> Path:
+    """Write model weights and metadata to `path` (safetensors), atomically."""
+    from safetensors.torch import save
+
+    tensors = {k: v.detach().to("cpu").contiguous() for k, v in model.state_dict().items()}
+    meta = {"format": FORMAT, "arch": arch.name, "normaliser": json.dumps(normaliser.to_dict()),
+            "training": json.dumps(training)}
+    return write_atomic(path, save(tensors, metadata=meta))
+
+
+def read_metadata(path) -> dict:
+    """The checkpoint's metadata (format, arch, normaliser, training as parsed JSON), weights unread."""
+    return _read(path, tensors=False)[1]
+
+
+def _read(path, tensors: bool):
+    from safetensors import SafetensorError
+    from safetensors.torch import load
+
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"checkpoint {path} does not exist (expected a .safetensors file written by "
+                                f"`icub-drake train`)")
+    raw = path.read_bytes()
+    try:
+        from safetensors import safe_open
+
+        with safe_open(str(path), framework="pt") as f:
+            meta = f.metadata() or {}
+        weights = load(raw) if tensors else None
+    except (SafetensorError, OSError, ValueError, RuntimeError) as exc:
+        raise CheckpointError(f"checkpoint {path} ({len(raw)} bytes) is truncated or not a safetensors file: {exc}") from exc
+    if meta.get("format") != FORMAT:
+        raise CheckpointError(f"checkpoint {path} has format {meta.get('format')!r}; expected {FORMAT!r}")
+    if meta.get("arch") not in ARCHS:
+        raise CheckpointError(f"checkpoint {path} has arch {meta.get('arch')!r}; expected one of {sorted(ARCHS)}")
+    try:
+        parsed = {"format": meta["format"], "arch": meta["arch"], "normaliser": json.loads(meta["normaliser"]),
+                  "training": json.loads(meta.get("training", "{}"))}
+        Normaliser.from_dict(parsed["normaliser"])
+    except (KeyError, TypeError, json.JSONDecodeError) as exc:
+        raise CheckpointError(f"checkpoint {path} has unreadable metadata ({exc!r}); expected JSON normaliser "
+                              f"with {list(Normaliser.__dataclass_fields__)}") from exc
+    return weights, parsed
+
+
+def load_checkpoint(path, device: str | torch.device = "cpu") -> tuple[nn.Module, Arch, Normaliser, dict]:
+    """-> (model in eval mode on `device`, arch, normaliser, metadata). Raises CheckpointError naming the fault."""
+    weights, meta = _read(path, tensors=True)
+    arch = ARCHS[meta["arch"]]
+    model = arch.build()
+    expected = model.state_dict()
+    missing = sorted(set(expected) - set(weights))
+    unexpected = sorted(set(weights) - set(expected))
+    wrong = [f"{k} {tuple(weights[k].shape)} (expected {tuple(v.shape)})" for k, v in expected.items()
+             if k in weights and weights[k].shape != v.shape]
+    if missing or unexpected or wrong:
+        raise CheckpointError(
+            f"checkpoint {path} does not match arch {arch.name!r}: missing {missing[:5]}, unexpected "
+            f"{unexpected[:5]}, wrong shapes {wrong[:5]}")
+    model.load_state_dict(weights)
+    return model.to(device).eval(), arch, Normaliser.from_dict(meta["normaliser"]), meta

@@ -1,0 +1,40 @@
+"""Smoke tests of `icub-drake train` and `icub-drake evaluate-estimator` on a tiny dev npz."""
+
+import json
+
+import numpy as np
+import pytest
+
+from icub_drake.cli import main
+
+
+@pytest.fixture(scope="module")
+def tiny_npz(tiny_data, tmp_path_factory):
+    path = tmp_path_factory.mktemp("data") / "tiny.npz"
+    np.savez(path, images=tiny_data.images, tasks=tiny_data.tasks, frames=tiny_data.frames,
+             trajectories=tiny_data.trajectories, **{f"split_{k}": v for k, v in tiny_data.splits.items()})
+    return path
+
+
+def test_train_then_evaluate(tiny_npz, tmp_path, capsys):
+    ckpt = tmp_path / "m.safetensors"
+    assert main(["train", "--dataset", str(tiny_npz), "--out", str(ckpt), "--epochs", "1", "--threads", "1",
+                 "--no-progress"]) == 0
+    assert "val position AME" in capsys.readouterr().out
+    config = json.loads((tmp_path / "m.config.json").read_text())
+    assert config["arch"] == "default" and config["seed"] == 0 and config["device"] == "cpu"
+    assert main(["evaluate-estimator", "--dataset", str(tiny_npz), "--ckpt", str(ckpt), "--threads", "1"]) == 0
+    out = tmp_path / "m.eval-test"
+    results = json.loads((out / "results.json").read_text())
+    assert len(results["position_ame_m"]) == 4 and 0 <= results["task_accuracy"] <= 1
+    assert "trajectory_ame_m" in results and results["training"]["epochs"] == 1
+    assert "| | initial | intermediate | final | mean |" in (out / "table.md").read_text()
+    assert (out / "fig6.png").read_bytes()[:4] == b"\x89PNG" and (out / "tpgmm.npz").exists()
+
+
+def test_bad_arguments_are_one_line_errors(tiny_npz, tmp_path, capsys):
+    assert main(["train", "--dataset", str(tiny_npz), "--out", str(tmp_path / "m.pt")]) == 2
+    assert "--out" in capsys.readouterr().err and "expected a path ending in .safetensors"
+    assert main(["evaluate-estimator", "--dataset", str(tiny_npz), "--ckpt", str(tmp_path / "none.safetensors")]) == 2
+    assert "does not exist" in capsys.readouterr().err
+    assert main(["train", "--dataset", str(tmp_path / "nothing"), "--out", str(tmp_path / "m.safetensors")]) == 2

@@ -1,0 +1,55 @@
+import csv
+
+import numpy as np
+import pytest
+import torch
+
+from icub_drake.perception.checkpoint import load_checkpoint
+from icub_drake.perception.training import CURVE_COLUMNS, augment, train
+
+
+def _weights(path):
+    return load_checkpoint(path)[0].state_dict()
+
+
+def test_same_seed_same_weights_and_resume_equals_uninterrupted(tiny_data, tmp_path):
+    a, b = tmp_path / "a.safetensors", tmp_path / "b.safetensors"
+    ra = train(tiny_data, "default", a, epochs=2, seed=3, progress=False)
+    assert ra["finished"] and ra["epochs"] == 2
+    stop = train(tiny_data, "default", b, epochs=2, seed=3, progress=False, max_epochs_this_run=1)
+    assert stop == {"finished": False, "epochs_done": 1} and not b.exists()
+    train(tiny_data, "default", b, epochs=2, seed=3, progress=False)  # resumes from b.resume.pt
+    wa, wb = _weights(a), _weights(b)
+    assert all(torch.equal(wa[k], wb[k]) for k in wa)
+    rows = list(csv.DictReader(open(tmp_path / "a.curve.csv")))
+    assert [int(r["epoch"]) for r in rows] == [1, 2] and tuple(rows[0]) == CURVE_COLUMNS
+    assert (tmp_path / "a.curve.png").read_bytes()[:4] == b"\x89PNG"
+    c = tmp_path / "c.safetensors"
+    train(tiny_data, "default", c, epochs=1, seed=4, progress=False)
+    assert not torch.equal(_weights(c)["pos.weight"], wa["pos.weight"])
+
+
+def test_resume_file_of_another_run_is_refused(tiny_data, tmp_path):
+    out = tmp_path / "r.safetensors"
+    train(tiny_data, "default", out, epochs=2, seed=0, progress=False, max_epochs_this_run=1)
+    with pytest.raises(ValueError, match=r"r.resume.pt belongs to another run .*delete it or choose another --out"):
+        train(tiny_data, "default", out, epochs=2, seed=1, progress=False)
+
+
+def test_augmentation_is_photometric_only():
+    x = torch.zeros(4, 3, 8, 8)
+    x[:, :, 2, 5] = 200.0  # one bright pixel: it must stay the brightest, where it was
+    y = augment(x, torch.Generator().manual_seed(0))
+    assert y.shape == x.shape and float(y.min()) >= 0 and float(y.max()) <= 255
+    flat = y.sum(1).view(4, -1).argmax(-1)
+    assert flat.tolist() == [2 * 8 + 5] * 4
+    assert not torch.equal(augment(x, torch.Generator().manual_seed(0)), augment(x, torch.Generator().manual_seed(1)))
+
+
+@pytest.mark.slow
+def test_paper_arch_trains_one_epoch_and_fits_its_task_head(tiny_data, tmp_path):
+    out = tmp_path / "p.safetensors"
+    r = train(tiny_data, "paper", out, epochs=1, seed=0, progress=False)
+    model = load_checkpoint(out)[0]
+    assert r["finished"] and np.isfinite(r["final_val"]["position_ame_m"])
+    assert float(model.task_head.weight.abs().sum()) > 0  # fitted after training, not left at zero
