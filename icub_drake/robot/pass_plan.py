@@ -55,24 +55,34 @@ class Setpoint:
     press_N: float  # the normal force to press with (feedforward), N
 
 
-class PassPlan:
-    """The set-points of one pass along `path_xy` (n_steps, 2) on the table.
+# A model path point within ON_TABLE of the table top is on it (GMR means of sweeps wander by millimetres);
+# above that the press fades out linearly over RELEASE_HEIGHT: the point is being lifted off.
+ON_TABLE = 0.005
+RELEASE_HEIGHT = 0.005
 
-    ik: p_W (3,) → arm angles (7,) putting the sponge face flat at p_W; q_home (7,); table_z: the table
-    top's height; press_N: the press while on the path; modulus: the sponge's (for the compression the
-    set-points sink by, see press_motion).
+
+class PassPlan:
+    """The set-points of one pass along `path` (n_steps, 3): the model's sponge-face path, z absolute.
+
+    Where the path lies on the table the face is sunk by the compression of the press and pressed with
+    `press_N`; where the model lifts it (a demonstrator's lift-off at the end of a sweep) the press fades
+    out over `RELEASE_HEIGHT`, so the sponge is not dragged back across the table. ik: p_W (3,) → arm
+    angles (7,) putting the sponge face flat at p_W; q_home (7,); table_z: the table top's height;
+    modulus: the sponge's (for the compression, see press_motion).
     """
 
-    def __init__(self, path_xy: np.ndarray, ik, q_home: np.ndarray, table_z: float, press_N: float, modulus: float,
+    def __init__(self, path: np.ndarray, ik, q_home: np.ndarray, table_z: float, press_N: float, modulus: float,
                  timing: PassTiming = PassTiming()):
-        path_xy = np.asarray(path_xy, dtype=float)
-        if path_xy.ndim != 2 or path_xy.shape[1] != 2 or len(path_xy) < 2 or not np.all(np.isfinite(path_xy)):
-            raise ValueError(f"path_xy has shape {path_xy.shape}; expected (n_steps ≥ 2, 2) finite table points")
+        path = np.asarray(path, dtype=float)
+        if path.ndim != 2 or path.shape[1] != 3 or len(path) < 2 or not np.all(np.isfinite(path)):
+            raise ValueError(f"path has shape {path.shape}; expected (n_steps ≥ 2, 3) finite points")
         self.timing = timing
         self.press_N = float(press_N)
         self.q_home = np.asarray(q_home, dtype=float)
-        z_contact = table_z - sponge_compression(press_N, modulus)
-        self.path_W = np.c_[path_xy, np.full(len(path_xy), z_contact)]
+        height = np.clip(path[:, 2] - table_z - ON_TABLE, 0.0, timing.hover)
+        self.contact = np.clip(1.0 - height / RELEASE_HEIGHT, 0.0, 1.0)  # (n_steps,) 1 on the table, 0 in the air
+        sink = self.contact * sponge_compression(press_N, modulus)
+        self.path_W = np.c_[path[:, :2], table_z + height - sink]
         self.start_above, self.q_start_above = _above(self.path_W[0], table_z, timing.hover, ik)
         self.end_above, self.q_end_above = _above(self.path_W[-1], table_z, timing.hover, ik)
         # Arc-length timing along the path at the plan's speed.
@@ -106,17 +116,17 @@ class PassPlan:
             s = min_jerk((t - self.t_descend) / self.timing.descend)
             p = self.start_above + s * (self.path_W[0] - self.start_above)
             # The press builds over the last fifth of the descent, once the face has touched down.
-            return Setpoint(True, self.q_start_above, p, self.press_N * min_jerk((s - 0.8) / 0.2))
+            return Setpoint(True, self.q_start_above, p, self.press_N * self.contact[0] * min_jerk((s - 0.8) / 0.2))
         if t < self.t_lift:
             # Constant speed along the arc, easing in and out over the first and last tenth.
             s = (t - self.t_path) / self.path_duration
             length = self.arc[-1] * _eased(s)
             p = np.array([np.interp(length, self.arc, self.path_W[:, k]) for k in range(3)])
-            return Setpoint(True, self.q_start_above, p, self.press_N)
+            return Setpoint(True, self.q_start_above, p, self.press_N * np.interp(length, self.arc, self.contact))
         if t < self.t_return:
             s = min_jerk((t - self.t_lift) / self.timing.lift)
             p = self.path_W[-1] + s * (self.end_above - self.path_W[-1])
-            return Setpoint(True, self.q_end_above, p, self.press_N * (1.0 - min_jerk(s / 0.2)))
+            return Setpoint(True, self.q_end_above, p, self.press_N * self.contact[-1] * (1.0 - min_jerk(s / 0.2)))
         s = min_jerk((t - self.t_return) / self.timing.ret)
         return Setpoint(False, self.q_end_above + s * (self.q_home - self.q_end_above), self.end_above, 0.0)
 

@@ -110,7 +110,7 @@ class TpGmrTrajectorySource(LeafSystem):
         if moved_frames or moved_path:
             warnings.warn(f"predicted frames {np.round(frames[:, :2], 3).tolist()} or their path leave the reachable "
                           f"region x in {REACH.x}, y in {REACH.y}; clipped to it", RuntimeWarning, stacklevel=2)
-        plan = PassPlan(clipped_path[:, :2], self._ik, self._q_home, self._table_z, self._press[task], self._modulus,
+        plan = PassPlan(clipped_path, self._ik, self._q_home, self._table_z, self._press[task], self._modulus,
                         self._timing)
         value.set_value(plan)
 

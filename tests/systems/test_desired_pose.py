@@ -96,3 +96,18 @@ def test_unreachable_frames_are_clipped_with_a_warning(source):
 def test_missing_task_model_is_named(scenario):
     with pytest.raises(ValueError, match="models lack a TP-GMM for task 'sweep'"):
         TpGmrTrajectorySource({"wipe": None}, None, np.zeros(7), TABLE_Z, {}, 1e4)
+
+
+def test_a_path_lifted_off_the_table_releases_the_press(source, scenario):
+    """A sweep's demonstrated lift-off: the face rises with the path and the press fades out."""
+    from icub_drake.robot.pass_plan import PassPlan
+
+    _, station = source
+    path = np.c_[np.linspace(-0.26, -0.20, 50), np.full(50, 0.12), np.r_[np.full(40, TABLE_Z), np.linspace(TABLE_Z, TABLE_Z + 0.01, 10)]]
+    plant, face, joints = station.plant, sponge_face_frame(station), station.robot.arm_joints
+    context = plant.CreateDefaultContext()
+    plan = PassPlan(path, lambda p: sponge_ik(plant, context, face, joints, p), station.home_positions, TABLE_Z, 6.0,
+                    scenario.contact.sponge_hydroelastic_modulus)
+    on, off = plan.at(plan.t_path + 0.3 * plan.path_duration), plan.at(plan.t_lift - 1e-6)
+    assert on.press_N == pytest.approx(6.0) and on.p_W[2] < TABLE_Z
+    assert off.press_N < 0.1 and off.p_W[2] > TABLE_Z + 0.007
