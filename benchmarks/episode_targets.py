@@ -31,9 +31,9 @@ def one(job):
     from icub_drake.dirt.sampling import sample_dirt
     from icub_drake.simulate import load_models, make_estimator, simulate_episode
 
-    scenario = load_scenario()
-    estimator, uses_dirt = make_estimator(frames, task, scenario, seed)
     try:
+        scenario = load_scenario()
+        estimator, uses_dirt = make_estimator(frames, task, scenario, seed)
         m = simulate_episode(scenario, sample_dirt(np.random.default_rng(seed), task), estimator, uses_dirt,
                              load_models(), passes=3, seed=seed, progress=False)
     except Exception as exc:  # a failed episode is a row, never dropped

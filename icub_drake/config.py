@@ -51,8 +51,6 @@ class CameraConfig:
     forward_offset: float = 0.035
     near: float = 0.02
     far: float = 3.0
-    # Rendering rate when the camera is sampled periodically (e.g. for video); 0 = only on demand.
-    fps: float = 10.0
 
 
 @dataclass
@@ -100,7 +98,8 @@ class Scenario:
     contact: ContactConfig = field(default_factory=ContactConfig)
     table: PlacementConfig = field(default_factory=lambda: PlacementConfig("models/urdf/table.urdf", [-0.15, 0.0, -0.03]))
     bin: PlacementConfig = field(default_factory=lambda: PlacementConfig("models/urdf/bin.urdf", [-0.12, 0.13, -0.04]))
-    tool: PlacementConfig = field(default_factory=lambda: PlacementConfig("models/urdf/sponge_tool.urdf"))
+    # The tool is welded to r_hand_dh_frame as its URDF frame says, so it has a model and no placement.
+    tool_model: str = "models/urdf/sponge_tool.urdf"
     lentil_model: str = "models/urdf/lentil.urdf"
 
     def model_path(self, relative: str) -> Path:
@@ -166,12 +165,12 @@ def validate(scenario: Scenario) -> Scenario:
         raise ScenarioError(f"contact.discrete_contact_approximation: expected sap, lagged, similar or tamsi, got {approx!r}")
     if not scenario.contact.time_step > 0:
         raise ScenarioError(f"contact.time_step: expected a positive step in seconds, got {scenario.contact.time_step}")
-    for key in ("table", "bin", "tool"):
+    for key in ("table", "bin"):
         placement = getattr(scenario, key)
         if len(placement.xyz) != 3:
             raise ScenarioError(f"{key}.xyz: expected 3 coordinates, got {placement.xyz}")
     for key, rel in (("table.model", scenario.table.model), ("bin.model", scenario.bin.model),
-                     ("tool.model", scenario.tool.model), ("lentil_model", scenario.lentil_model)):
+                     ("tool_model", scenario.tool_model), ("lentil_model", scenario.lentil_model)):
         if not scenario.model_path(rel).is_file():
             raise ScenarioError(f"{key}: model file {rel!r} not found (looked in {scenario.model_path(rel)})")
     return scenario

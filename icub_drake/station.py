@@ -106,7 +106,7 @@ def _add_scene(plant: MultibodyPlant, scene_graph, scenario: Scenario, robot: Ro
     for key in ("table", "bin"):
         placement = getattr(scenario, key)
         (instance,) = Parser(plant, key).AddModels(str(scenario.model_path(placement.model)))
-        # Both models are one link whose frame is the model frame (see their URDFs).
+        # Each model's first link carries the model frame (see their URDFs).
         body = plant.get_body(plant.GetBodyIndices(instance)[0])
         plant.WeldFrames(plant.world_frame(), body.body_frame(), RigidTransform(placement.xyz))
         if key == "table":

@@ -85,7 +85,7 @@ def add_icub(plant: MultibodyPlant, parser: Parser, scenario: Scenario) -> Robot
         actuator.set_controller_gains(PdControllerGains(p=kp, d=kd))
 
     tool_parser = Parser(plant, "tool")
-    (tool,) = tool_parser.AddModels(str(scenario.model_path(scenario.tool.model)))
+    (tool,) = tool_parser.AddModels(str(scenario.model_path(scenario.tool_model)))
     plant.WeldFrames(
         plant.GetFrameByName(END_EFFECTOR_FRAME, instance),
         plant.GetFrameByName("tool_base", tool),

@@ -44,7 +44,6 @@ camera:
   forward_offset: 0.035
   near: 0.02
   far: 3.0
-  fps: 10.0
 
 contact:
   # Chosen by benchmarks/bench_contact_solver.py (numbers in BENCHMARKS.md).
@@ -70,7 +69,5 @@ table:
 bin:
   model: models/urdf/bin.urdf
   xyz: [-0.12, 0.13, -0.04]
-tool:
-  model: models/urdf/sponge_tool.urdf
-  xyz: [0.0, 0.0, 0.0]
+tool_model: models/urdf/sponge_tool.urdf
 lentil_model: models/urdf/lentil.urdf
