@@ -56,8 +56,17 @@ def main() -> None:
     args = parser.parse_args()
     start, stop = (int(v) for v in args.seeds.split(":"))
     jobs = [(args.task, args.frames, s) for s in range(start, stop)]
-    with mp.get_context("spawn").Pool(args.workers) as pool:
-        rows = sorted(pool.map(one, jobs), key=lambda r: r["seed"])
+    # One process per episode (maxtasksperchild=1) and results collected as they come: a worker that
+    # dies (Drake aborts the process on some internal failures) costs its episode, not the campaign.
+    rows = []
+    with mp.get_context("spawn").Pool(args.workers, maxtasksperchild=1) as pool:
+        pending = {job[2]: pool.apply_async(one, (job,)) for job in jobs}
+        for seed, result in pending.items():
+            try:
+                rows.append(result.get(timeout=900))
+            except Exception as exc:  # noqa: BLE001 - a lost worker or a timeout is recorded, not raised
+                rows.append({"seed": seed, "error": f"{type(exc).__name__}: {exc}"})
+    rows.sort(key=lambda r: r["seed"])
     stem = f"benchmarks/targets_{args.task}_{args.frames}"
     fields = sorted({k for r in rows for k in r}, key=lambda k: (k != "seed", k))
     buf = io.StringIO()

@@ -4,7 +4,7 @@ The run folder (every file written atomically):
 
 - ``metrics.json`` — the keys of DESIGN.md §4: task_true, task_predicted, passes (one entry per pass),
   final, sim_time_s, wall_time_s, realtime_factor, seed, scenario, package_version; plus status
-  ("complete" or "interrupted") and how the run was made.
+  ("complete", "interrupted", or "diverged: ..." when the physics blew up) and how the run was made.
 - ``pass_<k>.png`` — what the eye saw at the start of pass k with the predicted frames and the planned
   path drawn on it (the paper's Fig. 7), 2× upscaled.
 - ``episode.mp4`` — the overview camera at 10 frames per simulated second (with ``video``).
@@ -31,6 +31,7 @@ from icub_drake.config import REPO_ROOT, Scenario, scenario_to_dict
 from icub_drake.dirt.spec import DirtSpec, save_dirt_spec
 from icub_drake.episode import Episode, build_episode, run_pass
 from icub_drake.io import write_atomic, write_png
+from icub_drake.systems.press_torque import SimulationDiverged
 
 DEFAULT_TPGMM = REPO_ROOT / "models" / "estimator" / "tpgmm.npz"
 DEFAULT_CHECKPOINT = REPO_ROOT / "models" / "estimator" / "default.safetensors"
@@ -142,6 +143,8 @@ def simulate_episode(scenario: Scenario, spec: DirtSpec, estimator, uses_dirt: b
             records.append(run_pass(episode, simulator, k, on_sample=on_sample, on_look=on_look))
     except KeyboardInterrupt:
         status = "interrupted"
+    except SimulationDiverged as exc:
+        status = f"diverged: {exc}"
     finally:
         bar.close()
     wall = time.perf_counter() - wall0

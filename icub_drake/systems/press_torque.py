@@ -12,6 +12,10 @@ from pydrake.multibody.tree import JacobianWrtVariable
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 
+class SimulationDiverged(RuntimeError):
+    """The plant's state became non-finite (e.g. a contact blew up)."""
+
+
 class PressFeedforward(LeafSystem):
     """``torque_feedforward`` (7,) N·m from ``press_force`` (1,) N and ``position_measured`` (7,) rad.
 
@@ -50,5 +54,9 @@ class PressFeedforward(LeafSystem):
 
     def _update(self, context, discrete_state):
         force = self._force.Eval(context)[0]
-        tau = self.torques(self._q.Eval(context), force) if force > 0 else np.zeros(len(self._q_index))
+        q = self._q.Eval(context)
+        if not np.all(np.isfinite(q)):
+            # Drake aborts the process on a non-finite SetPositions; a Python error lets the run end cleanly.
+            raise SimulationDiverged(f"the measured arm angles are not finite at t = {context.get_time():.3f} s: {q}")
+        tau = self.torques(q, force) if force > 0 else np.zeros(len(self._q_index))
         discrete_state.get_mutable_vector().SetFromVector(tau)
