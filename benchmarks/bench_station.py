@@ -1,7 +1,8 @@
 """Real-time factor of the station with the arm wiping in contact, without and with the camera at 10 Hz.
 
 The arm hovers, presses the sponge with 5 N and slides it 12 cm at 5 cm/s (scripted set-points and
-feedforward, see `icub_drake.robot.press_motion`). The real-time factor is simulated time over wall
+feedforward, see `icub_drake.robot.press_motion`) over a table with a sampled scribble on it (TableDirt
+wipes it; the camera draws it). The real-time factor is simulated time over wall
 time, for the contact phase alone and for the whole motion, best of `--repeats` runs (the machine is
 shared; the best run is the least disturbed).
 
@@ -16,14 +17,17 @@ import os
 import platform
 import time
 
+import numpy as np
 from pydrake.systems.analysis import Simulator
 
 from icub_drake.config import load_scenario
+from icub_drake.dirt.sampling import sample_dirt
 from icub_drake.io import write_atomic
 from icub_drake.robot.press_motion import motion_diagram, press_and_slide, start_context
-from icub_drake.station import build_station
+from icub_drake.station import build_station, set_dirt
 
 START, END = [-0.22, 0.06, -0.03], [-0.22, 0.18, -0.03]
+SCRIBBLE = sample_dirt(np.random.default_rng(0), "wipe")
 T_CONTACT = 0.3 + 0.8 * 1.5  # touch-down time of press_and_slide's defaults
 
 
@@ -33,6 +37,7 @@ def measure(camera_period: float | None) -> tuple[float, float, float]:
     motion = press_and_slide(station, station.plant.CreateDefaultContext(), START, END, 5.0)
     diagram, _ = motion_diagram(station, motion, camera_period=camera_period)
     context = start_context(diagram, station, motion)
+    set_dirt(station, context, SCRIBBLE)  # ink on the table, so the camera composites it as when wiping
     simulator = Simulator(diagram, context)
     simulator.Initialize()
     t0 = time.perf_counter()
@@ -55,6 +60,7 @@ def frame_cost_ms(distortion: bool, n: int = 20) -> float:
     context = diagram.CreateDefaultContext()
     diagram.GetInputPort("right_arm.position_commanded").FixValue(context, station.home_positions)
     diagram.GetInputPort("right_arm.torque_feedforward").FixValue(context, np.zeros(7))
+    set_dirt(station, context, SCRIBBLE)
     port = diagram.GetOutputPort("camera.rgb_image")
     port.Eval(context)  # the first render sets VTK up
     plant_context = station.plant.GetMyMutableContextFromRoot(context)

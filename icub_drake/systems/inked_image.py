@@ -66,7 +66,14 @@ class InkCompositor(LeafSystem):
         super().__init__()
         grid = InkGrid.empty() if grid is None else grid
         self._grid_shape = grid.amount.shape
-        self._map_col, self._map_row, self._table_depth = table_lookup_maps(info, X_WC, table_z, grid)
+        map_col, map_row, table_depth = table_lookup_maps(info, X_WC, table_z, grid)
+        # Only the pixels that look at the grid can show ink: work on their bounding box alone.
+        ny, nx = grid.amount.shape
+        on_grid = (map_col > -1) & (map_col < nx) & (map_row > -1) & (map_row < ny)
+        rows, cols = np.nonzero(on_grid)
+        self._roi = (slice(rows.min(), rows.max() + 1), slice(cols.min(), cols.max() + 1)) if len(rows) else (slice(0, 0), slice(0, 0))
+        self._map_col, self._map_row = map_col[self._roi], map_row[self._roi]
+        self._table_depth = table_depth[self._roi]
         self._ink_filter = np.asarray(MARKER_RED, np.float32) / 255.0
         w, h = info.width(), info.height()
         self._rgb = self.DeclareAbstractInputPort("rgb_image_rendered", Value(ImageRgba8U(w, h)))
@@ -74,11 +81,14 @@ class InkCompositor(LeafSystem):
         self._ink = self.DeclareVectorInputPort("ink", BasicVector(grid.amount.size))
         self.DeclareAbstractOutputPort("rgb_image", lambda: Value(ImageRgba8U(w, h)), self._calc)
 
-    def ink_per_pixel(self, context) -> np.ndarray:
-        """(height, width) float32 ink amount seen at each pixel (0 where the table is hidden)."""
+    def ink_per_pixel(self, context) -> np.ndarray | None:
+        """Ink amount (float32) seen at each pixel of the grid's bounding box `_roi` (0 where the table is
+        hidden), or None when the table holds no ink."""
         ink = self._ink.Eval(context).reshape(self._grid_shape).astype(np.float32)
+        if not ink.any():
+            return None
         amount = cv2.remap(ink, self._map_col, self._map_row, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT, borderValue=0)
-        depth = self._depth.Eval(context).data[:, :, 0]
+        depth = self._depth.Eval(context).data[:, :, 0][self._roi]
         visible = depth >= self._table_depth - DEPTH_TOLERANCE
         return np.where(visible, amount, 0.0).astype(np.float32)
 
@@ -87,8 +97,9 @@ class InkCompositor(LeafSystem):
         out = output.get_mutable_value().mutable_data
         out[:] = rgba
         amount = self.ink_per_pixel(context)
-        if not amount.any():
+        if amount is None or not amount.any():
             return
         # Multiplicative blend: colour × (1 − a + a · ink_filter), per channel.
         blend = 1.0 - amount[..., None] * (1.0 - self._ink_filter)
-        out[:, :, :3] = np.clip(rgba[:, :, :3] * blend + 0.5, 0, 255).astype(np.uint8)
+        roi = out[self._roi]
+        roi[:, :, :3] = np.clip(roi[:, :, :3] * blend + 0.5, 0, 255).astype(np.uint8)

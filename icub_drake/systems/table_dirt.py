@@ -122,21 +122,24 @@ class TableDirt(LeafSystem):
             mesh, field = surface.tri_mesh_W(), surface.tri_e_MN()
         else:
             mesh, field = surface.poly_mesh_W(), surface.poly_e_MN()
+        n = mesh.num_elements()
+        centroids = np.array([mesh.element_centroid(e) for e in range(n)])
+        pressed = np.array([field.EvaluateCartesian(e, centroids[e]) >= self.pressure_threshold for e in range(n)])
+        if not pressed.any():
+            return
+        # How far each bit of the face slid since the last update, following the sponge's motion
+        # (rigid: p_now − X_WS_last·X_SW·p_now), all polygons at once.
+        X = (X_WS_last.multiply(X_SW)).GetAsMatrix4()
+        slid = np.linalg.norm((centroids - (centroids @ X[:3, :3].T + X[:3, 3]))[:, :2], axis=1)
+        shift = 4
+        vertices = np.array([mesh.vertex(i)[:2] for i in range(mesh.num_vertices())])
+        fixed = np.round(grid.to_grid(vertices) * (1 << shift)).astype(np.int32)
         labels = np.zeros(self.grid_shape, np.int32)
         decay = [1.0]
-        shift = 4
-        for e in range(mesh.num_elements()):
-            centroid = mesh.element_centroid(e)
-            if field.EvaluateCartesian(e, centroid) < self.pressure_threshold:
-                continue
-            # How far this bit of the face slid since the last update, following the sponge's motion.
-            slid = np.linalg.norm((centroid - X_WS_last.multiply(X_SW.multiply(centroid)))[:2])
-            if slid <= 0.0:
-                continue
-            element = mesh.element(e)
-            vertices = np.array([mesh.vertex(element.vertex(k))[:2] for k in range(element.num_vertices())])
-            pts = np.round(grid.to_grid(vertices) * (1 << shift)).astype(np.int32)
-            decay.append(float(np.exp(-self.decay_per_metre * slid)))
+        for e in np.flatnonzero(pressed & (slid > 0.0)):
+            element = mesh.element(int(e))
+            pts = fixed[[element.vertex(k) for k in range(element.num_vertices())]]
+            decay.append(float(np.exp(-self.decay_per_metre * slid[e])))
             cv2.fillPoly(labels, [pts.reshape(-1, 1, 2)], color=len(decay) - 1, lineType=cv2.LINE_8, shift=shift)
         if len(decay) > 1:
             factor *= np.asarray(decay)[labels]
