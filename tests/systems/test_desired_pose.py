@@ -100,7 +100,7 @@ def test_missing_task_model_is_named(scenario):
 
 def test_a_path_lifted_off_the_table_releases_the_press(source, scenario):
     """A sweep's demonstrated lift-off: the face rises with the path and the press fades out."""
-    from icub_drake.robot.pass_plan import PassPlan
+    from icub_drake.robot.pass_plan import ON_TABLE, PassPlan
 
     _, station = source
     path = np.c_[np.linspace(-0.26, -0.20, 50), np.full(50, 0.12), np.r_[np.full(40, TABLE_Z), np.linspace(TABLE_Z, TABLE_Z + 0.01, 10)]]
@@ -110,4 +110,5 @@ def test_a_path_lifted_off_the_table_releases_the_press(source, scenario):
                     scenario.contact.sponge_hydroelastic_modulus)
     on, off = plan.at(plan.t_path + 0.3 * plan.path_duration), plan.at(plan.t_lift - 1e-6)
     assert on.press_N == pytest.approx(6.0) and on.p_W[2] < TABLE_Z
-    assert off.press_N < 0.1 and off.p_W[2] > TABLE_Z + 0.007
+    # Lifted 1 cm by the model: up off the table (the first ON_TABLE of height counts as the table).
+    assert off.press_N < 0.1 and off.p_W[2] == pytest.approx(TABLE_Z + 0.01 - ON_TABLE, abs=1e-4)
