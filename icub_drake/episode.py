@@ -44,6 +44,9 @@ class Episode:
     timing: PassTiming
     context: object = None
     visualizer: object = None  # the MeshcatVisualizer, when built with one
+    # Collision geometries of the sponge and the table top, to pick their contact out of every sample.
+    sponge_geometries: frozenset = frozenset()
+    table_geometries: frozenset = frozenset()
 
 
 def build_episode(scenario: Scenario, spec: DirtSpec, estimator, models: dict, *, uses_dirt: bool = False,
@@ -105,7 +108,9 @@ def build_episode(scenario: Scenario, spec: DirtSpec, estimator, models: dict, *
     diagram.set_name("episode")
     context = diagram.CreateDefaultContext()
     set_dirt(station, context, spec)
-    return Episode(diagram, station, look, source, controller, spec, timing, context, visualizer)
+    sponge_ids = frozenset(plant.GetCollisionGeometriesForBody(plant.GetBodyByName("sponge")))
+    table_ids = frozenset(plant.GetCollisionGeometriesForBody(plant.GetBodyByName("table_top")))
+    return Episode(diagram, station, look, source, controller, spec, timing, context, visualizer, sponge_ids, table_ids)
 
 
 def lentil_fractions(episode: Episode, context) -> tuple[float, float]:
@@ -138,8 +143,7 @@ def _contact_sample(episode: Episode, context, record: PassRecord) -> None:
     """Sponge–table normal force, and any other robot body touching the table."""
     diagram, station = episode.diagram, episode.station
     results = diagram.GetOutputPort("plant.contact_results").Eval(context)
-    sponge = set(station.plant.GetCollisionGeometriesForBody(station.plant.GetBodyByName("sponge")))
-    table = set(station.plant.GetCollisionGeometriesForBody(station.plant.GetBodyByName("table_top")))
+    sponge, table = episode.sponge_geometries, episode.table_geometries
     force = 0.0
     for i in range(results.num_hydroelastic_contacts()):
         info = results.hydroelastic_contact_info(i)
