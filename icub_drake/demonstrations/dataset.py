@@ -28,8 +28,11 @@ import numpy as np
 
 from icub_drake.io import write_atomic, write_png
 
-FORMAT = "icub_drake demonstrations v1"
+FORMAT = "icub_drake demonstrations v2"
 ARRAYS = {"times": 1, "X_hand": 7, "p_face": 3, "q": 7, "p_desired": 3, "phase": 1, "yaw": 1}
+# Of the demos, this many start from a partly cleaned table (`dirt.partial`): the robot looks again before
+# passes 2 and 3 and must read what an earlier pass left.
+PARTLY_CLEANED = 0.3
 MAX_ATTEMPTS = 6  # per demo: plans tried (new dirt after every second failure)
 SPEED_SCALES = (1.0, 0.7)
 
@@ -88,6 +91,7 @@ class DemoMaker:
         """Record and write demo `entry` into out/demos/<id>/; returns its summary."""
         from icub_drake.demonstrations.recording import RecordingError, postprocess
         from icub_drake.demonstrations.teacher import Teacher
+        from icub_drake.dirt.partial import partly_cleaned
         from icub_drake.dirt.sampling import sample_dirt
         from icub_drake.dirt.spec import save_dirt_spec
 
@@ -98,6 +102,8 @@ class DemoMaker:
         for attempt in range(MAX_ATTEMPTS):
             if attempt % len(SPEED_SCALES) == 0:
                 spec = sample_dirt(rng, entry["task"])
+                if rng.random() < PARTLY_CLEANED:
+                    spec = partly_cleaned(spec, rng)
             scale = SPEED_SCALES[attempt % len(SPEED_SCALES)]
             try:
                 plan = Teacher(z, scale).plan(spec, rng)
@@ -120,6 +126,7 @@ class DemoMaker:
             "length_m": round(float(np.linalg.norm(np.diff(seg, axis=0), axis=1).sum()), 6),
             "duration_s": round(float(rec.times[-1]), 6), "n_samples": len(rec.times),
             "tracking_error_m": round(rec.tracking_error, 7),
+            "partly_cleaned": bool(spec.meta.get("partly_cleaned", False)),
             "attempts": len(failures) + 1, "failures": failures, "speed_scale": scale,
             "teacher": {k: (_r(v) if isinstance(v, (list, np.ndarray)) else (round(v, 6) if isinstance(v, float) else v))
                         for k, v in plan.params.items()},

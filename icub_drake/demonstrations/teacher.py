@@ -4,16 +4,22 @@ A plan is the sponge-face path of one kinesthetic demonstration, from the approa
 contact to the point the sponge is lifted to (the transfers between the raised home posture and those two
 points are joint-space moves, made by the recorder):
 
-- **wipe**: back-and-forth strokes along the scribble's main direction (PCA of its points); when the
-  scribble is wider than the sponge's reach across that direction, parallel lanes joined by short shifts.
-- **sweep**: strokes from behind each lane of the cluster (more negative x) to the table's front edge, where
-  the bin stands; the sponge's robot-side edge reaches the edge at x = −0.15 (centre at x ≈ −0.175);
-  between strokes the sponge is lifted and brought back behind the next lane.
+- **wipe**: strokes there, back and there again along the scribble's main direction (PCA of its points),
+  starting at the scribble's end on the robot's left (smaller y) so that the image decides where a wipe
+  starts and ends; when the scribble is wider than the sponge's reach across that direction, parallel
+  lanes (nearest the robot first) joined by short shifts, an odd number of strokes in all.
+- **sweep**: one stroke from behind the lentils (more negative x) to the table's front edge, where the bin
+  stands, along the lane (a sponge's width in y) that holds the most lentils; the sponge's robot-side edge
+  reaches the edge at x = −0.15 (centre at x ≈ −0.175). Lentils outside the lane are left for the next
+  pass (look, predict, execute: the robot looks again).
 
-Human variability, drawn from the generator: number of strokes, start end and start direction (the
-sponge glides in at up to ±60° from the first stroke: the paper's demonstrators varied the initial
-direction a lot), amplitude and overshoot past the dirt, per-demo speed (mean 7–14 cm/s, minimum-jerk
-segments, so peaks of 13–26 cm/s) and per-stroke speed changes, lateral jitter of a few mm.
+Human variability, drawn from the generator: overshoot past the dirt, the glide-in direction (up to ±15°
+from the first stroke), a sweep's sideways bend, per-demo speed (mean 7–14 cm/s, minimum-jerk segments, so
+peaks of 13–26 cm/s) and per-stroke speed changes, lateral jitter of a few mm. What a person decides from
+what they see — where to start, how many strokes, which lane — follows fixed rules: the paper's CNN learns
+the frames from one image, and a choice the image cannot tell (a coin flip for the start end, or 2, 3 or 4
+strokes) puts a floor under its error (measured on the first data set: 0.042 m / 0.82 rad, against the
+issue's 0.02 m / 0.35 rad).
 
 The sponge's yaw is not planned: the arm takes what its wrist allows (diff IK leaves rotation about the
 vertical free). Measured with ``sponge_ik`` it lies in YAW_RANGE; the teacher plans lane spacing for the
@@ -186,39 +192,44 @@ class Teacher:
         length = np.linalg.norm(np.asarray(p1)[:2] - np.asarray(p0)[:2])
         return max(0.35, length / (v_mean * rng.uniform(0.85, 1.15))) / self.speed_scale
 
-    def _descend(self, rng, p0_xy, heading, segs):
-        """Glide down onto p0 arriving along `heading` (rad); falls back towards arriving from behind."""
-        g = rng.uniform(0.015, 0.03)
-        p_table = np.array([*p0_xy, self.z])
-        # The wanted arrival direction first, then turned away from it by growing angles until the air
-        # point is reachable (near the workspace's border a person comes in from inside).
-        # Near the robot a lifted sponge is out of reach: glide in from farther away.
-        for turn, extra in ((t, e) for e in (0.0, 0.015, 0.03, 0.045) for t in _TURNS):
-            d = np.array([np.cos(heading + turn), np.sin(heading + turn)])
-            p_air = np.array([*(p0_xy - (g + extra) * d), self.z + HOVER])
-            shape = _glide(p_air, p_table, down=True)
-            if reachable(shape(np.linspace(0, 1, 30)), self.z).all():
-                segs.append(Segment("descend", rng.uniform(0.5, 0.8) / self.speed_scale, shape, p_table))
+    def _glide_segment(self, rng, kind, p_xy, options, g_range, sign, segs):
+        """The first of `options` (direction (2,), extra length) whose glide is reachable at the longest
+        glide, drawn at a random length within `g_range` (+ extra); sign −1 for a descent (the air point
+        behind p_xy), +1 for a lift. Which option is taken is decided at the longest glide, so it does not
+        change with the random length: what the arm can do near the border, not chance, turns a glide."""
+        p_table = np.array([*p_xy, self.z])
+
+        def glide(d, g):
+            p_air = np.array([*(p_xy + sign * g * d), self.z + HOVER])
+            shape = _glide(p_air, p_table, down=sign < 0)
+            return shape, p_air, reachable(shape(np.linspace(0, 1, 30)), self.z).all()
+
+        g = rng.uniform(*g_range)
+        duration = rng.uniform(0.5, 0.8) / self.speed_scale
+        for d, extra in options:
+            if glide(d, g_range[1] + extra)[2]:
+                shape, p_air, ok = glide(d, g + extra)
+                if not ok:
+                    shape, p_air, _ = glide(d, g_range[1] + extra)
+                segs.append(Segment(kind, duration, shape, p_table if sign < 0 else p_air))
                 return
-        raise ValueError(f"no reachable glide onto the table point {np.round(p0_xy, 3).tolist()}")
+        raise ValueError(f"no reachable {'glide onto' if sign < 0 else 'lift from'} the table point {np.round(p_xy, 3).tolist()}")
+
+    def _descend(self, rng, p0_xy, heading, segs):
+        """Glide down onto p0 arriving along `heading` (rad).
+
+        The wanted arrival direction first, then turned away from it by growing angles until the air point
+        is reachable (near the workspace's border a person comes in from inside); near the robot a lifted
+        sponge is out of reach: glide in from farther away."""
+        options = [(np.array([np.cos(heading + t), np.sin(heading + t)]), e) for e in (0.0, 0.015, 0.03, 0.045) for t in _TURNS]
+        self._glide_segment(rng, "descend", np.asarray(p0_xy, float), options, (0.015, 0.03), -1, segs)
 
     def _lift(self, rng, p_xy, heading, segs):
         """Lift off along `heading` (follow-through) or, near the robot, up and back."""
-        p_table = np.array([*p_xy, self.z])
-        g_follow, g_back = rng.uniform(0.01, 0.03), rng.uniform(0.05, 0.06)
-        options = [(np.array([np.cos(heading + t), np.sin(heading + t)]), g_follow) for t in _TURNS]
-        options += [(np.array([-np.cos(t), np.sin(t)]), g_back) for t in _TURNS]
-        for d, g in options:
-            p_air = np.array([*(p_xy + g * d), self.z + HOVER])
-            shape = _glide(p_air, p_table, down=False)
-            if reachable(shape(np.linspace(0, 1, 30)), self.z).all():
-                segs.append(Segment("lift", rng.uniform(0.5, 0.8) / self.speed_scale, shape, p_air))
-                return
-        raise ValueError(f"no reachable lift from the table point {np.round(p_xy, 3).tolist()}")
-
-    def _air(self, p_from, p_to, segs):
-        length = np.linalg.norm(p_to - p_from)
-        segs.append(Segment("air", (0.3 + length / 0.15) / self.speed_scale, _line(p_from, p_to), np.asarray(p_to)))
+        options = [(np.array([np.cos(heading + t), np.sin(heading + t)]), 0.0) for t in _TURNS]
+        # Up and back: 5–6 cm instead of 1–3 (extra 0.04).
+        options += [(np.array([-np.cos(t), np.sin(t)]), 0.04) for t in _TURNS]
+        self._glide_segment(rng, "lift", np.asarray(p_xy, float), options, (0.01, 0.03), +1, segs)
 
     def _finish(self, rng, task, segs, params) -> Plan:
         params = dict(params, speed_scale=self.speed_scale)
@@ -242,15 +253,15 @@ class Teacher:
         m = pts.mean(axis=0)
         _, vecs = np.linalg.eigh(np.cov((pts - m).T) + 1e-12 * np.eye(2))
         u = vecs[:, 1]
-        if u[0] < 0:  # a canonical sign; the start end is drawn below
+        if u[1] < 0:  # start at the robot's left end (the rule flips for scribbles along x, the rarest)
             u = -u
         w = np.array([-u[1], u[0]])
         a, b = (pts - m) @ u, (pts - m) @ w
         h_u, h_w = sponge_reach(u), sponge_reach(w)
-        # Stroke ends: past the ink by an overshoot, or short of it by less than the sponge's reach.
-        # (The rectangle's reach along u shrinks off its centre line, hence no stopping short.)
-        a_lo = a.min() - rng.uniform(0.2, 1.0) * h_u
-        a_hi = a.max() + rng.uniform(0.2, 1.0) * h_u
+        # Stroke ends: past the ink by an overshoot (the rectangle's reach along u shrinks off its centre
+        # line, hence no stopping short).
+        a_lo = a.min() - rng.uniform(0.3, 0.8) * h_u
+        a_hi = a.max() + rng.uniform(0.3, 0.8) * h_u
         if a_hi - a_lo < 0.04:  # a blob: a person still wipes a few centimetres
             mid = 0.5 * (a_hi + a_lo)
             a_lo, a_hi = mid - 0.02, mid + 0.02
@@ -260,11 +271,12 @@ class Teacher:
         else:
             n_lanes = 1 + int(np.ceil((b_last - b_first) / (1.7 * h_w)))
             lanes = np.linspace(b_first, b_last, n_lanes)
-        if rng.random() < 0.5:
+        if w[0] < 0:  # the lane nearest the robot (largest x) first
             lanes = lanes[::-1]
-        ends = [a_lo, a_hi] if rng.random() < 0.5 else [a_hi, a_lo]
-        # Stroke k runs along lane k (extra strokes stay on the last lane); a short shift joins lanes.
-        n_strokes = int(rng.choice([2, 3, 4], p=[0.6, 0.3, 0.1])) if len(lanes) == 1 else len(lanes) + int(rng.random() < 0.3)
+        ends = [a_lo, a_hi]
+        # Stroke k runs along lane k (extra strokes stay on the last lane); a short shift joins lanes. An
+        # odd number of strokes ends the wipe at the scribble's right end: there, back, there.
+        n_strokes = max(3, len(lanes) + 1 - len(lanes) % 2)
         knots = [m + (ends[0] + rng.normal(0, 0.003)) * u + (lanes[0] + rng.normal(0, 0.002)) * w]
         for k in range(n_strokes):
             lane = min(k, len(lanes) - 1)
@@ -275,7 +287,7 @@ class Teacher:
         knots = clip_to_contact(np.array(knots))
         v_mean = rng.uniform(0.07, 0.14)
         first = knots[1] - knots[0]
-        start_dev = rng.uniform(-np.pi / 3, np.pi / 3)
+        start_dev = float(np.clip(rng.normal(0, np.deg2rad(8)), -np.deg2rad(15), np.deg2rad(15)))
         segs: list[Segment] = []
         self._descend(rng, knots[0], np.arctan2(first[1], first[0]) + start_dev, segs)
         for k0, k1 in zip(knots[:-1], knots[1:]):
@@ -284,52 +296,47 @@ class Teacher:
             segs.append(Segment("stroke", self._stroke_time(rng, p0, p1, v_mean), _line(p0, p1, jitter), p1))
         last = knots[-1] - knots[-2]
         self._lift(rng, knots[-1], np.arctan2(last[1], last[0]), segs)
-        params = {"n_strokes": len(knots) - 1, "n_lanes": len(lanes), "v_mean": v_mean,
+        params = {"n_strokes": n_strokes, "n_lanes": len(lanes), "v_mean": v_mean,
                   "start_deviation": start_dev, "main_direction": u.tolist()}
         return self._finish(rng, "wipe", segs, params)
 
     def plan_sweep(self, spec: DirtSpec, rng: np.random.Generator) -> Plan:
         lentils = spec.points()
         h_y = sponge_reach([0.0, 1.0])
-        y0, y1 = lentils[:, 1].min() + h_y, lentils[:, 1].max() - h_y
-        if y0 >= y1:
-            lanes = np.array([0.5 * (lentils[:, 1].min() + lentils[:, 1].max())])
-        else:
-            lanes = np.linspace(y0, y1, 1 + int(np.ceil((y1 - y0) / (1.7 * h_y))))
-        order = list(rng.permutation(len(lanes)))
-        if rng.random() < 0.1:  # go over one lane twice
-            order.append(order[int(rng.integers(len(order)))])
+        y_l = sweep_lane(lentils[:, 1], h_y) + rng.normal(0, 0.003)
         v_mean = rng.uniform(0.07, 0.14)
         segs: list[Segment] = []
-        deviations = []
-        for i, lane in enumerate(order):
-            y_l = lanes[lane] + rng.normal(0, 0.003)
-            near = np.abs(lentils[:, 1] - y_l) <= h_y + 0.01
-            x_behind = lentils[near, 0].min() if near.any() else lentils[:, 0].min()
-            start = clip_to_contact([x_behind - SPONGE_HALF[0] - rng.uniform(0.005, 0.02), y_l])[0]
-            end = clip_to_contact([SWEEP_END_X - rng.uniform(0.0, 0.004), y_l + rng.normal(0, 0.01)], front_margin=0.0)[0]
-            # The start direction varies: a control point off the line bends the first part sideways.
-            chord = end - start
-            normal = np.array([-chord[1], chord[0]])
-            c = start + 0.5 * chord + normal * rng.normal(0, 0.25)
-            c = clip_to_contact(c)[0]
-            d0 = c - start
-            heading0 = np.arctan2(d0[1], d0[0])
-            deviations.append(float(np.arctan2(d0[1], d0[0]) - np.arctan2(chord[1], chord[0])))
-            if i == 0:
-                self._descend(rng, start, heading0, segs)
-            else:
-                before = len(segs)
-                self._descend(rng, start, heading0, segs)
-                descend = segs.pop(before)
-                self._air(segs[-1].end, descend.shape(np.zeros(1))[0], segs)
-                segs.append(descend)
-            p0, pc, p1 = np.array([*start, self.z]), np.array([*c, self.z]), np.array([*end, self.z])
-            segs.append(Segment("stroke", self._stroke_time(rng, p0, p1, v_mean) * 1.1, _bezier(p0, pc, p1), p1))
-            d1 = p1[:2] - pc[:2]
-            self._lift(rng, end, np.arctan2(d1[1], d1[0]), segs)
-        params = {"n_strokes": len(order), "n_lanes": len(lanes), "v_mean": v_mean, "start_deviation": deviations[0]}
+        near = np.abs(lentils[:, 1] - y_l) <= h_y + 0.01
+        x_behind = lentils[near, 0].min() if near.any() else lentils[:, 0].min()
+        start = clip_to_contact([x_behind - SPONGE_HALF[0] - rng.uniform(0.005, 0.02), y_l])[0]
+        end = clip_to_contact([SWEEP_END_X - rng.uniform(0.0, 0.004), y_l + rng.normal(0, 0.005)], front_margin=0.0)[0]
+        # The start direction varies a little: a control point off the line bends the first part sideways.
+        chord = end - start
+        normal = np.array([-chord[1], chord[0]])
+        c = clip_to_contact(start + 0.5 * chord + normal * rng.normal(0, 0.06))[0]
+        d0 = c - start
+        deviation = float(np.arctan2(d0[1], d0[0]) - np.arctan2(chord[1], chord[0]))
+        self._descend(rng, start, np.arctan2(d0[1], d0[0]), segs)
+        p0, pc, p1 = np.array([*start, self.z]), np.array([*c, self.z]), np.array([*end, self.z])
+        segs.append(Segment("stroke", self._stroke_time(rng, p0, p1, v_mean) * 1.1, _bezier(p0, pc, p1), p1))
+        d1 = p1[:2] - pc[:2]
+        self._lift(rng, end, np.arctan2(d1[1], d1[0]), segs)
+        params = {"n_strokes": 1, "lane_y": float(y_l), "lentils_in_lane": int(near.sum()), "v_mean": v_mean,
+                  "start_deviation": deviation}
         return self._finish(rng, "sweep", segs, params)
+
+
+def sweep_lane(y, half_width: float) -> float:
+    """The centre (m) of the y window of ±`half_width` that holds the most of the lentils at y (n,).
+
+    Ties (a plateau of windows holding as many) take the middle of the first plateau, so the lane is
+    centred on the group it covers."""
+    y = np.sort(np.asarray(y, float))
+    candidates = np.linspace(y[0] - half_width, y[-1] + half_width, 401)
+    counts = (np.abs(y[None, :] - candidates[:, None]) <= half_width).sum(1)
+    first = int(np.argmax(counts))
+    last = first + int(np.argmin(counts[first:] == counts[first])) - 1 if (counts[first:] < counts[first]).any() else len(counts) - 1
+    return float(0.5 * (candidates[first] + candidates[last]))
 
 
 def covered_fraction(points, path_xy, yaw, in_contact=None) -> float:

@@ -55,7 +55,7 @@ class InkGrid:
 
 
 def rasterize(scribble: Scribble, grid: InkGrid | None = None) -> InkGrid:
-    """Draw the scribble's strokes with its pen width into `grid` (a new empty grid by default)."""
+    """Draw the scribble's strokes with its pen width, `amount` of ink, into `grid` (new empty by default)."""
     import cv2
 
     grid = InkGrid.empty() if grid is None else grid
@@ -69,6 +69,6 @@ def rasterize(scribble: Scribble, grid: InkGrid | None = None) -> InkGrid:
         rc = (grid.to_grid(stroke) + 0.5) * s - 0.5
         pts = np.round(rc * (1 << shift)).astype(np.int32).reshape(-1, 1, 2)
         cv2.polylines(canvas, [pts], isClosed=False, color=255, thickness=thickness, lineType=cv2.LINE_8, shift=shift)
-    coverage = canvas.reshape(ny, s, nx, s).mean(axis=(1, 3)) / 255.0
+    coverage = canvas.reshape(ny, s, nx, s).mean(axis=(1, 3)) * (scribble.amount / 255.0)
     grid.amount = np.maximum(grid.amount, coverage.astype(np.float32))
     return grid

@@ -5,6 +5,9 @@ Positions are in the robot root frame, metres, on the table plane::
     {"task": "wipe",  "scribble": {"strokes": [[[-0.22, 0.05], [-0.20, 0.09], ...], ...], "width": 0.006}}
     {"task": "sweep", "lentils": [[-0.21, 0.12], [-0.215, 0.125], ...]}
 
+A scribble may say ``"amount": 0.4`` (default 1): how much of a full pen line is left, for a scribble
+faded by earlier wiping.
+
 Dirt outside the workspace the robot can clean is an error (never silently clipped): a spec file is a
 statement of the experiment, and moving its dirt would change the experiment without saying so.
 """
@@ -49,10 +52,12 @@ WORKSPACE = Workspace(x=(-0.27, -0.19), y=(0.03, 0.25))
 
 @dataclass(frozen=True)
 class Scribble:
-    """Marker strokes: each stroke (n_points, 2) a polyline on the table; `width` the pen width, m."""
+    """Marker strokes: each stroke (n_points, 2) a polyline on the table; `width` the pen width, m;
+    `amount` the ink left in (0, 1] of a full line (a scribble faded by wiping)."""
 
     strokes: tuple[np.ndarray, ...]
     width: float = 0.006
+    amount: float = 1.0
 
 
 @dataclass(frozen=True)
@@ -75,6 +80,8 @@ class DirtSpec:
         if self.scribble is not None:
             out["scribble"] = {"strokes": [np.round(s, 6).tolist() for s in self.scribble.strokes],
                                "width": float(self.scribble.width)}
+            if self.scribble.amount != 1.0:
+                out["scribble"]["amount"] = float(self.scribble.amount)
         if self.lentils is not None:
             out["lentils"] = np.round(self.lentils, 6).tolist()
         if self.meta:
@@ -112,9 +119,9 @@ def dirt_from_dict(data, workspace: Workspace = WORKSPACE) -> DirtSpec:
         scribble = data.get("scribble")
         if not isinstance(scribble, dict) or "strokes" not in scribble:
             raise DirtSpecError('scribble: expected {"strokes": [[[x, y], ...], ...], "width": w}')
-        extra = sorted(set(scribble) - {"strokes", "width"})
+        extra = sorted(set(scribble) - {"strokes", "width", "amount"})
         if extra:
-            raise DirtSpecError(f"unknown key scribble.{extra[0]!r}; expected 'strokes' and 'width'")
+            raise DirtSpecError(f"unknown key scribble.{extra[0]!r}; expected 'strokes', 'width' and 'amount'")
         strokes_in = scribble["strokes"]
         if not isinstance(strokes_in, list) or not strokes_in:
             raise DirtSpecError("scribble.strokes: expected at least one stroke, got none")
@@ -125,7 +132,10 @@ def dirt_from_dict(data, workspace: Workspace = WORKSPACE) -> DirtSpec:
         width = scribble.get("width", 0.006)
         if isinstance(width, bool) or not isinstance(width, (int, float)) or not 0.001 <= width <= 0.03:
             raise DirtSpecError(f"scribble.width: expected a pen width between 0.001 and 0.03 m, got {width!r}")
-        spec = DirtSpec("wipe", scribble=Scribble(strokes, float(width)), meta=meta)
+        amount = scribble.get("amount", 1.0)
+        if isinstance(amount, bool) or not isinstance(amount, (int, float)) or not 0.0 < amount <= 1.0:
+            raise DirtSpecError(f"scribble.amount: expected the ink left as a fraction in (0, 1], got {amount!r}")
+        spec = DirtSpec("wipe", scribble=Scribble(strokes, float(width), float(amount)), meta=meta)
     else:
         if "lentils" not in data:
             raise DirtSpecError("lentils: expected a list of [x, y] lentil centres, got no 'lentils' key")

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from icub_drake.demonstrations.teacher import (
-    PHASES, SWEEP_END_X, YAW_RANGE, Teacher, covered_fraction, reachable, sponge_reach)
+    PHASES, SWEEP_END_X, YAW_RANGE, Teacher, covered_fraction, reachable, sponge_reach, sweep_lane)
 from icub_drake.dirt.sampling import sample_dirt
 from icub_drake.dirt.spec import DirtSpec, Scribble
 
@@ -59,13 +59,33 @@ def test_sweeps_end_with_the_sponge_edge_at_the_table_edge():
         assert start[0] < spec.points()[:, 0].min() or start[0] <= -0.284
 
 
-def test_human_variability_start_direction_and_strokes():
+def test_human_variability_within_bounds_and_decisions_fixed_by_the_dirt():
     plans = _plans("wipe")
     dev = np.array([p.params["start_deviation"] for _, p in plans])
-    assert dev.std() > 0.4  # radians: the start direction varies a lot
-    assert len({p.params["n_strokes"] for _, p in plans}) >= 3
+    assert 0.08 < dev.std() and np.abs(dev).max() <= np.deg2rad(15) + 1e-9  # radians: varies, within ±15°
+    assert all(p.params["n_strokes"] % 2 == 1 for _, p in plans)  # there, back, there: ends at the far end
     v = np.array([p.params["v_mean"] for _, p in plans])
     assert 0.07 <= v.min() and v.max() <= 0.14
+    # Redrawing the teacher's random choices for the same dirt moves the frames by millimetres, and never
+    # swaps where a wipe starts and ends (the first data set's teacher flipped a coin for it).
+    for seed in range(6):
+        spec = sample_dirt(np.random.default_rng(seed), "wipe")
+        firsts = []
+        for k in range(6):
+            try:
+                firsts.append(Teacher(Z).plan(spec, np.random.default_rng(100 + k)).approach[:2])
+            except ValueError:  # a draw that leaves the reachable region (the data set draws again)
+                pass
+        assert len(firsts) >= 3 and np.ptp(np.array(firsts), axis=0).max() < 0.03
+
+
+def test_a_sweep_takes_the_lane_with_most_lentils_in_one_stroke():
+    assert sweep_lane([0.10, 0.11, 0.12], 0.05) == pytest.approx(0.11, abs=1e-3)
+    assert sweep_lane([0.00, 0.01, 0.30, 0.31, 0.32], 0.05) == pytest.approx(0.31, abs=1e-3)
+    lentils = np.array([[-0.23, 0.05], [-0.235, 0.06], [-0.22, 0.07], [-0.23, 0.22]])
+    plan = Teacher(Z).plan(DirtSpec("sweep", lentils=lentils), np.random.default_rng(0))
+    (stroke,) = [s for s in plan.segments if s.kind == "stroke"]
+    assert plan.params["lentils_in_lane"] == 3 and abs(stroke.end[1] - 0.06) < 0.02
 
 
 def test_same_rng_same_plan_and_speed_scale_slows():

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from icub_drake.dirt.ink import CELL, InkGrid, rasterize
+from icub_drake.dirt.partial import MIN_LEFT, partly_cleaned
 from icub_drake.dirt.sampling import LENTIL_DIAMETER, sample_dirt, sample_lentils, sample_scribble
 from icub_drake.dirt.spec import WORKSPACE, DirtSpecError, Scribble, dirt_from_dict, load_dirt_spec, save_dirt_spec
 
@@ -40,6 +41,7 @@ def test_the_design_doc_examples_load():
         ({"task": "wipe", "scribble": {"strokes": [[[-0.2, 0.1], [-0.21, 0.1]]], "colour": "red"}}, r"unknown key scribble.'colour'"),
         ({"task": "sweep", "lentils": [[-0.2, 0.1], [-0.40, 0.1]]}, r"dirt point \(-0.400, 0.100\) m is outside the workspace the robot can clean"),
         ({"task": "sweep", "lentils": [[float("nan"), 0.1]]}, "points must be finite"),
+        ({"task": "wipe", "scribble": {"strokes": [[[-0.2, 0.1], [-0.21, 0.1]]], "amount": 0}}, r"scribble.amount: expected the ink left as a fraction in \(0, 1\], got 0"),
     ],
 )
 def test_bad_specs_are_named(data, message):
@@ -97,3 +99,29 @@ def test_rasterised_ink_has_the_pen_width_and_length():
     assert column[(ys > 0.06) & (ys < 0.14)].min() == pytest.approx(1.0)
     assert grid.amount[:, abs(xs - x) > 0.006].max() == 0.0
     assert InkGrid.empty().total() == 0.0
+
+
+def test_a_faded_scribble_round_trips_and_rasterises_scaled(tmp_path):
+    stroke = np.array([[-0.23, 0.10], [-0.23, 0.16]])
+    full, faded = (dirt_from_dict({"task": "wipe", "scribble": {"strokes": [stroke.tolist()], **extra}})
+                   for extra in ({}, {"amount": 0.4}))
+    assert "amount" not in full.to_dict()["scribble"]  # the default stays implicit: old files read the same
+    assert load_dirt_spec(save_dirt_spec(faded, tmp_path / "d.json")).scribble.amount == 0.4
+    assert rasterize(faded.scribble).amount.max() == pytest.approx(0.4 * rasterize(full.scribble).amount.max())
+
+
+@pytest.mark.parametrize("task", ["wipe", "sweep"])
+def test_a_partly_cleaned_table_keeps_some_dirt_inside_the_workspace(task):
+    for seed in range(20):
+        rng = np.random.default_rng(seed)
+        spec = sample_dirt(rng, task)
+        part = partly_cleaned(spec, rng)
+        assert part.meta["partly_cleaned"] and part.task == task
+        again = dirt_from_dict(part.to_dict())  # a valid spec: inside the workspace, strokes of 2+ points
+        assert len(again.points()) >= max(3 if task == "sweep" else 2, MIN_LEFT * len(spec.points()) - 1)
+        assert len(again.points()) <= len(spec.points())
+        if task == "wipe":
+            assert 0.35 - 1e-9 <= part.scribble.amount <= 1.0
+    lentils = sample_dirt(np.random.default_rng(0), "sweep")
+    thinned = [len(partly_cleaned(lentils, np.random.default_rng(k)).lentils) for k in range(20)]
+    assert min(thinned) < len(lentils.lentils)  # a band does clear lentils
