@@ -8,6 +8,10 @@ STAMP  := $(VENV)/.installed
 RUN    ?= runs/demo
 # Locally `make test` runs the fast suite; under CI (CI=true) the slow-marked tests run too.
 MARKERS ?= $(if $(filter true,$(CI)),,not slow)
+# CI also installs the optional Ray extra, so the test that runs a campaign through a local Ray instance
+# runs there (it skips with a message where Ray is missing).
+EXTRAS ?= $(if $(filter true,$(CI)),dev$(COMMA)ray,dev)
+COMMA  := ,
 
 .PHONY: demo test test-all diagrams bench system-deps clean
 
@@ -15,7 +19,7 @@ $(STAMP): pyproject.toml
 	@command -v $(PYTHON) >/dev/null || { echo "error: $(PYTHON) not found (this project needs Python 3.11)"; exit 1; }
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/pip install --quiet --upgrade pip
-	$(BIN)/pip install --quiet -e '.[dev]'
+	$(BIN)/pip install --quiet -e '.[$(EXTRAS)]'
 	@touch $@
 
 # Graphviz renders diagram pictures; without it the SVG step says so and the rest works.

@@ -4,8 +4,9 @@
 
 Each seed samples its dirt (``sample_dirt(default_rng(seed), task)``) and runs 3 passes without video or
 replay. Writes ``benchmarks/targets_<task>_<frames>.csv`` (one row per episode) and ``.md`` (the summary:
-medians and the fraction of episodes meeting each target). A campaign tool proper is issue 7's
-``icub-drake evaluate``; this script is the measurement behind the README's table.
+medians and the fraction of episodes meeting each target). The campaign tool proper is issue 7's
+``icub-drake evaluate`` (resumable, several conditions, Wilson intervals); this script, the measurement
+behind the README's table, runs the same episode function (`icub_drake.campaign.episode.run_episode`).
 """
 
 from __future__ import annotations
@@ -14,37 +15,15 @@ import argparse
 import csv
 import datetime
 import io
-import multiprocessing as mp
 import os
 import platform
-import warnings
 
 import numpy as np
 
+from icub_drake.campaign.episode import EpisodeJob
+from icub_drake.campaign.executors import LocalProcesses, run_jobs
 from icub_drake.io import write_atomic
-
-
-def one(job):
-    task, frames, seed = job
-    warnings.simplefilter("ignore")
-    from icub_drake.config import load_scenario
-    from icub_drake.dirt.sampling import sample_dirt
-    from icub_drake.simulate import load_models, make_estimator, simulate_episode
-
-    try:
-        scenario = load_scenario()
-        estimator, uses_dirt = make_estimator(frames, task, scenario, seed)
-        m = simulate_episode(scenario, sample_dirt(np.random.default_rng(seed), task), estimator, uses_dirt,
-                             load_models(), passes=3, seed=seed, progress=False)
-    except Exception as exc:  # a failed episode is a row, never dropped
-        return {"seed": seed, "error": f"{type(exc).__name__}: {exc}"}
-    key = "ink_removed_fraction" if task == "wipe" else "lentils_in_bin_fraction"
-    p = m["passes"]
-    return {"seed": seed, "error": "", "pass1": p[0][key], "pass2": p[1][key], "pass3": p[2][key],
-            "off_table": p[2]["lentils_off_table_fraction"], "max_force_N": max(x["max_contact_force_N"] for x in p),
-            "tracking_rms_mm": 1e3 * max(x["tracking_error_rms_m"] for x in p),
-            "arm_table_contacts": sum(x["arm_table_contact_samples"] for x in p),
-            "task_correct": all(t == task for t in m["task_predicted"]), "realtime_factor": m["realtime_factor"]}
+from icub_drake.simulate import DEFAULT_CHECKPOINT, DEFAULT_TPGMM
 
 
 def main() -> None:
@@ -55,17 +34,13 @@ def main() -> None:
     parser.add_argument("--workers", type=int, default=2)
     args = parser.parse_args()
     start, stop = (int(v) for v in args.seeds.split(":"))
-    jobs = [(args.task, args.frames, s) for s in range(start, stop)]
-    # One process per episode (maxtasksperchild=1) and results collected as they come: a worker that
-    # dies (Drake aborts the process on some internal failures) costs its episode, not the campaign.
+    checkpoint = str(DEFAULT_CHECKPOINT) if args.frames == "cnn" else None
+    jobs = [EpisodeJob(args.task, args.frames, s, 3, str(DEFAULT_TPGMM), checkpoint=checkpoint)
+            for s in range(start, stop)]
+    # The campaign tool's episode function and executor (`icub-drake evaluate` is the full tool): one
+    # spawned process per episode, so a worker that dies costs its episode, not the campaign.
     rows = []
-    with mp.get_context("spawn").Pool(args.workers, maxtasksperchild=1) as pool:
-        pending = {job[2]: pool.apply_async(one, (job,)) for job in jobs}
-        for seed, result in pending.items():
-            try:
-                rows.append(result.get(timeout=900))
-            except Exception as exc:  # noqa: BLE001 - a lost worker or a timeout is recorded, not raised
-                rows.append({"seed": seed, "error": f"{type(exc).__name__}: {exc}"})
+    run_jobs(jobs, LocalProcesses(args.workers), lambda job, row: rows.append(row))
     rows.sort(key=lambda r: r["seed"])
     stem = f"benchmarks/targets_{args.task}_{args.frames}"
     fields = sorted({k for r in rows for k in r}, key=lambda k: (k != "seed", k))
@@ -74,12 +49,12 @@ def main() -> None:
     writer.writeheader()
     writer.writerows(rows)
     write_atomic(stem + ".csv", buf.getvalue())
-    ok = [r for r in rows if not r["error"]]
+    ok = [r for r in rows if r["status"] == "complete"]
     col = lambda k: np.array([r[k] for r in ok], float)  # noqa: E731
     final_target, first_target = (0.95, 0.70) if args.task == "wipe" else (0.90, None)
     lines = [f"`.venv/bin/python benchmarks/episode_targets.py --task {args.task} --frames {args.frames} --seeds {args.seeds}` "
              f"({datetime.date.today()}, {platform.machine()}, {os.cpu_count()} cores, {args.workers} workers): "
-             f"{len(ok)} of {len(rows)} episodes ran" + (f"; failed seeds: {[r['seed'] for r in rows if r['error']]}" if len(ok) < len(rows) else "") + ".",
+             f"{len(ok)} of {len(rows)} episodes ran" + (f"; failed or diverged seeds: {[r['seed'] for r in rows if r['status'] != 'complete']}" if len(ok) < len(rows) else "") + ".",
              "", "| figure | median | min | max | target | episodes meeting it |", "|---|---|---|---|---|---|"]
 
     def row(name, values, target, better):

@@ -19,6 +19,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "evaluate-estimator": ("icub_drake.commands.evaluate_estimator", "Table I, task accuracy, trajectory AME and Fig. 6 of a checkpoint"),
     "demos": ("icub_drake.commands.demos", "generate the dataset of scripted kinesthetic demonstrations"),
     "simulate": ("icub_drake.commands.simulate", "run a cleaning episode: look, predict, execute for each pass"),
+    "evaluate": ("icub_drake.commands.evaluate", "a resumable campaign of seeded episodes per task and condition, summarised"),
     "overlay": ("icub_drake.commands.overlay", "draw a demonstration's frames and trajectory on its image (Fig. 5)"),
 }
 

@@ -1,0 +1,77 @@
+"""`icub-drake evaluate`: a campaign of seeded episodes per task and condition, resumable, summarised.
+
+    icub-drake evaluate --task both --episodes 20 --conditions cnn,truth,blind --workers 2 --out runs/campaign
+
+Writes DIR/episodes.csv (a row per episode, as each finishes), DIR/campaign.json, DIR/summary.json,
+DIR/summary.md and DIR/cleaned_vs_pass.png (see `icub_drake.evaluate`). Rerun the same command to resume.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shlex
+from pathlib import Path
+
+CONDITION_HELP = ("cnn: the shipped estimator (--ckpt); truth: the teacher's frames for the remaining dirt; "
+                  "blind: the true task and the mean training frames at the workspace centre, image ignored; "
+                  "paper: the paper's two-AlexNet estimator (--paper-ckpt)")
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--task", choices=("wipe", "sweep", "both"), required=True)
+    parser.add_argument("--episodes", type=int, required=True, help="episodes per task and condition")
+    parser.add_argument("--seed-start", type=int, default=0,
+                        help="episode e uses seed SEED_START + e for its dirt and estimator (default 0)")
+    parser.add_argument("--conditions", default="cnn,truth,blind", help=f"comma-separated; {CONDITION_HELP}")
+    parser.add_argument("--workers", type=int, default=os.cpu_count() or 1,
+                        help="episodes at once (default: the CPU count); with --ray, tasks in flight")
+    parser.add_argument("--ray", metavar="ADDRESS",
+                        help="run episodes as Ray tasks on this cluster ('local' starts a local instance); "
+                             "needs the 'ray' extra")
+    parser.add_argument("--ckpt",
+                        help="checkpoint of the cnn condition (default: models/estimator/default.safetensors)")
+    parser.add_argument("--paper-ckpt", help="checkpoint of arch 'paper', needed by the paper condition")
+    parser.add_argument("--tpgmm", help="TP-GMMs npz (default: models/estimator/tpgmm.npz)")
+    parser.add_argument("--passes", type=int, default=3)
+    parser.add_argument("--timing", choices=("default", "short"), default="default",
+                        help="pass timing; 'short' (5.7 s passes) is for smoke runs, not comparable figures")
+    parser.add_argument("--scenario", default="default")
+    parser.add_argument("--episode-timeout", type=float, default=900.0,
+                        help="seconds before a running episode is killed and recorded as failed (default 900)")
+    parser.add_argument("--retry-failed", action="store_true",
+                        help="rerun episodes recorded as failed (diverged ones are results and are kept)")
+    parser.add_argument("--out", required=True, help="campaign folder (rerun into it to resume)")
+
+
+def command_line(args) -> str:
+    """The canonical command for these arguments (written on top of summary.md)."""
+    parts = ["icub-drake", "evaluate", "--task", args.task, "--episodes", str(args.episodes),
+             "--seed-start", str(args.seed_start), "--conditions", args.conditions, "--passes", str(args.passes)]
+    for flag, value in (("--ckpt", args.ckpt), ("--paper-ckpt", args.paper_ckpt), ("--tpgmm", args.tpgmm),
+                        ("--ray", args.ray)):
+        if value:
+            parts += [flag, value]
+    if args.timing != "default":
+        parts += ["--timing", args.timing]
+    if args.scenario != "default":
+        parts += ["--scenario", args.scenario]
+    parts += ["--workers", str(args.workers), "--out", args.out]
+    return shlex.join(parts)
+
+
+def run(args) -> int:
+    from icub_drake.evaluate import DEFAULT_CHECKPOINT, DEFAULT_TPGMM, CampaignConfig, run_campaign
+
+    config = CampaignConfig(
+        tasks=("wipe", "sweep") if args.task == "both" else (args.task,), episodes=args.episodes,
+        conditions=tuple(c.strip() for c in args.conditions.split(",") if c.strip()), seed_start=args.seed_start,
+        passes=args.passes, workers=args.workers, ray=args.ray, checkpoint=args.ckpt or str(DEFAULT_CHECKPOINT),
+        paper_checkpoint=args.paper_ckpt, tpgmm=args.tpgmm or str(DEFAULT_TPGMM), scenario=args.scenario,
+        timing=args.timing, episode_timeout=args.episode_timeout, retry_failed=args.retry_failed)
+    result = run_campaign(config, args.out, command=command_line(args))
+    print(f"{result.ran} episodes ran, {result.skipped} of {result.planned} were already in {args.out}/episodes.csv"
+          + ("; interrupted" if result.interrupted else ""))
+    print((Path(args.out) / "summary.md").read_text())
+    print(f"wrote {args.out}/episodes.csv, summary.md, summary.json, cleaned_vs_pass.png, campaign.json")
+    return 130 if result.interrupted else 0
