@@ -32,6 +32,9 @@ def _stroke(rng: np.random.Generator, start: np.ndarray, length: float, workspac
             to_center = workspace.center - points[-1]
             heading = np.arctan2(to_center[1], to_center[0]) + rng.uniform(-0.5, 0.5)
             nxt = points[-1] + _STEP * np.array([np.cos(heading), np.sin(heading)])
+            # In a corner the turned step can still leave by a fraction of a millimetre: stay inside, as
+            # the spec's loader requires of every point.
+            nxt = np.clip(nxt, [workspace.x[0], workspace.y[0]], [workspace.x[1], workspace.y[1]])
         points.append(nxt)
     return np.array(points)
 

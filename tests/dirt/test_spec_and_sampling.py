@@ -125,3 +125,11 @@ def test_a_partly_cleaned_table_keeps_some_dirt_inside_the_workspace(task):
     lentils = sample_dirt(np.random.default_rng(0), "sweep")
     thinned = [len(partly_cleaned(lentils, np.random.default_rng(k)).lentils) for k in range(20)]
     assert min(thinned) < len(lentils.lentils)  # a band does clear lentils
+
+
+def test_every_sampled_point_stays_inside_the_workspace_through_a_spec_file():
+    # The first data sets held a few scribbles whose corner steps left the workspace by < 1 mm, which the
+    # spec loader (rightly) refused when the demos' dirt.json files were read back.
+    for seed in range(300):
+        spec = sample_dirt(np.random.default_rng(seed), "wipe")
+        dirt_from_dict(spec.to_dict())
