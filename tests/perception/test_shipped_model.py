@@ -1,9 +1,9 @@
 """The shipped estimator (models/estimator/) on images these tests render: EyeView + sampled dirt, labelled
 by the scripted teacher's plan (`devdata`). Tolerances (stated in models/estimator/README.md): every task
-right; every sweep frame within 5 cm; every wipe frame within 20 cm; mean position error over the set
-≤ 7 cm. Wipe frames get only a loose bound: the teacher starts a wipe at either end of the scribble at
-random, so no estimator can place them better than about half the scribble's span (the test split's
-floor for wipes is 7.1 cm, see models/estimator/README.md); this set measured 5.4 cm when shipped."""
+right; every sweep frame within 3 cm; every frame within 10 cm; mean position error over the set ≤ 3 cm
+(2.0 cm when shipped; the test split's mean is 1.7 cm, see models/estimator/README.md). A wipe's frames
+get the looser bound: the intermediate frame lies where the middle stroke is at mid-time, which the
+demonstrator's speed changes move by a centimetre or two."""
 
 from pathlib import Path
 
@@ -37,7 +37,7 @@ def test_shipped_estimator_gets_task_and_frames(rendered):
         pos, _ = frame_errors(pred, frames)
         pos_errs.append(pos)
         if TASKS[task] == "sweep":
-            assert pos.max() <= 0.05, (pred.round(3).tolist(), frames.round(3).tolist())
-        assert pos.max() <= 0.20, (pred.round(3).tolist(), frames.round(3).tolist())
-    assert np.mean(pos_errs) <= 0.07, np.round(pos_errs, 3).tolist()
+            assert pos.max() <= 0.03, (pred.round(3).tolist(), frames.round(3).tolist())
+        assert pos.max() <= 0.10, (pred.round(3).tolist(), frames.round(3).tolist())
+    assert np.mean(pos_errs) <= 0.03, np.round(pos_errs, 3).tolist()
     assert (SHIPPED.parent / "tpgmm.npz").exists()
