@@ -3,8 +3,11 @@
 The robot looks at the table again before passes 2 and 3, so the estimator must read a half-wiped
 scribble or a thinned-out pile of lentils as well as a fresh one. The first data set held fresh dirt only,
 and the CNN trained on it called a half-wiped scribble "sweep" (README, episode campaigns). This module
-makes such tables for the data set: a band the size of a sponge's path is cleared across the dirt, and
-what is left of a scribble is faded by the passages that did not quite clear it.
+makes such tables for the data set: one to three bands the size of a sponge's path are cleared across
+the dirt, and what is left of a scribble is faded by the passages that did not quite clear it — down to
+the faint traces a pass leaves (0.4 of the ink after one passage of the pressure-gated rule, 0.16 after
+two). With fading only to 35 % and one band, the network trained on them still called a scribble faded
+to 15 % "sweep" in 6 of 6 probes, so late passes ran the sweeping model.
 """
 
 from __future__ import annotations
@@ -13,10 +16,11 @@ import numpy as np
 
 from icub_drake.dirt.spec import DirtSpec, Scribble
 
-BAND_LENGTH = (0.03, 0.12)  # m, along the dirt's main direction
+BAND_LENGTH = (0.03, 0.15)  # m, along the dirt's main direction
 BAND_WIDTH = (0.04, 0.10)  # m, across it: from the sponge's short side to most of its long side
-AMOUNT = (0.35, 1.0)  # ink left where the band missed: 0.4 after one passage of the pressure-gated rule
-MIN_LEFT = 0.15  # of the points: a band that clears more than this leaves too little to be a task
+BANDS = (1, 3)  # cleared bands, inclusive
+AMOUNT = (0.12, 1.0)  # ink left where the bands missed, drawn log-uniformly (faint traces as often as halves)
+MIN_LEFT = 0.05  # of the points: bands that clear more than this leave too little to be a task
 
 
 def _band_mask(points: np.ndarray, rng: np.random.Generator) -> np.ndarray:
@@ -37,17 +41,18 @@ def _runs(stroke: np.ndarray, keep: np.ndarray) -> list[np.ndarray]:
 
 
 def partly_cleaned(spec: DirtSpec, rng: np.random.Generator, attempts: int = 5) -> DirtSpec:
-    """`spec` with a sponge-sized band cleared across it; a scribble's remaining ink is also faded.
+    """`spec` with 1–3 sponge-sized bands cleared across it; a scribble's remaining ink is also faded.
 
-    Keeps at least MIN_LEFT of the points (and 3 lentils or a 2-point stroke); when `attempts` bands
-    all clear too much, the band is skipped and only the fading applies (for a sweep: `spec` itself)."""
+    Keeps at least MIN_LEFT of the points (and 3 lentils or a 2-point stroke); a band that would clear
+    too much is drawn again, up to `attempts` times, then skipped (for a sweep with no band: `spec`)."""
     points = spec.points()
-    for _ in range(attempts):
-        keep = ~_band_mask(points, rng)
-        if keep.mean() >= MIN_LEFT and keep.sum() >= 3:
-            break
-    else:
-        keep = np.ones(len(points), bool)
+    keep = np.ones(len(points), bool)
+    for _ in range(int(rng.integers(BANDS[0], BANDS[1] + 1))):
+        for _ in range(attempts):
+            trial = keep & ~_band_mask(points, rng)
+            if trial.mean() >= MIN_LEFT and trial.sum() >= 3:
+                keep = trial
+                break
     if spec.task == "sweep":
         return DirtSpec("sweep", lentils=spec.lentils[keep], meta=dict(spec.meta, partly_cleaned=True))
     pieces, start = [], 0
@@ -56,6 +61,6 @@ def partly_cleaned(spec: DirtSpec, rng: np.random.Generator, attempts: int = 5) 
         start += len(stroke)
     if not pieces:
         pieces = list(spec.scribble.strokes)
-    amount = float(rng.uniform(*AMOUNT)) * spec.scribble.amount
+    amount = float(np.exp(rng.uniform(*np.log(AMOUNT)))) * spec.scribble.amount
     return DirtSpec("wipe", scribble=Scribble(tuple(pieces), spec.scribble.width, amount),
                     meta=dict(spec.meta, partly_cleaned=True))

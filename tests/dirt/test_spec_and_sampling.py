@@ -121,7 +121,7 @@ def test_a_partly_cleaned_table_keeps_some_dirt_inside_the_workspace(task):
         assert len(again.points()) >= max(3 if task == "sweep" else 2, MIN_LEFT * len(spec.points()) - 1)
         assert len(again.points()) <= len(spec.points())
         if task == "wipe":
-            assert 0.35 - 1e-9 <= part.scribble.amount <= 1.0
+            assert 0.12 - 1e-9 <= part.scribble.amount <= 1.0
     lentils = sample_dirt(np.random.default_rng(0), "sweep")
     thinned = [len(partly_cleaned(lentils, np.random.default_rng(k)).lentils) for k in range(20)]
     assert min(thinned) < len(lentils.lentils)  # a band does clear lentils
