@@ -23,6 +23,8 @@ import hashlib
 import json
 import os
 import platform
+import signal
+import threading
 import warnings
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -307,6 +309,11 @@ def run_campaign(config: CampaignConfig, out, *, command: str = "", progress: bo
         bar.update(1)
         bar.set_postfix_str(_describe(row, config.passes))
 
+    # `kill` (SIGTERM) stops a campaign as Ctrl-C does: by default it would end this process at once and
+    # leave its episode processes running, orphaned, to the end of their episodes.
+    previous_handler = signal.getsignal(signal.SIGTERM) if _main_thread() else None
+    if previous_handler is not None:
+        signal.signal(signal.SIGTERM, _interrupt)
     try:
         if jobs:
             if executor is None:
@@ -316,7 +323,18 @@ def run_campaign(config: CampaignConfig, out, *, command: str = "", progress: bo
         result.interrupted = True
     finally:
         bar.close()
+        if previous_handler is not None:
+            signal.signal(signal.SIGTERM, previous_handler)
     result.summaries = write_summary(out, results.read_episodes(csv_path, cols), config.passes, command)
     runs[-1] |= {"ran": result.ran, "interrupted": result.interrupted, "finished": _now()}
     write_atomic(json_path, json.dumps({"format": FORMAT, **record, "runs": runs}, indent=1))
     return result
+
+
+def _interrupt(signum, frame):
+    raise KeyboardInterrupt(f"signal {signum}")
+
+
+def _main_thread() -> bool:
+    """Signal handlers can only be set from the main thread (a notebook or a test may call from another)."""
+    return threading.current_thread() is threading.main_thread()

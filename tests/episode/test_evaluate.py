@@ -10,6 +10,7 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -285,6 +286,36 @@ def test_a_killed_campaign_resumes_with_only_the_remaining_episodes(tmp_path, ti
     assert resumed.keys() == reference.keys()
     assert all(same_figures(resumed[key], reference[key]) for key in reference)  # as if never interrupted
     assert len(json.loads((out / "campaign.json").read_text())["runs"]) == 2
+
+
+def test_a_terminated_campaign_stops_its_episode_processes(tmp_path, tiny):
+    # `kill PID` (SIGTERM to the campaign alone, not its group) once left the episodes running, orphaned.
+    out = tmp_path / "t"
+    cmd = [sys.executable, "-m", "icub_drake.cli", "evaluate", "--task", "wipe", "--episodes", "2", "--conditions",
+           "blind", "--passes", "1", "--timing", "short", "--tpgmm", tiny.tpgmm, "--workers", "2", "--out", str(out)]
+    proc = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+
+    def episodes():  # the campaign's episode processes (not multiprocessing's resource tracker)
+        listing = subprocess.run(["pgrep", "-P", str(proc.pid)], capture_output=True, text=True).stdout.split()
+        return [int(p) for p in listing if "spawn_main" in Path(f"/proc/{p}/cmdline").read_text(errors="replace")]
+
+    while len(children := episodes()) < 2:
+        assert proc.poll() is None and time.monotonic() < deadline, proc.stderr.read() if proc.poll() else "no child"
+        time.sleep(0.2)
+    proc.terminate()
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    time.sleep(0.5)
+    alive = []
+    for pid in children:
+        try:
+            os.kill(pid, 0)
+            alive.append(pid)
+        except ProcessLookupError:
+            pass
+    assert not alive, f"episode processes {alive} outlived the campaign"
+    assert (out / "summary.md").is_file()
 
 
 def test_retry_failed_reruns_only_the_failed_episodes(tmp_path, tiny):
