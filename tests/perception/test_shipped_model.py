@@ -41,3 +41,24 @@ def test_shipped_estimator_gets_task_and_frames(rendered):
         assert pos.max() <= 0.10, (pred.round(3).tolist(), frames.round(3).tolist())
     assert np.mean(pos_errs) <= 0.03, np.round(pos_errs, 3).tolist()
     assert (SHIPPED.parent / "tpgmm.npz").exists()
+
+
+def test_faint_partly_wiped_scribbles_are_still_read_as_wipe():
+    # What the eye sees before passes 2 and 3. The first network trained with partly cleaned tables
+    # (faded only to 35 %) called every scribble faded to 15 % "sweep", so late passes swept. This one
+    # reads 59 of 60 such probes as "wipe" (amount 0.1-0.3, 5-100 % of the strokes, seeds 500-511);
+    # here 12 of them, allowing the one miss (seed 500 at 15 % ink, whole strokes).
+    from icub_drake.dirt.sampling import sample_dirt
+    from icub_drake.dirt.spec import DirtSpec, Scribble
+    from icub_drake.eye_view import EyeView
+    from icub_drake.perception import load_estimator
+
+    est, view = load_estimator(SHIPPED), EyeView()
+    calls = []
+    for amount, keep in ((0.15, 1.0), (0.15, 0.1), (0.3, 0.3)):
+        for seed in (500, 501, 502, 503):
+            scribble = sample_dirt(np.random.default_rng(seed), "wipe").scribble
+            strokes = tuple(s[: max(2, int(len(s) * keep))] for s in scribble.strokes)
+            task, _ = est(view.render(DirtSpec("wipe", scribble=Scribble(strokes, 0.006, amount))))
+            calls.append((task, seed, amount, keep))
+    assert sum(c[0] == "wipe" for c in calls) >= len(calls) - 1, [c for c in calls if c[0] != "wipe"]
