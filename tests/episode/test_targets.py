@@ -14,13 +14,11 @@ from icub_drake.simulate import DEFAULT_CHECKPOINT, DEFAULT_TPGMM, load_models, 
 
 pytestmark = [pytest.mark.slow, pytest.mark.skipif(not DEFAULT_TPGMM.is_file(), reason=f"{DEFAULT_TPGMM} not shipped")]
 
-# Sweeping misses its targets (README, "Closed loop"): the teacher's multi-lane sweeps lift the sponge
-# inside the contact span, and the TP-GMM's mean path blends lifts and strokes. Kept as known failures
-# that report when they start to pass.
-SWEEP_SHORT = pytest.mark.xfail(reason="sweeping: median 64 % of lentils in the bin, target 90 %", strict=False)
-# With the CNN the wiping targets are just missed (median 94.0 % after 3 passes over 20 seeds): the CNN
-# calls a partly wiped scribble "sweep", so later passes run the sweeping model.
-CNN_WIPE_SHORT = pytest.mark.xfail(reason="the CNN misreads partly wiped tables as lentils", strict=False)
+# Sweeping misses its targets (README, "Closed loop"; benchmarks/sweep_diagnosis.py): near the table edge
+# the arm can only hold the flat sponge turned by 60-70°, so it ploughs lentils sideways instead of into
+# the bin, and it lands on the lentils farthest from the robot. Kept as known failures that report when
+# they start to pass.
+SWEEP_SHORT = pytest.mark.xfail(reason="sweeping: lentils in the bin below the 90 % target", strict=False)
 
 
 def episodes(scenario, frames, task, seeds):
@@ -52,8 +50,7 @@ def test_three_passes_with_ground_truth_frames_meet_the_targets(scenario, task, 
 
 
 @pytest.mark.skipif(not DEFAULT_CHECKPOINT.is_file(), reason=f"{DEFAULT_CHECKPOINT} not shipped")
-@pytest.mark.parametrize("task, seeds", [pytest.param("wipe", (103,), marks=CNN_WIPE_SHORT),
-                                         pytest.param("sweep", (104,), marks=SWEEP_SHORT)])
+@pytest.mark.parametrize("task, seeds", [("wipe", (103,)), pytest.param("sweep", (104,), marks=SWEEP_SHORT)])
 def test_three_passes_with_the_shipped_cnn_meet_the_targets(scenario, task, seeds):
     runs = episodes(scenario, "cnn", task, seeds)
     assert all(m["task_predicted"] == [task] * 3 for m in runs)
