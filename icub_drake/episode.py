@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from pydrake.systems.analysis import Simulator
-from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.framework import Diagram, DiagramBuilder, EventStatus
 
 from icub_drake.config import Scenario
 from icub_drake.dirt.ink import InkGrid
@@ -166,6 +166,27 @@ def _tracking_sample(episode: Episode, context, record: PassRecord) -> None:
     actual = sponge_face_frame(station).CalcPoseInWorld(plant_context).translation()
     desired = episode.diagram.GetOutputPort("trajectory_source.X_WE_desired").Eval(context).translation()
     record.tracking.append(float(np.linalg.norm(actual - desired)))
+
+
+NOT_FINITE = "the plant state is not finite"
+
+
+def watch_for_divergence(episode: Episode, simulator: Simulator) -> None:
+    """Stop `simulator` with a RuntimeError naming `NOT_FINITE` after any step that leaves NaN or infinity
+    in the plant's state (lentils squeezed under the sponge can blow up).
+
+    Without it the next step hands the state to Drake's gravity compensation, whose SetPositions aborts
+    the whole process (a campaign measured it: "condition 'AllFinite(q)' failed"); the monitor runs after
+    every step, before that. `simulate_episode` reports the error as a "diverged" episode."""
+    plant = episode.station.plant
+
+    def monitor(root_context):
+        x = plant.GetPositionsAndVelocities(plant.GetMyContextFromRoot(root_context))
+        if np.isfinite(x).all():
+            return EventStatus.Succeeded()
+        return EventStatus.Failed(plant, f"{NOT_FINITE} at t = {root_context.get_time():.3f} s")
+
+    simulator.set_monitor(monitor)
 
 
 def run_pass(episode: Episode, simulator: Simulator, k: int, sample_dt: float = 0.02, on_sample=None,

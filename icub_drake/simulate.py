@@ -29,7 +29,7 @@ import yaml
 import icub_drake
 from icub_drake.config import REPO_ROOT, Scenario, scenario_to_dict
 from icub_drake.dirt.spec import DirtSpec, save_dirt_spec
-from icub_drake.episode import Episode, build_episode, run_pass
+from icub_drake.episode import NOT_FINITE, Episode, build_episode, run_pass, watch_for_divergence
 from icub_drake.io import write_atomic, write_png
 from icub_drake.systems.press_torque import SimulationDiverged
 
@@ -119,6 +119,7 @@ def simulate_episode(scenario: Scenario, spec: DirtSpec, estimator, uses_dirt: b
     episode = build_episode(scenario, spec, estimator, models, uses_dirt=uses_dirt, overview=video and out is not None,
                             meshcat=meshcat, timing=PassTiming() if timing is None else timing)
     simulator = Simulator(episode.diagram, episode.context)
+    watch_for_divergence(episode, simulator)
     context = simulator.get_mutable_context()
     if meshcat is not None:
         episode.visualizer.StartRecording(False)
@@ -145,6 +146,11 @@ def simulate_episode(scenario: Scenario, spec: DirtSpec, estimator, uses_dirt: b
         status = "interrupted"
     except SimulationDiverged as exc:
         status = f"diverged: {exc}"
+    except RuntimeError as exc:
+        # The monitor's stop (see watch_for_divergence), or Drake's contact solver meeting a NaN itself.
+        if NOT_FINITE not in str(exc) and "NaN" not in str(exc):
+            raise
+        status = f"diverged: {str(exc).splitlines()[0][:300]}"
     finally:
         bar.close()
     wall = time.perf_counter() - wall0

@@ -99,3 +99,25 @@ def test_simulate_names_a_task_mismatch(tmp_path, capsys):
     code = main(["simulate", "--task", "sweep", "--dirt", str(tmp_path / "dirt.json"), "--frames", "truth",
                  "--out", str(tmp_path / "r")])
     assert code == 2 and "holds a 'wipe' spec but --task is 'sweep'" in capsys.readouterr().err
+
+
+def test_a_state_that_blows_up_ends_the_episode_as_diverged_not_as_an_abort(scenario, models):
+    # A lentil's NaN used to reach Drake's gravity compensation, whose SetPositions aborts the process.
+    from pydrake.systems.analysis import Simulator
+
+    from icub_drake.episode import NOT_FINITE, build_episode, watch_for_divergence
+
+    spec = DirtSpec("sweep", lentils=np.array([[-0.23, 0.10], [-0.22, 0.15], [-0.21, 0.12]]))
+    episode = build_episode(scenario, spec, TruthEstimator("sweep", scenario.table.xyz[2], seed=0), models,
+                            uses_dirt=True, timing=SHORT)
+    simulator = Simulator(episode.diagram, episode.context)
+    watch_for_divergence(episode, simulator)
+    simulator.Initialize()
+    simulator.AdvanceTo(0.05)
+    plant_context = episode.station.plant.GetMyMutableContextFromRoot(simulator.get_mutable_context())
+    state = plant_context.get_mutable_discrete_state(0).get_mutable_value()
+    state[-1] = np.nan  # a lentil's velocity, as a step that blew up leaves it
+    # The monitor runs after every step and at the end of Initialize: the latter lets the test hand it
+    # the blown-up state without stepping on it first.
+    with pytest.raises(RuntimeError, match=NOT_FINITE):
+        simulator.Initialize()
