@@ -7,7 +7,7 @@ points are joint-space moves, made by the recorder):
 - **wipe**: strokes there, back and there again along the scribble's main direction (PCA of its points),
   starting at the scribble's end on the robot's left (smaller y) so that the image decides where a wipe
   starts and ends; when the scribble is wider than the sponge's reach across that direction, parallel
-  lanes (nearest the robot first) joined by short shifts, an odd number of strokes in all.
+  lanes (farthest from the robot first) joined by short shifts, an odd number of strokes in all.
 - **sweep**: one stroke from behind the lentils (more negative x) to the table's front edge, where the bin
   stands, along the lane (a sponge's width in y) that holds the most lentils; the sponge's robot-side edge
   reaches the edge at x = −0.15 (centre at x ≈ −0.175). Lentils outside the lane are left for the next
@@ -227,7 +227,7 @@ class Teacher:
     def _lift(self, rng, p_xy, heading, segs):
         """Lift off along `heading` (follow-through) or, near the robot, up and back."""
         options = [(np.array([np.cos(heading + t), np.sin(heading + t)]), 0.0) for t in _TURNS]
-        # Up and back: 5–6 cm instead of 1–3 (extra 0.04).
+        # Up and back: 5–7 cm instead of 1–3 (extra 0.04).
         options += [(np.array([-np.cos(t), np.sin(t)]), 0.04) for t in _TURNS]
         self._glide_segment(rng, "lift", np.asarray(p_xy, float), options, (0.01, 0.03), +1, segs)
 
@@ -271,7 +271,7 @@ class Teacher:
         else:
             n_lanes = 1 + int(np.ceil((b_last - b_first) / (1.7 * h_w)))
             lanes = np.linspace(b_first, b_last, n_lanes)
-        if w[0] < 0:  # the lane nearest the robot (largest x) first
+        if w[0] < 0:  # the lane farthest from the robot (smallest x) first: x falls as b grows when w[0] < 0
             lanes = lanes[::-1]
         ends = [a_lo, a_hi]
         # Stroke k runs along lane k (extra strokes stay on the last lane); a short shift joins lanes. An
