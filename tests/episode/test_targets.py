@@ -20,7 +20,7 @@ pytestmark = [pytest.mark.slow, pytest.mark.skipif(not DEFAULT_TPGMM.is_file(), 
 # they start to pass.
 SWEEP_SHORT = pytest.mark.xfail(reason="sweeping: lentils in the bin below the 90 % target", strict=False)
 # With the three-stroke wipes of data set v2 the worst pass's tracking RMS on these seeds is 4.6, 5.2 and
-# 5.4 mm (median 5.2 > 5 mm; every cleaning target is met). Over the 50-seed campaign the median is
+# 5.4 mm (median 5.2 > 5 mm; the check stops there). Over the 50-seed campaign the median is
 # 4.21 mm (truth) and 4.87 mm (cnn), the worst 5.9 mm (README): not analysed yet.
 TRUTH_WIPE_TRACKING = pytest.mark.xfail(reason="tracking: worst-pass RMS median 5.2 mm on seeds 101-103", strict=False)
 
