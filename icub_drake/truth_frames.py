@@ -59,27 +59,37 @@ class TruthEstimator:
         return self.task, self._last.copy()
 
 
+def teacher_demos(task: str, n: int, table_z: float, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+    """`n` teacher plans for dirt sampled from `rng`, post-processed: poses (n, 3, 3) rows (x, y, θ) and
+    X (n, 200, 4) the [t, x, y, z] contact paths (not executed on the robot).
+
+    A dirt the teacher finds no reachable plan for is replaced by a new draw, as the data set does."""
+    from icub_drake.dirt.sampling import sample_dirt
+
+    poses, X = [], []
+    while len(X) < n:
+        try:
+            p, x = teacher_frames(sample_dirt(rng, task), table_z, rng)
+        except ValueError:
+            continue
+        poses.append(p)
+        X.append(x)
+    return np.array(poses), np.array(X)
+
+
 def teacher_tp_gmms(n_per_task: int, table_z: float, seed: int = 0, n_components: int = 5) -> dict:
-    """TP-GMMs fitted on `n_per_task` teacher plans per task (post-processed, not executed on the robot).
+    """TP-GMMs fitted on `n_per_task` teacher plans per task (`teacher_demos`).
 
     A quick model for tests and for trying the loop without a dataset; the shipped models are fitted on
     recorded demonstrations (`icub-drake train`).
     """
-    from icub_drake.dirt.sampling import sample_dirt
     from icub_drake.learning.task_frames import task_frames
     from icub_drake.learning.tp_gmm import TaskParameterizedGMM
 
     rng = np.random.default_rng(seed)
     models = {}
     for task in ("wipe", "sweep"):
-        X, poses = [], []
-        while len(X) < n_per_task:
-            try:
-                p, x = teacher_frames(sample_dirt(rng, task), table_z, rng)
-            except ValueError:  # the teacher found no reachable plan for this dirt: draw another
-                continue
-            X.append(x)
-            poses.append(p)
-        A, b = task_frames(np.array(poses), z=table_z)
-        models[task] = TaskParameterizedGMM(n_components=n_components).fit(np.array(X), A, b)
+        poses, X = teacher_demos(task, n_per_task, table_z, rng)
+        A, b = task_frames(poses, z=table_z)
+        models[task] = TaskParameterizedGMM(n_components=n_components).fit(X, A, b)
     return models

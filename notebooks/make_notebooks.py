@@ -269,19 +269,10 @@ if dataset is not None and (dataset / "manifest.json").exists():
     except ValueError as exc:  # e.g. a dataset of an older format: say why, and use the teacher
         print(f"not using {dataset}: {exc}")
 if split is None:
-    from icub_drake.dirt.sampling import sample_dirt
-    from icub_drake.truth_frames import teacher_frames
+    from icub_drake.truth_frames import teacher_demos
 
-    rng = np.random.default_rng(SEED)
-    X, poses = [], []
-    while len(X) < N_TRAIN + N_VAL:
-        try:
-            p, x = teacher_frames(sample_dirt(rng, TASK), table_z, rng)
-        except ValueError:  # no reachable plan for this dirt: draw another, as the dataset does
-            continue
-        X.append(x)
-        poses.append(p)
-    X, (A, b) = np.array(X), task_frames(np.array(poses), z=table_z)
+    poses, X = teacher_demos(TASK, N_TRAIN + N_VAL, table_z, np.random.default_rng(SEED))
+    A, b = task_frames(poses, z=table_z)
     split = {"X_train": X[:N_TRAIN], "A_train": A[:N_TRAIN], "b_train": b[:N_TRAIN],
              "X_val": X[N_TRAIN:], "A_val": A[N_TRAIN:], "b_val": b[N_TRAIN:]}
     source = f"{len(X)} teacher plans (seed {SEED})"

@@ -97,18 +97,11 @@ def blind_frames(task: str, table_z: float, n_plans: int = BLIND_PLANS, seed: in
     indices, not the frames) or the dataset (git-ignored, not on every machine): the demonstrations the
     TP-GMMs were fitted on are this teacher's plans for this dirt sampler, so the mean is the same up to
     sampling noise, and it is reproducible anywhere in about a second."""
-    from icub_drake.dirt.sampling import sample_dirt
     from icub_drake.dirt.spec import WORKSPACE
-    from icub_drake.truth_frames import teacher_frames
+    from icub_drake.truth_frames import teacher_demos
 
-    rng = np.random.default_rng(seed)
-    poses = []
-    while len(poses) < n_plans:
-        try:
-            poses.append(teacher_frames(sample_dirt(rng, task), table_z, rng)[0])
-        except ValueError:  # no reachable plan for this dirt: the dataset drew another too
-            continue
-    return centred(mean_frames(np.array(poses)), WORKSPACE.center)
+    poses, _ = teacher_demos(task, n_plans, table_z, np.random.default_rng(seed))
+    return centred(mean_frames(poses), WORKSPACE.center)
 
 
 def make_condition_estimator(job: EpisodeJob, table_z: float):
