@@ -33,7 +33,7 @@ import icub_drake
 from icub_drake.campaign import results, summary
 from icub_drake.campaign.episode import BLIND_PLANS, BLIND_SEED, CONDITIONS, TIMINGS, EpisodeJob, timing_dict
 from icub_drake.config import REPO_ROOT
-from icub_drake.io import write_atomic
+from icub_drake.io import sha256_file, write_atomic
 
 FORMAT = "icub_drake.evaluate/1"
 TASKS = ("wipe", "sweep")
@@ -126,14 +126,6 @@ def _check_checkpoint(flag: str, path: str, arch: str | None) -> None:
         raise CampaignError(f"{flag} {path} holds arch {found!r}; expected a checkpoint of arch {arch!r}")
 
 
-def _sha256(path) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as f:
-        for block in iter(lambda: f.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
-
-
 def campaign_settings(config: CampaignConfig, table_z: float, scenario_yaml: str) -> dict:
     """What this run's rows depend on (compared with an existing campaign's: see `conflicts`)."""
     from icub_drake.campaign.episode import blind_frames
@@ -142,7 +134,7 @@ def campaign_settings(config: CampaignConfig, table_z: float, scenario_yaml: str
     for c in config.conditions:
         if c in ("cnn", "paper"):
             path = config.checkpoint if c == "cnn" else config.paper_checkpoint
-            conditions[c] = {"path": str(path), "sha256": _sha256(path)}
+            conditions[c] = {"path": str(path), "sha256": sha256_file(path)}
         elif c == "blind":
             conditions[c] = {"source": "mean frames of teacher plans, centred on the workspace", "plans": BLIND_PLANS,
                              "seed": BLIND_SEED,
@@ -151,7 +143,7 @@ def campaign_settings(config: CampaignConfig, table_z: float, scenario_yaml: str
             conditions[c] = {}
     return {"passes": config.passes, "timing": {"name": config.timing, **timing_dict(config.timing)},
             "scenario": {"name": config.scenario, "sha256": hashlib.sha256(scenario_yaml.encode()).hexdigest()},
-            "tpgmm": {"path": str(config.tpgmm), "sha256": _sha256(config.tpgmm)}, "conditions": conditions}
+            "tpgmm": {"path": str(config.tpgmm), "sha256": sha256_file(config.tpgmm)}, "conditions": conditions}
 
 
 def conflicts(old, new, where: str = "") -> list[str]:

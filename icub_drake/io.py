@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import hashlib
 import os
 import tempfile
 from pathlib import Path
@@ -38,3 +39,12 @@ def write_png(path: str | Path, rgb) -> Path:
     if not ok:
         raise ValueError(f"OpenCV could not encode {path} as PNG")
     return write_atomic(path, encoded.tobytes())
+
+
+def sha256_file(path: str | Path) -> str:
+    """The SHA-256 hex digest of the file at `path`, read in 1 MiB blocks."""
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()

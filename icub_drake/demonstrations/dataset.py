@@ -18,7 +18,6 @@ Tasks are balanced (a seeded permutation of count/2 of each); splits are stratif
 
 from __future__ import annotations
 
-import hashlib
 import io
 import json
 import zipfile
@@ -26,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from icub_drake.io import write_atomic, write_png
+from icub_drake.io import sha256_file, write_atomic, write_png
 
 FORMAT = "icub_drake demonstrations v2"
 ARRAYS = {"times": 1, "X_hand": 7, "p_face": 3, "q": 7, "p_desired": 3, "phase": 1, "yaw": 1}
@@ -66,10 +65,6 @@ def save_npz(path: Path, arrays: dict[str, np.ndarray]) -> Path:
             np.lib.format.write_array(member, np.ascontiguousarray(arrays[name]), allow_pickle=False)
             zf.writestr(zipfile.ZipInfo(f"{name}.npy", date_time=(1980, 1, 1, 0, 0, 0)), member.getvalue())
     return write_atomic(path, buf.getvalue())
-
-
-def _sha(path: Path) -> str:
-    return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
 def _r(a, digits=6):
@@ -130,7 +125,7 @@ class DemoMaker:
             "attempts": len(failures) + 1, "failures": failures, "speed_scale": scale,
             "teacher": {k: (_r(v) if isinstance(v, (list, np.ndarray)) else (round(v, 6) if isinstance(v, float) else v))
                         for k, v in plan.params.items()},
-            "files": {name: _sha(folder / name) for name in ("image.png", "trajectory.npz", "dirt.json")},
+            "files": {name: sha256_file(folder / name) for name in ("image.png", "trajectory.npz", "dirt.json")},
         }
         write_atomic(folder / "demo.json", json.dumps(record, indent=1) + "\n")
         return summary(record)
@@ -170,7 +165,7 @@ def read_demo(folder: Path) -> dict:
         f = folder / name
         if not f.exists():
             raise ValueError(f"{folder.name}: {name} missing")
-        if _sha(f) != digest:
+        if sha256_file(f) != digest:
             raise ValueError(f"{folder.name}: {name} does not match its recorded sha256 (corrupt or replaced)")
     return record
 

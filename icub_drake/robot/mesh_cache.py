@@ -21,6 +21,8 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
+from icub_drake.io import sha256_file
+
 MANIFEST = "manifest.json"
 # Bump when the conversion itself changes, so that old caches are rebuilt.
 CACHE_FORMAT = 2
@@ -28,7 +30,6 @@ _MESH_REF = re.compile(r'filename="package://iCub/([^"]+)\.dae"')
 # A massless link with a non-zero inertia (two in icub-models) makes Drake warn on every parse.
 _MASSLESS_INERTIA = re.compile(r'(<mass value="0" />\s*<origin [^>]*/>\s*)<inertia [^>]*/>')
 _ZERO_INERTIA = '<inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0" />'
-
 
 
 @dataclass(frozen=True)
@@ -48,10 +49,6 @@ def default_cache_dir() -> Path:
     return base / "icub_drake"
 
 
-def _sha256(path: Path) -> str:
-    return hashlib.sha256(path.read_bytes()).hexdigest()
-
-
 def _source(robot: str) -> tuple[Path, Path]:
     """The official URDF of `robot` and the icub-models folder holding `meshes/`."""
     import icub_models
@@ -69,7 +66,7 @@ def _is_valid(folder: Path, source_digest: str) -> bool:
         manifest = json.loads((folder / MANIFEST).read_text())
         if manifest.get("format") != CACHE_FORMAT or manifest.get("source") != source_digest:
             return False
-        return all(_sha256(folder / rel) == digest for rel, digest in manifest["files"].items())
+        return all(sha256_file(folder / rel) == digest for rel, digest in manifest["files"].items())
     except (OSError, ValueError, KeyError, TypeError):
         return False
 
@@ -90,13 +87,13 @@ def _build(folder: Path, urdf_src: Path, share: Path, source_digest: str) -> Non
     for rel in rel_meshes:
         out = folder / f"{rel}.obj"
         _convert_mesh(share / f"{rel}.dae", out)
-        files[f"{rel}.obj"] = _sha256(out)
+        files[f"{rel}.obj"] = sha256_file(out)
     # The empty <texture/> elements of icub-models make Drake warn; the colour is kept.
     text = _MESH_REF.sub(lambda m: f'filename="package://iCub/{m.group(1)}.obj"', text)
     text = text.replace("<texture />", "")
     text = _MASSLESS_INERTIA.sub(lambda m: m.group(1) + _ZERO_INERTIA, text)
     (folder / "model.urdf").write_text(text)
-    files["model.urdf"] = _sha256(folder / "model.urdf")
+    files["model.urdf"] = sha256_file(folder / "model.urdf")
     manifest = {"format": CACHE_FORMAT, "source": source_digest, "source_urdf": str(urdf_src), "files": files}
     (folder / MANIFEST).write_text(json.dumps(manifest, indent=1))
 
@@ -104,7 +101,7 @@ def _build(folder: Path, urdf_src: Path, share: Path, source_digest: str) -> Non
 def cached_model(robot: str = "iCubLisboa01", cache_dir: Path | None = None) -> CachedModel:
     """Return the converted model of `robot`, converting it first if the cache is missing or corrupt."""
     urdf_src, share = _source(robot)
-    source_digest = hashlib.sha256(f"{CACHE_FORMAT}:{_sha256(urdf_src)}".encode()).hexdigest()
+    source_digest = hashlib.sha256(f"{CACHE_FORMAT}:{sha256_file(urdf_src)}".encode()).hexdigest()
     root = Path(cache_dir) if cache_dir is not None else default_cache_dir()
     folder = root / robot
     if _is_valid(folder, source_digest):
