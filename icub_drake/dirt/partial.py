@@ -8,19 +8,35 @@ the dirt, and what is left of a scribble is faded by the passages that did not q
 the faint traces a pass leaves (0.4 of the ink after one passage of the pressure-gated rule, 0.16 after
 two). With fading only to 35 % and one band, the network trained on them still called a scribble faded
 to 15 % "sweep" in 6 of 6 probes, so late passes ran the sweeping model.
+
+Lentils are not cleared in place: a pass sweeps a lane (a sponge's width in y) towards the table's edge,
+some of its lentils fall in the bin, and the rest lie where a sweep leaves them — mostly in a pile along
+the edge, the sponge's reach falling a centimetre short of it, drifted sideways by the turned sponge,
+and a few part-way along the lane (measured: `benchmarks/sweep_diagnosis.py`). With lentils simply taken
+out of bands, the CNN read the pile along the edge that real passes left as a scribble and wiped in 7 of
+19 sweep episodes (README, sweep campaign).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from icub_drake.dirt.spec import DirtSpec, Scribble
+from icub_drake.dirt.sampling import LENTIL_DIAMETER
+from icub_drake.dirt.spec import PUSHED_X_MAX, WORKSPACE, DirtSpec, Scribble
 
 BAND_LENGTH = (0.03, 0.15)  # m, along the dirt's main direction
 BAND_WIDTH = (0.04, 0.10)  # m, across it: from the sponge's short side to most of its long side
 BANDS = (1, 3)  # cleared bands, inclusive
 AMOUNT = (0.12, 1.0)  # ink left where the bands missed, drawn log-uniformly (faint traces as often as halves)
 MIN_LEFT = 0.05  # of the points: bands that clear more than this leave too little to be a task
+# A sweep pass over a lane: the share of its lentils that reach the bin, and of the rest the share left
+# part-way along the lane (the others lie in the pile at the edge). The pile: lentil centres 3–17 mm
+# from the edge, drifted sideways by N(12, 12) mm (the sponge turns as it nears the edge).
+SWEEP_LANE_WIDTH = (0.06, 0.13)  # m: the sponge's 13 cm side, turned up to ~60°
+SWEEP_BINNED = (0.2, 0.9)
+SWEEP_STREAK = 0.25
+PILE_X = (-0.167, PUSHED_X_MAX)
+PILE_DRIFT = (0.012, 0.012)
 
 
 def _band_mask(points: np.ndarray, rng: np.random.Generator) -> np.ndarray:
@@ -42,9 +58,12 @@ def _runs(stroke: np.ndarray, keep: np.ndarray) -> list[np.ndarray]:
 
 def partly_cleaned(spec: DirtSpec, rng: np.random.Generator, attempts: int = 5) -> DirtSpec:
     """`spec` with 1–3 sponge-sized bands cleared across it; a scribble's remaining ink is also faded.
+    Lentils: `partly_swept`.
 
     Keeps at least MIN_LEFT of the points (and 3 lentils or a 2-point stroke); a band that would clear
     too much is drawn again, up to `attempts` times, then skipped (for a sweep with no band: `spec`)."""
+    if spec.task == "sweep":
+        return partly_swept(spec, rng)
     points = spec.points()
     keep = np.ones(len(points), bool)
     for _ in range(int(rng.integers(BANDS[0], BANDS[1] + 1))):
@@ -53,8 +72,6 @@ def partly_cleaned(spec: DirtSpec, rng: np.random.Generator, attempts: int = 5) 
             if trial.mean() >= MIN_LEFT and trial.sum() >= 3:
                 keep = trial
                 break
-    if spec.task == "sweep":
-        return DirtSpec("sweep", lentils=spec.lentils[keep], meta=dict(spec.meta, partly_cleaned=True))
     pieces, start = [], 0
     for stroke in spec.scribble.strokes:
         pieces += _runs(stroke, keep[start:start + len(stroke)])
@@ -64,3 +81,35 @@ def partly_cleaned(spec: DirtSpec, rng: np.random.Generator, attempts: int = 5) 
     amount = float(np.exp(rng.uniform(*np.log(AMOUNT)))) * spec.scribble.amount
     return DirtSpec("wipe", scribble=Scribble(tuple(pieces), spec.scribble.width, amount),
                     meta=dict(spec.meta, partly_cleaned=True))
+
+
+def partly_swept(spec: DirtSpec, rng: np.random.Generator) -> DirtSpec:
+    """Lentils `spec` after 1–3 sweep passes, each along a lane centred on one of the lentils left.
+
+    In a lane, SWEEP_BINNED of the lentils go in the bin; of the others SWEEP_STREAK stay part-way to the
+    edge and the rest join the pile along it. Lentils never overlap (a lentil with no room left is
+    counted in the bin); at least 3 and MIN_LEFT of them stay on the table. Returns a spec marked
+    partly cleaned, whose lentils may lie up to PUSHED_X_MAX."""
+    lentils = np.asarray(spec.lentils, float)
+    keep_at_least = max(3, int(np.ceil(MIN_LEFT * len(lentils))))
+    for _ in range(int(rng.integers(BANDS[0], BANDS[1] + 1))):
+        y_lane = lentils[rng.integers(len(lentils)), 1]
+        in_lane = np.abs(lentils[:, 1] - y_lane) <= 0.5 * rng.uniform(*SWEEP_LANE_WIDTH)
+        binned = in_lane & (rng.random(len(lentils)) < rng.uniform(*SWEEP_BINNED))
+        if len(lentils) - binned.sum() < keep_at_least:
+            continue  # this pass would leave too little to be a task: not taken
+        placed = list(lentils[~in_lane])
+        for p in lentils[in_lane & ~binned]:
+            for _ in range(30):
+                if rng.random() < SWEEP_STREAK:
+                    q = np.array([rng.uniform(p[0], max(p[0], PILE_X[0])), p[1] + rng.normal(0, 0.004)])
+                else:
+                    q = np.array([rng.uniform(*PILE_X), p[1] + rng.normal(*PILE_DRIFT)])
+                q[0] = np.clip(q[0], WORKSPACE.x[0], PUSHED_X_MAX)
+                q[1] = np.clip(q[1], *WORKSPACE.y)
+                if not placed or np.min(np.linalg.norm(np.array(placed) - q, axis=1)) >= LENTIL_DIAMETER * 1.05:
+                    placed.append(q)
+                    break
+        if len(placed) >= keep_at_least:
+            lentils = np.array(placed)
+    return DirtSpec("sweep", lentils=lentils, meta=dict(spec.meta, partly_cleaned=True))

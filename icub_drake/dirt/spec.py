@@ -8,6 +8,9 @@ Positions are in the robot root frame, metres, on the table plane::
 A scribble may say ``"amount": 0.4`` (default 1): how much of a full pen line is left, for a scribble
 faded by earlier wiping.
 
+A sweep's leftovers (``"meta": {"partly_cleaned": true}``) may lie between the workspace and the table's
+edge, where a pass pushes the lentils it does not get into the bin.
+
 Dirt outside the workspace the robot can clean is an error (never silently clipped): a spec file is a
 statement of the experiment, and moving its dirt would change the experiment without saying so.
 """
@@ -48,6 +51,9 @@ class Workspace:
 # inside that region and above y = 0.03, where the wrist must turn the sponge by more than ~25° about the
 # vertical to reach: dirt here can be wiped or swept by the robot.
 WORKSPACE = Workspace(x=(-0.27, -0.19), y=(0.03, 0.25))
+# A sweep pushes the lentils it does not get into the bin up to the table's edge (x = −0.15): a spec
+# marked ``"meta": {"partly_cleaned": true}`` may hold lentils up to this x (a lentil's half-width inside).
+PUSHED_X_MAX = -0.153
 
 
 @dataclass(frozen=True)
@@ -143,6 +149,8 @@ def dirt_from_dict(data, workspace: Workspace = WORKSPACE) -> DirtSpec:
         if len(lentils) == 0:
             raise DirtSpecError("lentils: expected at least one lentil, got none")
         spec = DirtSpec("sweep", lentils=lentils, meta=meta)
+        if meta.get("partly_cleaned") is True:
+            workspace = Workspace((workspace.x[0], max(workspace.x[1], PUSHED_X_MAX)), workspace.y)
     check_in_workspace(spec, workspace)
     return spec
 
