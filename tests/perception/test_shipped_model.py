@@ -1,7 +1,7 @@
 """The shipped estimator (models/estimator/) on images these tests render: EyeView + sampled dirt, labelled
 by the scripted teacher's plan (`devdata`). Tolerances (stated in models/estimator/README.md): every task
 right; every sweep frame within 3 cm; every frame within 10 cm; mean position error over the set ≤ 3 cm
-(2.0 cm when shipped; the test split's mean is 1.7 cm, see models/estimator/README.md). A wipe's frames
+(1.8 cm when shipped; the test split's mean is 1.75 cm, see models/estimator/README.md). A wipe's frames
 get the looser bound: the intermediate frame lies where the middle stroke is at mid-time, which the
 demonstrator's speed changes move by a centimetre or two."""
 
@@ -39,6 +39,7 @@ def test_shipped_estimator_gets_task_and_frames(rendered):
         if TASKS[task] == "sweep":
             assert pos.max() <= 0.03, (pred.round(3).tolist(), frames.round(3).tolist())
         assert pos.max() <= 0.10, (pred.round(3).tolist(), frames.round(3).tolist())
+    print(f"mean position error {np.mean(pos_errs):.4f} m")
     assert np.mean(pos_errs) <= 0.03, np.round(pos_errs, 3).tolist()
     assert (SHIPPED.parent / "tpgmm.npz").exists()
 
@@ -62,3 +63,22 @@ def test_faint_partly_wiped_scribbles_are_still_read_as_wipe():
             task, _ = est(view.render(DirtSpec("wipe", scribble=Scribble(strokes, 0.006, amount))))
             calls.append((task, seed, amount, keep))
     assert sum(c[0] == "wipe" for c in calls) >= len(calls) - 1, [c for c in calls if c[0] != "wipe"]
+
+
+def test_lentils_piled_along_the_edge_are_read_as_sweep():
+    # What a sweep pass leaves before passes 2 and 3: the lentils it did not get into the bin, in a line
+    # along the table's edge. The v2 network called 48 of 48 such piles "wipe" (it had seen only lentils
+    # taken out of bands where they lay); this one calls 60 of 60 probes "sweep"
+    # (benchmarks/estimator_edge_piles.py); here 8 of them.
+    import importlib.util
+
+    from icub_drake.eye_view import EyeView
+    from icub_drake.perception import load_estimator
+
+    spec = importlib.util.spec_from_file_location("edge_piles", SHIPPED.parents[2] / "benchmarks" / "estimator_edge_piles.py")
+    probes = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(probes)
+    est, view = load_estimator(SHIPPED), EyeView()
+    calls = [(est(view.render(probes.edge_pile(np.random.default_rng(seed), n, False)))[0], seed, n)
+             for n in (3, 12) for seed in (600, 601, 602, 603)]
+    assert all(c[0] == "sweep" for c in calls), [c for c in calls if c[0] != "sweep"]
