@@ -57,11 +57,11 @@ def _runs(stroke: np.ndarray, keep: np.ndarray) -> list[np.ndarray]:
 
 
 def partly_cleaned(spec: DirtSpec, rng: np.random.Generator, attempts: int = 5) -> DirtSpec:
-    """`spec` with 1–3 sponge-sized bands cleared across it; a scribble's remaining ink is also faded.
-    Lentils: `partly_swept`.
+    """A scribble `spec` with 1–3 sponge-sized bands cleared across it and its remaining ink faded; a
+    lentils `spec` as `partly_swept` leaves it.
 
-    Keeps at least MIN_LEFT of the points (and 3 lentils or a 2-point stroke); a band that would clear
-    too much is drawn again, up to `attempts` times, then skipped (for a sweep with no band: `spec`)."""
+    Keeps at least MIN_LEFT of the stroke points (and a 2-point stroke); a band that would clear too much
+    is drawn again, up to `attempts` times, then skipped."""
     if spec.task == "sweep":
         return partly_swept(spec, rng)
     points = spec.points()
