@@ -14,7 +14,7 @@ import warnings
 
 import numpy as np
 
-from icub_drake.dirt.sampling import LENTIL_DIAMETER
+from icub_drake.dirt.sampling import has_room
 from icub_drake.dirt.spec import PUSHED_X_MAX, WORKSPACE, DirtSpec
 
 SETTINGS = ((3, False), (6, False), (12, False), (24, False), (6, True))  # (lentils in the pile, 3 scattered)
@@ -29,7 +29,7 @@ def edge_pile(rng: np.random.Generator, n: int, scattered: bool) -> DirtSpec:
             p = np.array([rng.uniform(-0.167, PUSHED_X_MAX), np.clip(y0 + rng.normal(0, spread), *WORKSPACE.y)])
         else:
             p = np.array([rng.uniform(*WORKSPACE.x), rng.uniform(*WORKSPACE.y)])
-        if not placed or np.min(np.linalg.norm(np.array(placed) - p, axis=1)) >= 1.05 * LENTIL_DIAMETER:
+        if has_room(placed, p):
             placed.append(p)
     return DirtSpec("sweep", lentils=np.array(placed), meta={"partly_cleaned": True})
 

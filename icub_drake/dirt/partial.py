@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from icub_drake.dirt.sampling import LENTIL_DIAMETER
+from icub_drake.dirt.sampling import has_room
 from icub_drake.dirt.spec import PUSHED_X_MAX, WORKSPACE, DirtSpec, Scribble
 
 BAND_LENGTH = (0.03, 0.15)  # m, along the dirt's main direction
@@ -105,9 +105,8 @@ def partly_swept(spec: DirtSpec, rng: np.random.Generator) -> DirtSpec:
                     q = np.array([rng.uniform(p[0], max(p[0], PILE_X[0])), p[1] + rng.normal(0, 0.004)])
                 else:
                     q = np.array([rng.uniform(*PILE_X), p[1] + rng.normal(*PILE_DRIFT)])
-                q[0] = np.clip(q[0], WORKSPACE.x[0], PUSHED_X_MAX)
-                q[1] = np.clip(q[1], *WORKSPACE.y)
-                if not placed or np.min(np.linalg.norm(np.array(placed) - q, axis=1)) >= LENTIL_DIAMETER * 1.05:
+                q[1] = np.clip(q[1], *WORKSPACE.y)  # x already lies between the lentil's and PILE_X's
+                if has_room(placed, q):
                     placed.append(q)
                     break
         if len(placed) >= keep_at_least:

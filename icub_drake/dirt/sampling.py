@@ -50,6 +50,12 @@ def sample_scribble(rng: np.random.Generator, workspace: Workspace = WORKSPACE) 
     return DirtSpec("wipe", scribble=Scribble(tuple(strokes), float(width)))
 
 
+def has_room(placed, p) -> bool:
+    """Whether a lentil centred at p (2,) keeps clear of the lentils `placed` (list of (2,)): lentils are
+    bodies, and two overlapping discs would start the simulation in deep contact."""
+    return not placed or float(np.min(np.linalg.norm(np.asarray(placed) - p, axis=1))) >= LENTIL_DIAMETER * 1.05
+
+
 def sample_lentils(rng: np.random.Generator, workspace: Workspace = WORKSPACE) -> DirtSpec:
     """20–60 lentils in 1–3 clusters (Gaussian, 0.8–2.5 cm spread), never overlapping, inside the workspace."""
     n_lentils = int(rng.integers(20, 61))
@@ -69,9 +75,8 @@ def sample_lentils(rng: np.random.Generator, workspace: Workspace = WORKSPACE) -
         p = centers[k] + rng.normal(0, spreads[k], 2)
         if not workspace.contains(p)[0]:
             continue
-        if placed and np.min(np.linalg.norm(np.array(placed) - p, axis=1)) < LENTIL_DIAMETER * 1.05:
-            continue
-        placed.append(p)
+        if has_room(placed, p):
+            placed.append(p)
     return DirtSpec("sweep", lentils=np.array(placed))
 
 
