@@ -10,8 +10,12 @@ points are joint-space moves, made by the recorder):
   lanes (farthest from the robot first) joined by short shifts, an odd number of strokes in all.
 - **sweep**: one stroke from behind the lentils (more negative x) to the table's front edge, where the bin
   stands, along the lane (a sponge's width in y) that holds the most lentils; the sponge's robot-side edge
-  reaches the edge at x = −0.15 (centre at x ≈ −0.175). Lentils outside the lane are left for the next
-  pass (look, predict, execute: the robot looks again).
+  reaches the edge at x = −0.15 (centre at x ≈ −0.175); then 3–5 cm along the edge towards +y. Near the
+  edge the wrist holds the flat sponge only turned by up to ~60°, so the lentils gather along its long
+  edge, which faces +x+y, and a centimetre short of the table's edge; sliding along +y that edge carries
+  them over (first pass of seeds 0–2, teacher's frames: 45 → 52 % in the bin;
+  `benchmarks/sweep_diagnosis.py`). Lentils outside the lane are left for the next pass (look, predict,
+  execute: the robot looks again).
 
 Human variability, drawn from the generator: overshoot past the dirt, the glide-in direction (up to ±15°
 from the first stroke), a sweep's sideways bend, per-demo speed (mean 7–14 cm/s, minimum-jerk segments, so
@@ -44,6 +48,7 @@ YAW_RANGE = np.deg2rad([-10.0, 55.0])
 TABLE_EDGE_X = -0.15
 SWEEP_END_X = -0.175  # sponge centre when its robot-side edge is at the table edge
 HOVER = 0.03  # m above the table: approach and lift height
+SWEEP_SLIDE = (0.03, 0.05)  # m: a sweep's slide along the edge towards +y, drawn uniformly
 
 # Where the sponge face reaches the table flat (sponge_ik maps, 1 cm inside what was found): x range and
 # y bounds interpolated over x. Lifted, the arm cannot reach the front: see `reachable`.
@@ -320,9 +325,16 @@ class Teacher:
         p0, pc, p1 = np.array([*start, self.z]), np.array([*c, self.z]), np.array([*end, self.z])
         segs.append(Segment("stroke", self._stroke_time(rng, p0, p1, v_mean) * 1.1, _bezier(p0, pc, p1), p1))
         d1 = p1[:2] - pc[:2]
+        # Then along the edge towards +y (see the module docstring), unless the lane ends at the border.
+        slide = clip_to_contact([end[0], end[1] + rng.uniform(*SWEEP_SLIDE)], front_margin=0.0)[0]
+        slid = float(slide[1] - end[1])
+        if slid >= 0.01:
+            p2 = np.array([*slide, self.z])
+            segs.append(Segment("stroke", self._stroke_time(rng, p1, p2, v_mean), _line(p1, p2), p2))
+            end, d1 = slide, slide - end
         self._lift(rng, end, np.arctan2(d1[1], d1[0]), segs)
         params = {"n_strokes": 1, "lane_y": float(y_l), "lentils_in_lane": int(near.sum()), "v_mean": v_mean,
-                  "start_deviation": deviation}
+                  "start_deviation": deviation, "slide_m": slid if slid >= 0.01 else 0.0}
         return self._finish(rng, "sweep", segs, params)
 
 

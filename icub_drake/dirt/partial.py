@@ -9,12 +9,15 @@ the faint traces a pass leaves (0.4 of the ink after one passage of the pressure
 two). With fading only to 35 % and one band, the network trained on them still called a scribble faded
 to 15 % "sweep" in 6 of 6 probes, so late passes ran the sweeping model.
 
-Lentils are not cleared in place: a pass sweeps a lane (a sponge's width in y) towards the table's edge,
-some of its lentils fall in the bin, and the rest lie where a sweep leaves them — mostly in a pile along
-the edge, the sponge's reach falling a centimetre short of it, drifted sideways by the turned sponge,
-and a few part-way along the lane (measured: `benchmarks/sweep_diagnosis.py`). With lentils simply taken
-out of bands, the CNN read the pile along the edge that real passes left as a scribble and wiped in 7 of
-19 sweep episodes (README, sweep campaign).
+Lentils are not cleared in place: a pass sweeps a lane (a sponge's width in y) to the table's edge and
+then slides 3–5 cm along it towards +y (the teacher, `demonstrations.teacher`); some of its lentils fall
+in the bin, the rest lie where such a pass leaves them. Measured on the first pass of seeds 0–11 with
+the teacher's frames (README, sweep campaign): where the pass works, they lie in a pile along the edge
+(x −0.185 to −0.151, the sponge's reach falling a centimetre short of it) 2–5 cm beyond the slide's end in
++y, carried there by the turned sponge's long edge; where the sponge rode on a thick pile, many stay
+part-way along the lane, pushed a centimetre or so. With lentils simply taken out of bands, the CNN read
+the pile along the edge as a scribble and wiped in 7 of 19 sweep episodes; with the pile where a pass
+without the slide leaves it, it misread the tables a sliding pass leaves in 5 of 8 episodes.
 """
 
 from __future__ import annotations
@@ -22,22 +25,29 @@ from __future__ import annotations
 import numpy as np
 
 from icub_drake.dirt.sampling import has_room
-from icub_drake.dirt.spec import PUSHED_X_MAX, WORKSPACE, DirtSpec, Scribble
+from icub_drake.dirt.spec import PUSHED_X_MAX, PUSHED_Y_MAX, WORKSPACE, DirtSpec, Scribble
 
 BAND_LENGTH = (0.03, 0.15)  # m, along the dirt's main direction
 BAND_WIDTH = (0.04, 0.10)  # m, across it: from the sponge's short side to most of its long side
 BANDS = (1, 3)  # cleared bands, inclusive
 AMOUNT = (0.12, 1.0)  # ink left where the bands missed, drawn log-uniformly (faint traces as often as halves)
 MIN_LEFT = 0.05  # of the points: bands that clear more than this leave too little to be a task
-# A sweep pass over a lane: the share of its lentils that reach the bin, and of the rest the share left
-# part-way along the lane (the others lie in the pile at the edge). The pile: lentil centres 3–17 mm
-# from the edge, drifted sideways by N(12, 12) mm (the sponge turns as it nears the edge).
+# A sweep pass over a lane: the share of its lentils that reach the bin; of the rest, the share left
+# part-way along the lane (drawn per pass: a pass that rides on the lentils leaves most of them), the
+# others lie in the pile at the edge beyond the slide's end (see the module docstring for the figures).
 SWEEP_LANE_WIDTH = (0.06, 0.13)  # m: the sponge's 13 cm side, turned up to ~60°
 SWEEP_BINNED = (0.2, 0.9)
-SWEEP_STREAK = 0.25
-PILE_X = (-0.167, PUSHED_X_MAX)
-PILE_DRIFT = (0.012, 0.012)
-
+SWEEP_LEFT_BEHIND = (0.0, 0.7)
+LEFT_BEHIND_DY = (0.01, 0.01)  # m, mean and sd of the sideways push of a lentil left part-way
+SWEEP_SLIDE = (0.03, 0.05)  # m: the teacher's slide along the edge (teacher.SWEEP_SLIDE, tested equal)
+SLIDE_END_Y_MAX = 0.265  # m: where the reachable region stops the slide at the edge
+PILE_X = (-0.185, PUSHED_X_MAX)
+PILE_DY = (0.035, 0.01)  # m, mean and sd of a piled lentil's y past the slide's end
+# In this share of passes the slide carries nothing (the lane ends at the reach's border, or the lentils
+# slip past the sponge's end) and the pile lies at the lane's end, drifted as by the turned sponge alone:
+# without such piles the network called piles along the edge away from +y "wipe" in 27 of 60 probes.
+UNCARRIED = 0.5
+UNCARRIED_DY = (0.012, 0.012)
 
 def _band_mask(points: np.ndarray, rng: np.random.Generator) -> np.ndarray:
     """(n,) bool: points (n, 2) inside a random band centred on one of them, along their main direction ±20°."""
@@ -86,10 +96,10 @@ def partly_cleaned(spec: DirtSpec, rng: np.random.Generator, attempts: int = 5) 
 def partly_swept(spec: DirtSpec, rng: np.random.Generator) -> DirtSpec:
     """Lentils `spec` after 1–3 sweep passes, each along a lane centred on one of the lentils left.
 
-    In a lane, SWEEP_BINNED of the lentils go in the bin; of the others SWEEP_STREAK stay part-way to the
-    edge and the rest join the pile along it. Lentils never overlap (a lentil with no room left is
-    counted in the bin); at least 3 and MIN_LEFT of them stay on the table. Returns a spec marked
-    partly cleaned, whose lentils may lie up to PUSHED_X_MAX."""
+    In a lane, SWEEP_BINNED of the lentils go in the bin; of the others SWEEP_LEFT_BEHIND stay part-way
+    to the edge and the rest join the pile along it past the slide's end. Lentils never overlap (a lentil
+    with no room left is counted in the bin); at least 3 and MIN_LEFT of them stay on the table. Returns
+    a spec marked partly cleaned, whose lentils may lie up to PUSHED_X_MAX and PUSHED_Y_MAX."""
     lentils = np.asarray(spec.lentils, float)
     keep_at_least = max(3, int(np.ceil(MIN_LEFT * len(lentils))))
     for _ in range(int(rng.integers(BANDS[0], BANDS[1] + 1))):
@@ -98,14 +108,18 @@ def partly_swept(spec: DirtSpec, rng: np.random.Generator) -> DirtSpec:
         binned = in_lane & (rng.random(len(lentils)) < rng.uniform(*SWEEP_BINNED))
         if len(lentils) - binned.sum() < keep_at_least:
             continue  # this pass would leave too little to be a task: not taken
+        carried = rng.random() >= UNCARRIED
+        slide_end = min(y_lane + rng.uniform(*SWEEP_SLIDE), SLIDE_END_Y_MAX)
+        left_behind = rng.uniform(*SWEEP_LEFT_BEHIND)
         placed = list(lentils[~in_lane])
         for p in lentils[in_lane & ~binned]:
             for _ in range(30):
-                if rng.random() < SWEEP_STREAK:
-                    q = np.array([rng.uniform(p[0], max(p[0], PILE_X[0])), p[1] + rng.normal(0, 0.004)])
+                if rng.random() < left_behind:
+                    q = np.array([rng.uniform(p[0], max(p[0], 0.5 * (p[0] + PILE_X[0]))), p[1] + rng.normal(*LEFT_BEHIND_DY)])
                 else:
-                    q = np.array([rng.uniform(*PILE_X), p[1] + rng.normal(*PILE_DRIFT)])
-                q[1] = np.clip(q[1], *WORKSPACE.y)  # x already lies between the lentil's and PILE_X's
+                    y = slide_end + rng.normal(*PILE_DY) if carried else p[1] + rng.normal(*UNCARRIED_DY)
+                    q = np.array([rng.uniform(*PILE_X), y])
+                q[1] = np.clip(q[1], WORKSPACE.y[0], PUSHED_Y_MAX)  # x already lies between the lentil's and PILE_X's
                 if has_room(placed, q):
                     placed.append(q)
                     break

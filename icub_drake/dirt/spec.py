@@ -9,7 +9,7 @@ A scribble may say ``"amount": 0.4`` (default 1): how much of a full pen line is
 faded by earlier wiping.
 
 A sweep's leftovers (``"meta": {"partly_cleaned": true}``) may lie between the workspace and the table's
-edge, where a pass pushes the lentils it does not get into the bin.
+edge, and a little past the workspace in +y, where a pass pushes the lentils it does not get into the bin.
 
 Dirt outside the workspace the robot can clean is an error (never silently clipped): a spec file is a
 statement of the experiment, and moving its dirt would change the experiment without saying so.
@@ -54,6 +54,7 @@ WORKSPACE = Workspace(x=(-0.27, -0.19), y=(0.03, 0.25))
 # A sweep pushes the lentils it does not get into the bin up to the table's edge (x = −0.15): a spec
 # marked ``"meta": {"partly_cleaned": true}`` may hold lentils up to this x (a lentil's half-width inside).
 PUSHED_X_MAX = -0.153
+PUSHED_Y_MAX = 0.27  # and up to this y: a slide along the edge carries them past the workspace (the reach and the CNN crop end there)
 
 
 @dataclass(frozen=True)
@@ -150,7 +151,8 @@ def dirt_from_dict(data, workspace: Workspace = WORKSPACE) -> DirtSpec:
             raise DirtSpecError("lentils: expected at least one lentil, got none")
         spec = DirtSpec("sweep", lentils=lentils, meta=meta)
         if meta.get("partly_cleaned") is True:
-            workspace = Workspace((workspace.x[0], max(workspace.x[1], PUSHED_X_MAX)), workspace.y)
+            workspace = Workspace((workspace.x[0], max(workspace.x[1], PUSHED_X_MAX)),
+                                  (workspace.y[0], max(workspace.y[1], PUSHED_Y_MAX)))
     check_in_workspace(spec, workspace)
     return spec
 

@@ -17,6 +17,7 @@ demonstrators' outliers than its square), cross-entropy on the task, photometric
 from __future__ import annotations
 
 import csv
+import hashlib
 import io
 import json
 import time
@@ -129,6 +130,16 @@ def _optimizer(model, recipe: Recipe, steps: int):
     return opt, torch.optim.lr_scheduler.OneCycleLR(opt, max_lr=recipe.lr, total_steps=steps, pct_start=0.15)
 
 
+def _fingerprint(data: FrameData, tr: np.ndarray, va: np.ndarray) -> str:
+    """sha256 of the training and validation images, frames and tasks: a resume file made on another data set
+    (a regenerated one in the same place, say) must be refused, not continued."""
+    h = hashlib.sha256()
+    for idx in (tr, va):
+        for a in (data.images[idx], data.frames[idx], data.tasks[idx]):
+            h.update(np.ascontiguousarray(a).tobytes())
+    return h.hexdigest()
+
+
 def sidecar(out: Path, suffix: str) -> Path:
     return out.with_name(out.name.removesuffix(".safetensors") + suffix)
 
@@ -186,7 +197,8 @@ def train(data: FrameData, arch_name: str, out, *, epochs: int | None = None, se
     opt, sched = _optimizer(model, recipe, steps_per_epoch * epochs)
     curve: list[dict] = []
     run_info = {"arch": arch_name, "seed": seed, "epochs": epochs, "recipe": asdict(recipe), "train_split": train_split,
-                "val_split": val_split, "n_train": int(len(tr)), "n_val": int(len(va)), "command": command}
+                "val_split": val_split, "n_train": int(len(tr)), "n_val": int(len(va)), "data": _fingerprint(data, tr, va),
+                "command": command}
     resume = sidecar(out, ".resume.pt")
     if resume.exists():
         state = torch.load(resume, map_location=dev, weights_only=True)

@@ -49,14 +49,21 @@ def test_wipes_cover_the_scribble_for_any_yaw_the_arm_takes():
     assert np.mean(fractions >= 0.95) >= 0.95
 
 
-def test_sweeps_end_with_the_sponge_edge_at_the_table_edge():
+def test_sweeps_end_with_the_sponge_edge_at_the_table_edge_and_slide_along_it():
+    slides = []
     for spec, plan in _plans("sweep"):
         strokes = [s for s in plan.segments if s.kind == "stroke"]
         for s in strokes:
             assert SWEEP_END_X - 0.0041 <= s.end[0] <= SWEEP_END_X + 1e-9
+        if len(strokes) == 2:  # to the edge, then along it towards +y
+            slides.append(strokes[1].end[1] - strokes[0].end[1])
+            assert plan.params["slide_m"] == pytest.approx(slides[-1])
+        else:
+            assert len(strokes) == 1 and plan.params["slide_m"] == 0.0
         start = strokes[0].shape(np.zeros(1))[0]
         # Starts behind the lentils (farther from the robot) unless the arm cannot reach farther.
         assert start[0] < spec.points()[:, 0].min() or start[0] <= -0.284
+    assert len(slides) >= len(_plans("sweep")) // 2 and 0.01 <= min(slides) and max(slides) <= 0.05 + 1e-9
 
 
 def test_human_variability_within_bounds_and_decisions_fixed_by_the_dirt():
@@ -84,7 +91,7 @@ def test_a_sweep_takes_the_lane_with_most_lentils_in_one_stroke():
     assert sweep_lane([0.00, 0.01, 0.30, 0.31, 0.32], 0.05) == pytest.approx(0.31, abs=1e-3)
     lentils = np.array([[-0.23, 0.05], [-0.235, 0.06], [-0.22, 0.07], [-0.23, 0.22]])
     plan = Teacher(Z).plan(DirtSpec("sweep", lentils=lentils), np.random.default_rng(0))
-    (stroke,) = [s for s in plan.segments if s.kind == "stroke"]
+    stroke = [s for s in plan.segments if s.kind == "stroke"][0]
     assert plan.params["lentils_in_lane"] == 3 and abs(stroke.end[1] - 0.06) < 0.02
 
 

@@ -4,9 +4,10 @@ import numpy as np
 import pytest
 
 from icub_drake.dirt.ink import CELL, InkGrid, rasterize
-from icub_drake.dirt.partial import MIN_LEFT, PILE_X, partly_cleaned
+from icub_drake.demonstrations import teacher
+from icub_drake.dirt.partial import MIN_LEFT, PILE_X, SWEEP_SLIDE, partly_cleaned
 from icub_drake.dirt.sampling import LENTIL_DIAMETER, sample_dirt, sample_lentils, sample_scribble
-from icub_drake.dirt.spec import PUSHED_X_MAX, WORKSPACE, DirtSpecError, Scribble, dirt_from_dict, load_dirt_spec, save_dirt_spec
+from icub_drake.dirt.spec import PUSHED_X_MAX, PUSHED_Y_MAX, WORKSPACE, DirtSpecError, Scribble, dirt_from_dict, load_dirt_spec, save_dirt_spec
 
 
 @pytest.mark.parametrize("task", ["wipe", "sweep"])
@@ -128,14 +129,16 @@ def test_a_partly_cleaned_table_keeps_some_dirt_inside_the_workspace(task):
 
 
 def test_a_partly_swept_table_leaves_a_pile_along_the_edge_and_no_overlaps():
-    # What a real pass leaves (benchmarks/sweep_diagnosis.py): lentils pushed up to the table's edge.
+    # What a real pass leaves (dirt.partial's docstring): lentils pushed up to the table's edge, past the
+    # slide's end in +y, as far as the reachable region and the CNN's crop go.
+    assert SWEEP_SLIDE == teacher.SWEEP_SLIDE
     piles = 0
     for seed in range(30):
         rng = np.random.default_rng(seed)
         part = partly_cleaned(sample_dirt(rng, "sweep"), rng)
         gaps = np.linalg.norm(part.lentils[:, None] - part.lentils[None], axis=2) + np.eye(len(part.lentils))
         assert gaps.min() >= LENTIL_DIAMETER
-        assert part.lentils[:, 0].max() <= PUSHED_X_MAX
+        assert part.lentils[:, 0].max() <= PUSHED_X_MAX and part.lentils[:, 1].max() <= PUSHED_Y_MAX
         piles += bool(np.any(part.lentils[:, 0] >= PILE_X[0]))
     assert piles >= 25
 
@@ -145,8 +148,10 @@ def test_lentils_by_the_edge_need_a_spec_marked_partly_cleaned():
     with pytest.raises(DirtSpecError, match=r"\(-0.160, 0.120\) m is outside the workspace"):
         dirt_from_dict(by_edge)
     assert len(dirt_from_dict(dict(by_edge, meta={"partly_cleaned": True})).lentils) == 2
-    with pytest.raises(DirtSpecError, match="outside the workspace"):
-        dirt_from_dict({"task": "sweep", "lentils": [[-0.151, 0.12]], "meta": {"partly_cleaned": True}})
+    assert len(dirt_from_dict({"task": "sweep", "lentils": [[-0.16, 0.265]], "meta": {"partly_cleaned": True}}).lentils) == 1
+    for beyond in ([-0.151, 0.12], [-0.16, 0.275]):
+        with pytest.raises(DirtSpecError, match="outside the workspace"):
+            dirt_from_dict({"task": "sweep", "lentils": [beyond], "meta": {"partly_cleaned": True}})
 
 
 def test_every_sampled_point_stays_inside_the_workspace_through_a_spec_file():

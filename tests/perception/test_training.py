@@ -1,3 +1,4 @@
+import copy
 import csv
 
 import numpy as np
@@ -34,6 +35,11 @@ def test_resume_file_of_another_run_is_refused(tiny_data, tmp_path):
     train(tiny_data, "default", out, epochs=2, seed=0, progress=False, max_epochs_this_run=1)
     with pytest.raises(ValueError, match=r"r.resume.pt belongs to another run .*delete it or choose another --out"):
         train(tiny_data, "default", out, epochs=2, seed=1, progress=False)
+    # The same arguments on another data set in the same place (a regenerated one) are another run too.
+    other = copy.deepcopy(tiny_data)
+    other.frames[0, 0, 0] += 0.01
+    with pytest.raises(ValueError, match=r"belongs to another run .*\"data\": \"[0-9a-f]{64}\""):
+        train(other, "default", out, epochs=2, seed=0, progress=False)
 
 
 def test_augmentation_is_photometric_only():
