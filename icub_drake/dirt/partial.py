@@ -12,12 +12,13 @@ to 15 % "sweep" in 6 of 6 probes, so late passes ran the sweeping model.
 Lentils are not cleared in place: a pass sweeps a lane (a sponge's width in y) to the table's edge and
 then slides 3–5 cm along it towards +y (the teacher, `demonstrations.teacher`); some of its lentils fall
 in the bin, the rest lie where such a pass leaves them. Measured on the first pass of seeds 0–11 with
-the teacher's frames (README, sweep campaign): where the pass works, they lie in a pile along the edge
-(x −0.185 to −0.151, the sponge's reach falling a centimetre short of it) 2–5 cm beyond the slide's end in
-+y, carried there by the turned sponge's long edge; where the sponge rode on a thick pile, many stay
-part-way along the lane, pushed a centimetre or so. With lentils simply taken out of bands, the CNN read
-the pile along the edge as a scribble and wiped in 7 of 19 sweep episodes; with the pile where a pass
-without the slide leaves it, it misread the tables a sliding pass leaves in 5 of 8 episodes.
+the teacher's frames (`benchmarks/sweep_leftovers.py`): of 222 lentils left on the table, 108 lay in a
+pile along the edge (x −0.19…−0.151: the sponge's reach ends a centimetre short of it) 1.5–4.6 cm past
+the slide's end in +y (10th–90th percentile, median 3.3 cm), carried there by the turned sponge's long
+edge; the others stayed part-way along the lane, most where the sponge rode on a thick pile. With
+lentils simply taken out of bands, the CNN read the pile along the edge as a scribble and wiped in 7 of
+19 sweep episodes; trained on piles where a pass without the slide leaves them, it misread the tables a
+sliding pass leaves in 5 of 8.
 """
 
 from __future__ import annotations
@@ -48,6 +49,7 @@ PILE_DY = (0.035, 0.01)  # m, mean and sd of a piled lentil's y past the slide's
 # without such piles the network called piles along the edge away from +y "wipe" in 27 of 60 probes.
 UNCARRIED = 0.5
 UNCARRIED_DY = (0.012, 0.012)
+
 
 def _band_mask(points: np.ndarray, rng: np.random.Generator) -> np.ndarray:
     """(n,) bool: points (n, 2) inside a random band centred on one of them, along their main direction ±20°."""

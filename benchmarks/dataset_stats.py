@@ -1,0 +1,79 @@
+"""The statistics table of DATASET.md, from a data set's demo records (pure numpy, a few seconds).
+
+    .venv/bin/python benchmarks/dataset_stats.py --dataset datasets/icub1000
+
+Prints Markdown: counts per task and split, partly cleaned tables, contact-trajectory length (mean ± std),
+recording duration, worst accepted tracking error, retries and failed attempts, the frames' positions
+(mean ± std and range) and circular mean headings, and for sweeps the share that slid along the edge.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+
+from icub_drake.demonstrations.dataset import load_dataset
+
+
+def _circ_mean(theta: np.ndarray) -> tuple[float, float]:
+    """(circular mean, resultant length) of angles (n,)."""
+    z = np.exp(1j * np.asarray(theta)).mean()
+    return float(np.angle(z)), float(abs(z))
+
+
+def stats(records: list[dict]) -> str:
+    tasks = ("wipe", "sweep")
+    by = {t: [r for r in records if r["task"] == t] for t in tasks}
+    cols = [by["wipe"], by["sweep"], records]
+
+    def row(name, f):
+        return f"| {name} | " + " | ".join(f(rs) for rs in cols) + " |"
+
+    def count(pred):
+        return lambda rs: str(sum(pred(r) for r in rs))
+
+    def mean_std(key, scale, unit):
+        return lambda rs: f"{scale * np.mean([r[key] for r in rs]):.1f} ± {scale * np.std([r[key] for r in rs]):.1f} {unit}"
+
+    lines = ["| | wipe | sweep | all |", "|---|---|---|---|",
+             row("demonstrations", lambda rs: str(len(rs))),
+             row("train / test", lambda rs: f"{sum(r['split'] == 'train' for r in rs)} / {sum(r['split'] == 'test' for r in rs)}"),
+             row("Fig. 4 fit / val (of train)", lambda rs: f"{sum(r['fig4'] == 'fit' for r in rs)} / {sum(r['fig4'] == 'val' for r in rs)}"),
+             row("partly cleaned tables", count(lambda r: r["partly_cleaned"])),
+             row("contact-trajectory length, mean ± std", mean_std("length_m", 100, "cm")),
+             row("recording duration, mean", lambda rs: f"{np.mean([r['duration_s'] for r in rs]):.1f} s"),
+             row("max tracking error (accepted ≤ 4 mm)", lambda rs: f"{1e3 * max(r['tracking_error_m'] for r in rs):.2f} mm"),
+             row("demos needing a retry", count(lambda r: r["attempts"] > 1)),
+             row("failed attempts (rejected plans/recordings)", lambda rs: str(sum(len(r["failures"]) for r in rs)))]
+    slid = [r["teacher"].get("slide_m", 0.0) for r in by["sweep"]]
+    if slid:
+        moved = np.array(slid) > 0
+        lines += ["", f"Sweeps that slid along the edge: {moved.sum()} of {len(slid)}"
+                      + (f", by {100 * np.mean(np.array(slid)[moved]):.1f} cm on average." if moved.any() else ".")]
+    lines += ["", "Frame positions, mean ± std (m) [range], and circular mean heading (rad; resultant length):", "",
+              "| frame | wipe x | wipe y | wipe θ | sweep x | sweep y | sweep θ |", "|---|---|---|---|---|---|---|"]
+    for k, name in enumerate(("initial", "intermediate", "final")):
+        cells = []
+        for t in tasks:
+            f = np.array([r["frames"][k] for r in by[t]])
+            if not len(f):
+                cells += ["—"] * 3
+                continue
+            for j in (0, 1):
+                cells.append(f"{f[:, j].mean():.3f} ± {f[:, j].std():.3f} [{f[:, j].min():.3f}, {f[:, j].max():.3f}]")
+            m, r = _circ_mean(f[:, 2])
+            cells.append(f"{m:.2f} ({r:.2f})")
+        lines.append(f"| {name} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--dataset", default="datasets/icub1000")
+    args = parser.parse_args()
+    print(f"`{args.dataset}`\n\n" + stats(load_dataset(args.dataset)))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,86 @@
+"""Where a sweep's first pass leaves the lentils it does not get into the bin: the rules of
+`dirt.partial.partly_swept` are read off this.
+
+    .venv/bin/python benchmarks/sweep_leftovers.py --seeds 0-11
+
+For each seed: the sweep dirt `sample_dirt(default_rng(seed), "sweep")`, the teacher's frames (`truth`),
+the shipped TP-GMMs, one pass. A lentil is "left" when it moved ≥ 5 mm and is still on the table, and
+"piled" when it is left within 4 cm of the edge (x > −0.19). Prints, per seed, the teacher's lane, slide
+and stroke end, the fraction in the bin and the left lentils; then, over all seeds, where the piled ones
+lie in x and past the stroke's end in y (percentiles). ~40 s a seed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import platform
+import warnings
+
+import numpy as np
+
+PILED_X = -0.19
+
+
+def first_pass(seed: int) -> dict:
+    from pydrake.systems.analysis import Simulator
+
+    from icub_drake.config import load_scenario
+    from icub_drake.demonstrations.teacher import Teacher
+    from icub_drake.dirt.sampling import sample_dirt
+    from icub_drake.episode import build_episode, lentil_fractions, run_pass
+    from icub_drake.simulate import load_models, make_estimator
+
+    scenario = load_scenario()
+    spec = sample_dirt(np.random.default_rng(seed), "sweep")
+    # The plan TruthEstimator makes first: same dirt, same seed.
+    plan = Teacher(scenario.table.xyz[2]).plan(spec, np.random.default_rng(seed))
+    estimator, uses_dirt = make_estimator("truth", "sweep", scenario, seed)
+    episode = build_episode(scenario, spec, estimator, load_models(), uses_dirt=uses_dirt)
+    simulator = Simulator(episode.diagram, episode.context)
+    context = simulator.get_mutable_context()
+    simulator.Initialize()
+
+    def lentils():
+        poses = episode.diagram.GetOutputPort("plant.body_poses").Eval(context)
+        return np.array([poses[int(b.index())].translation() for b in episode.station.lentils])
+
+    before = lentils()
+    run_pass(episode, simulator, 0)
+    after = lentils()
+    table_z = scenario.table.xyz[2]
+    on_table = (after[:, 2] > table_z - 0.005) & (after[:, 0] < scenario.table.xyz[0])
+    left = on_table & (np.linalg.norm(after[:, :2] - before[:, :2], axis=1) >= 0.005)
+    end = [s for s in plan.segments if s.kind == "stroke"][-1].end[:2]
+    return {"seed": seed, "n": len(before), "in_bin": lentil_fractions(episode, context)[0],
+            "lane_y": plan.params["lane_y"], "slide": plan.params.get("slide_m", 0.0), "end": end,
+            "left_xy": after[left, :2]}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--seeds", default="0-11", help="a range a-b or a comma list")
+    args = parser.parse_args()
+    a, _, b = args.seeds.partition("-")
+    seeds = range(int(a), int(b) + 1) if b else [int(s) for s in args.seeds.split(",")]
+    warnings.simplefilter("ignore")
+    print(f"`.venv/bin/python benchmarks/sweep_leftovers.py --seeds {args.seeds}` ({platform.machine()})\n")
+    print("| seed | lentils | in the bin | lane y | slide | stroke end (x, y) | left | piled |\n|---|---|---|---|---|---|---|---|")
+    piled = []
+    total_left = 0
+    for seed in seeds:
+        r = first_pass(seed)
+        xy = r["left_xy"]
+        p = xy[xy[:, 0] > PILED_X]
+        total_left += len(xy)
+        piled += [(x, y - r["end"][1]) for x, y in p]
+        print(f"| {seed} | {r['n']} | {100 * r['in_bin']:.0f} % | {r['lane_y']:.3f} | {100 * r['slide']:.1f} cm | "
+              f"({r['end'][0]:.3f}, {r['end'][1]:.3f}) | {len(xy)} | {len(p)} |", flush=True)
+    piled = np.array(piled).reshape(-1, 2)
+    print(f"\n{len(piled)} of {total_left} left lentils piled (x > {PILED_X})")
+    if len(piled):
+        print(f"piled x: {piled[:, 0].min():.3f} to {piled[:, 0].max():.3f}; y past the stroke's end, "
+              f"10th / 50th / 90th percentile: " + " / ".join(f"{100 * v:.1f}" for v in np.percentile(piled[:, 1], [10, 50, 90])) + " cm")
+
+
+if __name__ == "__main__":
+    main()
