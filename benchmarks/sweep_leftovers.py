@@ -1,11 +1,11 @@
 """Where a sweep's first pass leaves the lentils it does not get into the bin: the rules of
 `dirt.partial.partly_swept` are read off this.
 
-    .venv/bin/python benchmarks/sweep_leftovers.py --seeds 0-11
+    .venv/bin/python benchmarks/sweep_leftovers.py --seeds 0-11 [--tpgmm NPZ]
 
 For each seed: the sweep dirt `sample_dirt(default_rng(seed), "sweep")`, the teacher's frames (`truth`),
-the shipped TP-GMMs, one pass. A lentil is "left" when it moved ≥ 5 mm and is still on the table, and
-"piled" when it is left within 4 cm of the edge (x > −0.19). Prints, per seed, the teacher's lane, slide
+the shipped TP-GMMs (or `--tpgmm`), one pass. A lentil is "left" when it moved ≥ 5 mm and is still on the
+table, and "piled" when it is left within 4 cm of the edge (x > −0.19). Prints, per seed, the teacher's lane, slide
 and stroke end, the fraction in the bin and the left lentils; then, over all seeds, where the piled ones
 lie in x and past the stroke's end in y (percentiles). ~40 s a seed.
 """
@@ -21,7 +21,7 @@ import numpy as np
 PILED_X = -0.19
 
 
-def first_pass(seed: int) -> dict:
+def first_pass(seed: int, tpgmm: str | None) -> dict:
     from pydrake.systems.analysis import Simulator
 
     from icub_drake.config import load_scenario
@@ -35,7 +35,8 @@ def first_pass(seed: int) -> dict:
     # The plan TruthEstimator makes first: same dirt, same seed.
     plan = Teacher(scenario.table.xyz[2]).plan(spec, np.random.default_rng(seed))
     estimator, uses_dirt = make_estimator("truth", "sweep", scenario, seed)
-    episode = build_episode(scenario, spec, estimator, load_models(), uses_dirt=uses_dirt)
+    models = load_models() if tpgmm is None else load_models(tpgmm)
+    episode = build_episode(scenario, spec, estimator, models, uses_dirt=uses_dirt)
     simulator = Simulator(episode.diagram, episode.context)
     context = simulator.get_mutable_context()
     simulator.Initialize()
@@ -59,16 +60,18 @@ def first_pass(seed: int) -> dict:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", default="0-11", help="a range a-b or a comma list")
+    parser.add_argument("--tpgmm", default=None, help="TP-GMMs npz (default: the shipped models/estimator/tpgmm.npz)")
     args = parser.parse_args()
     a, _, b = args.seeds.partition("-")
     seeds = range(int(a), int(b) + 1) if b else [int(s) for s in args.seeds.split(",")]
     warnings.simplefilter("ignore")
-    print(f"`.venv/bin/python benchmarks/sweep_leftovers.py --seeds {args.seeds}` ({platform.machine()})\n")
+    tp = f" --tpgmm {args.tpgmm}" if args.tpgmm else ""
+    print(f"`.venv/bin/python benchmarks/sweep_leftovers.py --seeds {args.seeds}{tp}` ({platform.machine()})\n")
     print("| seed | lentils | in the bin | lane y | slide | stroke end (x, y) | left | piled |\n|---|---|---|---|---|---|---|---|")
     piled = []
     total_left = 0
     for seed in seeds:
-        r = first_pass(seed)
+        r = first_pass(seed, args.tpgmm)
         xy = r["left_xy"]
         p = xy[xy[:, 0] > PILED_X]
         total_left += len(xy)
