@@ -3,24 +3,29 @@ after each pass (the figures the README and BENCHMARKS.md give for "the same see
 
     .venv/bin/python benchmarks/compare_campaigns.py benchmarks/campaigns/sweep_v3 benchmarks/campaigns/sweep_slide_trial
 
-Reads only the folders' episodes.csv (`icub_drake.campaign.results` format); prints a Markdown table.
+Reads only the folders' episodes.csv, with the campaign's own reader (`icub_drake.campaign.results`:
+header and rows checked); prints a Markdown table.
 """
 
 import argparse
-import csv
 import statistics
 from pathlib import Path
+
+from icub_drake.campaign.results import ResultsError, columns, read_episodes
 
 PASSES = ("pass1", "pass2", "pass3")
 
 
 def complete_rows(folder: Path) -> dict:
-    """{(task, condition, seed): row} of the complete episodes in folder/episodes.csv."""
+    """{(task, condition, seed): row} of the complete episodes of a 3-pass campaign in folder/episodes.csv."""
     path = folder / "episodes.csv"
     if not path.is_file():
         raise SystemExit(f"{path}: not found; expected a campaign folder written by `icub-drake evaluate`")
-    with open(path, newline="") as f:
-        return {(r["task"], r["condition"], int(r["seed"])): r for r in csv.DictReader(f) if r["status"] == "complete"}
+    try:
+        rows = read_episodes(path, columns(3))
+    except ResultsError as exc:
+        raise SystemExit(str(exc)) from None
+    return {(r["task"], r["condition"], r["seed"]): r for r in rows if r["status"] == "complete"}
 
 
 def main() -> None:
@@ -36,7 +41,7 @@ def main() -> None:
             continue
 
         def medians(rows):
-            return " / ".join(f"{statistics.median(float(rows[(task, condition, s)][p]) for s in seeds):.1%}" for p in PASSES)
+            return " / ".join(f"{statistics.median(rows[(task, condition, s)][p] for s in seeds):.1%}" for p in PASSES)
 
         print(f"| {task} | {condition} | {len(seeds)} ({seeds[0]}–{seeds[-1]}) | {medians(a)} | {medians(b)} |")
 

@@ -72,7 +72,11 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--dataset", default="datasets/icub1000")
     args = parser.parse_args()
-    print(f"`{args.dataset}`\n\n" + stats(load_dataset(args.dataset)))
+    try:
+        records = load_dataset(args.dataset)
+    except ValueError as exc:  # names the folder and what is wrong with it
+        raise SystemExit(str(exc)) from None
+    print(f"`{args.dataset}`\n\n" + stats(records))
 
 
 if __name__ == "__main__":

@@ -22,46 +22,63 @@ import warnings
 import numpy as np
 
 
-def diagnose(seed: int) -> dict:
+def first_pass(seed: int, tpgmm=None, watch=None) -> dict:
+    """One pass of the sweep dirt of `seed` with the teacher's frames and the TP-GMMs `tpgmm` (default: the
+    shipped ones). Returns the episode, its context, the scenario, the lentil positions (n, 3) before and
+    after, and `on_table` (n,) bool. `watch(episode, context)`, if given, returns the `on_sample(t)` that
+    `run_pass` calls as the pass runs."""
     from pydrake.systems.analysis import Simulator
 
     from icub_drake.config import load_scenario
     from icub_drake.dirt.sampling import sample_dirt
-    from icub_drake.episode import build_episode, lentil_fractions, run_pass
+    from icub_drake.episode import build_episode, run_pass
     from icub_drake.simulate import load_models, make_estimator
-    from icub_drake.station import sponge_face_frame
 
     scenario = load_scenario()
     estimator, uses_dirt = make_estimator("truth", "sweep", scenario, seed)
-    episode = build_episode(scenario, sample_dirt(np.random.default_rng(seed), "sweep"), estimator, load_models(),
+    models = load_models() if tpgmm is None else load_models(tpgmm)
+    episode = build_episode(scenario, sample_dirt(np.random.default_rng(seed), "sweep"), estimator, models,
                             uses_dirt=uses_dirt)
     simulator = Simulator(episode.diagram, episode.context)
     context = simulator.get_mutable_context()
     simulator.Initialize()
-    plant, face = episode.station.plant, sponge_face_frame(episode.station)
-    table_z = scenario.table.xyz[2]
 
     def lentils():
         poses = episode.diagram.GetOutputPort("plant.body_poses").Eval(context)
         return np.array([poses[int(b.index())].translation() for b in episode.station.lentils])
 
+    before = lentils()
+    run_pass(episode, simulator, 0, on_sample=watch(episode, context) if watch else None)
+    after = lentils()
+    on_table = (after[:, 2] > scenario.table.xyz[2] - 0.005) & (after[:, 0] < scenario.table.xyz[0])
+    return {"episode": episode, "context": context, "scenario": scenario, "before": before, "after": after,
+            "on_table": on_table}
+
+
+def diagnose(seed: int) -> dict:
+    from icub_drake.episode import lentil_fractions
+    from icub_drake.station import sponge_face_frame
+
     track = []
 
-    def on_sample(t):
-        X = face.CalcPoseInWorld(plant.GetMyContextFromRoot(context))
-        R = X.rotation().matrix()
-        # Yaw past palm-down-fingers-forward (PALM_DOWN's x axis is −x of the world).
-        track.append((*X.translation(), np.degrees(np.arctan2(-R[1, 0], -R[0, 0]))))
+    def watch(episode, context):
+        plant, face = episode.station.plant, sponge_face_frame(episode.station)
 
-    before = lentils()
-    run_pass(episode, simulator, 0, on_sample=on_sample)
-    after = lentils()
-    in_bin, off_table = lentil_fractions(episode, context)
+        def on_sample(t):
+            X = face.CalcPoseInWorld(plant.GetMyContextFromRoot(context))
+            R = X.rotation().matrix()
+            # Yaw past palm-down-fingers-forward (PALM_DOWN's x axis is −x of the world).
+            track.append((*X.translation(), np.degrees(np.arctan2(-R[1, 0], -R[0, 0]))))
+
+        return on_sample
+
+    r = first_pass(seed, watch=watch)
+    before, after = r["before"], r["after"]
+    in_bin, off_table = lentil_fractions(r["episode"], r["context"])
     track = np.array(track)
-    contact = track[track[:, 2] < table_z + 0.004]
+    contact = track[track[:, 2] < r["scenario"].table.xyz[2] + 0.004]
     moved = np.linalg.norm(after[:, :2] - before[:, :2], axis=1)
-    on_table = (after[:, 2] > table_z - 0.005) & (after[:, 0] < scenario.table.xyz[0])
-    pushed_left = on_table & (moved >= 0.005)
+    pushed_left = r["on_table"] & (moved >= 0.005)
     return {"seed": seed, "n": len(before), "in_bin": in_bin, "off_table": off_table,
             "untouched": float(np.mean(moved < 0.005)), "pushed_left": float(np.mean(pushed_left)),
             "pushed_left_dy_mm": float(1e3 * np.mean(after[pushed_left, 1] - before[pushed_left, 1])) if pushed_left.any() else 0.0,

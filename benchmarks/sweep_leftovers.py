@@ -4,8 +4,8 @@
     .venv/bin/python benchmarks/sweep_leftovers.py --seeds 0-11 [--tpgmm NPZ]
 
 For each seed: the sweep dirt `sample_dirt(default_rng(seed), "sweep")`, the teacher's frames (`truth`),
-the shipped TP-GMMs (or `--tpgmm`), one pass. A lentil is "left" when it moved ≥ 5 mm and is still on the
-table, and "piled" when it is left within 4 cm of the edge (x > −0.19). Prints, per seed, the teacher's lane, slide
+the shipped TP-GMMs (or `--tpgmm`), one pass (`sweep_diagnosis.first_pass`). A lentil is "left" when it
+moved ≥ 5 mm and is still on the table, and "piled" when it is left within 4 cm of the edge (x > −0.19). Prints, per seed, the teacher's lane, slide
 and stroke end, the fraction in the bin and the left lentils; then, over all seeds, where the piled ones
 lie in x and past the stroke's end in y (percentiles). ~40 s a seed.
 """
@@ -18,41 +18,25 @@ import warnings
 
 import numpy as np
 
+from sweep_diagnosis import first_pass  # benchmarks/ is the script's directory, first on sys.path
+
 PILED_X = -0.19
 
 
-def first_pass(seed: int, tpgmm: str | None) -> dict:
-    from pydrake.systems.analysis import Simulator
-
+def leftovers(seed: int, tpgmm: str | None) -> dict:
     from icub_drake.config import load_scenario
     from icub_drake.demonstrations.teacher import Teacher
     from icub_drake.dirt.sampling import sample_dirt
-    from icub_drake.episode import build_episode, lentil_fractions, run_pass
-    from icub_drake.simulate import load_models, make_estimator
+    from icub_drake.episode import lentil_fractions
 
-    scenario = load_scenario()
-    spec = sample_dirt(np.random.default_rng(seed), "sweep")
     # The plan TruthEstimator makes first: same dirt, same seed.
-    plan = Teacher(scenario.table.xyz[2]).plan(spec, np.random.default_rng(seed))
-    estimator, uses_dirt = make_estimator("truth", "sweep", scenario, seed)
-    models = load_models() if tpgmm is None else load_models(tpgmm)
-    episode = build_episode(scenario, spec, estimator, models, uses_dirt=uses_dirt)
-    simulator = Simulator(episode.diagram, episode.context)
-    context = simulator.get_mutable_context()
-    simulator.Initialize()
-
-    def lentils():
-        poses = episode.diagram.GetOutputPort("plant.body_poses").Eval(context)
-        return np.array([poses[int(b.index())].translation() for b in episode.station.lentils])
-
-    before = lentils()
-    run_pass(episode, simulator, 0)
-    after = lentils()
-    table_z = scenario.table.xyz[2]
-    on_table = (after[:, 2] > table_z - 0.005) & (after[:, 0] < scenario.table.xyz[0])
-    left = on_table & (np.linalg.norm(after[:, :2] - before[:, :2], axis=1) >= 0.005)
+    spec = sample_dirt(np.random.default_rng(seed), "sweep")
+    plan = Teacher(load_scenario().table.xyz[2]).plan(spec, np.random.default_rng(seed))
+    r = first_pass(seed, tpgmm)
+    before, after = r["before"], r["after"]
+    left = r["on_table"] & (np.linalg.norm(after[:, :2] - before[:, :2], axis=1) >= 0.005)
     end = [s for s in plan.segments if s.kind == "stroke"][-1].end[:2]
-    return {"seed": seed, "n": len(before), "in_bin": lentil_fractions(episode, context)[0],
+    return {"seed": seed, "n": len(before), "in_bin": lentil_fractions(r["episode"], r["context"])[0],
             "lane_y": plan.params["lane_y"], "slide": plan.params.get("slide_m", 0.0), "end": end,
             "left_xy": after[left, :2]}
 
@@ -71,7 +55,7 @@ def main() -> None:
     piled = []
     total_left = 0
     for seed in seeds:
-        r = first_pass(seed, args.tpgmm)
+        r = leftovers(seed, args.tpgmm)
         xy = r["left_xy"]
         p = xy[xy[:, 0] > PILED_X]
         total_left += len(xy)

@@ -42,7 +42,7 @@ SWEEP_BINNED = (0.2, 0.9)
 SWEEP_LEFT_BEHIND = (0.0, 0.7)
 LEFT_BEHIND_DY = (0.01, 0.01)  # m, mean and sd of the sideways push of a lentil left part-way
 SWEEP_SLIDE = (0.03, 0.05)  # m: the teacher's slide along the edge (teacher.SWEEP_SLIDE, tested equal)
-SLIDE_END_Y_MAX = 0.265  # m: where the reachable region stops the slide at the edge
+SLIDE_END_Y_MAX = 0.265  # m: where the reachable region stops the teacher's slide at the edge (tested equal)
 PILE_X = (-0.185, PUSHED_X_MAX)
 PILE_DY = (0.035, 0.01)  # m, mean and sd of a piled lentil's y past the slide's end
 # In this share of passes the slide carries nothing (the lane ends at the reach's border, or the lentils
