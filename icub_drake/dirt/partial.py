@@ -50,6 +50,13 @@ PILE_DY = (0.035, 0.01)  # m, mean and sd of a piled lentil's y past the slide's
 # without such piles the network called piles along the edge away from +y "wipe" in 27 of 60 probes.
 UNCARRIED = 0.5
 UNCARRIED_DY = (0.012, 0.012)
+# In this share of partly swept tables only a few of the lentils the passes left stay (a random few): the
+# tables a good pass leaves. v4 had none with fewer than 3 lentils; its network read 3 lentils in a pile
+# along the edge as a scribble in 6 of 12 probes, and in the sweep campaign it wiped in a later pass of 26
+# of 48 episodes, 19 of them with 85 % or more in the bin after pass 2: 1–8 lentils left, most in the pile
+# at the edge past the slide's end (seeds 11, 14: 3 and 2 lentils there, read "wipe").
+THINNED = 0.4
+THINNED_LEFT = (1, 8)  # lentils, inclusive
 
 
 def _band_mask(points: np.ndarray, rng: np.random.Generator) -> np.ndarray:
@@ -101,8 +108,9 @@ def partly_swept(spec: DirtSpec, rng: np.random.Generator) -> DirtSpec:
 
     In a lane, SWEEP_BINNED of the lentils go in the bin; of the others SWEEP_LEFT_BEHIND stay part-way
     to the edge and the rest join the pile along it past the slide's end. Lentils never overlap (a lentil
-    with no room left is counted in the bin); at least 3 and MIN_LEFT of them stay on the table. Returns
-    a spec marked partly cleaned, whose lentils may lie up to PUSHED_X_MAX and PUSHED_Y_MAX."""
+    with no room left is counted in the bin); at least 3 and MIN_LEFT of them stay on the table after each pass. In
+    THINNED of the tables only THINNED_LEFT (1–8) of them stay, drawn at random. Returns a spec marked partly
+    cleaned, whose lentils may lie up to PUSHED_X_MAX and PUSHED_Y_MAX."""
     lentils = np.asarray(spec.lentils, float)
     keep_at_least = max(3, int(np.ceil(MIN_LEFT * len(lentils))))
     for _ in range(int(rng.integers(BANDS[0], BANDS[1] + 1))):
@@ -128,4 +136,8 @@ def partly_swept(spec: DirtSpec, rng: np.random.Generator) -> DirtSpec:
                     break
         if len(placed) >= keep_at_least:
             lentils = np.array(placed)
+    if rng.random() < THINNED:
+        n = int(rng.integers(THINNED_LEFT[0], THINNED_LEFT[1] + 1))
+        if n < len(lentils):
+            lentils = lentils[np.sort(rng.choice(len(lentils), size=n, replace=False))]
     return DirtSpec("sweep", lentils=lentils, meta=dict(spec.meta, partly_cleaned=True))

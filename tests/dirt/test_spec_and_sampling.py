@@ -5,7 +5,7 @@ import pytest
 
 from icub_drake.dirt.ink import CELL, InkGrid, rasterize
 from icub_drake.demonstrations import teacher
-from icub_drake.dirt.partial import MIN_LEFT, PILE_X, SLIDE_END_Y_MAX, SWEEP_SLIDE, partly_cleaned
+from icub_drake.dirt.partial import MIN_LEFT, PILE_X, SLIDE_END_Y_MAX, SWEEP_SLIDE, THINNED_LEFT, partly_cleaned
 from icub_drake.dirt.sampling import LENTIL_DIAMETER, sample_dirt, sample_lentils, sample_scribble
 from icub_drake.dirt.spec import PUSHED_X_MAX, PUSHED_Y_MAX, WORKSPACE, DirtSpecError, Scribble, dirt_from_dict, load_dirt_spec, save_dirt_spec
 
@@ -119,7 +119,8 @@ def test_a_partly_cleaned_table_keeps_some_dirt_inside_the_workspace(task):
         part = partly_cleaned(spec, rng)
         assert part.meta["partly_cleaned"] and part.task == task
         again = dirt_from_dict(part.to_dict())  # a valid spec: inside the workspace, strokes of 2+ points
-        assert len(again.points()) >= max(3 if task == "sweep" else 2, MIN_LEFT * len(spec.points()) - 1)
+        if task == "wipe":
+            assert len(again.points()) >= max(2, MIN_LEFT * len(spec.points()) - 1)
         assert len(again.points()) <= len(spec.points())
         if task == "wipe":
             assert 0.12 - 1e-9 <= part.scribble.amount <= 1.0
@@ -142,6 +143,14 @@ def test_a_partly_swept_table_leaves_a_pile_along_the_edge_and_no_overlaps():
         assert part.lentils[:, 0].max() <= PUSHED_X_MAX and part.lentils[:, 1].max() <= PUSHED_Y_MAX
         piles += bool(np.any(part.lentils[:, 0] >= PILE_X[0]))
     assert piles >= 25
+
+
+def test_some_partly_swept_tables_keep_only_a_few_lentils():
+    # What a good second pass leaves: 1-8 lentils (the v4 network read such tables as a scribble).
+    counts = np.array([len(partly_cleaned(sample_dirt(rng := np.random.default_rng(seed), "sweep"), rng).lentils)
+                       for seed in range(60)])
+    assert counts.min() == THINNED_LEFT[0] and np.sum(counts <= 2) >= 5
+    assert np.sum(counts > THINNED_LEFT[1]) >= 20  # most tables still hold more
 
 
 def test_lentils_by_the_edge_need_a_spec_marked_partly_cleaned():
