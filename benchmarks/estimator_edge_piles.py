@@ -5,7 +5,8 @@
 A sweep pushes the lentils it does not get into the bin up to the edge, where the sponge's reach ends
 (`benchmarks/sweep_diagnosis.py`): a thin brown line along the edge, which the v2 network read as a
 scribble. Probes (seeds 600-611): n lentils in a pile 3–17 mm from the edge (x in [−0.167, −0.153]),
-spread 1–3 cm along it around a random y, no two overlapping; with `scattered`, three more lentils
+spread 1–3 cm along it around a random y (0.06–0.22, or 0.22–0.26 where a slide leaves its pile), no
+two overlapping; with `scattered`, three more lentils
 anywhere in the workspace. Counts the "sweep" calls per setting.
 """
 
@@ -17,12 +18,16 @@ import numpy as np
 from icub_drake.dirt.sampling import has_room
 from icub_drake.dirt.spec import PUSHED_X_MAX, WORKSPACE, DirtSpec
 
-SETTINGS = ((3, False), (6, False), (12, False), (24, False), (6, True))  # (lentils in the pile, 3 scattered)
+# (lentils in the pile, 3 scattered, pile centre's y range): the last three are the few lentils a good
+# pass leaves past its slide's end, where the v4 network read them "wipe" (campaign seeds 11, 14)
+ANYWHERE, PAST_SLIDE = (0.06, 0.22), (0.22, 0.26)
+SETTINGS = ((3, False, ANYWHERE), (6, False, ANYWHERE), (12, False, ANYWHERE), (24, False, ANYWHERE),
+            (6, True, ANYWHERE), (1, False, PAST_SLIDE), (2, False, PAST_SLIDE), (3, False, PAST_SLIDE))
 SEEDS = range(600, 612)
 
 
-def edge_pile(rng: np.random.Generator, n: int, scattered: bool) -> DirtSpec:
-    y0, spread = rng.uniform(0.06, 0.22), rng.uniform(0.01, 0.03)
+def edge_pile(rng: np.random.Generator, n: int, scattered: bool, y_range=ANYWHERE) -> DirtSpec:
+    y0, spread = rng.uniform(*y_range), rng.uniform(0.01, 0.03)
     placed: list = []
     while len(placed) < n + 3 * scattered:
         if len(placed) < n:
@@ -43,10 +48,10 @@ if __name__ == "__main__":
     args = parser.parse_args()
     warnings.simplefilter("ignore")
     view, est = EyeView(), load_estimator(args.ckpt, num_threads=1)
-    print(f"`{args.ckpt}`\n\n| lentils in the pile | 3 scattered | called sweep |\n|---|---|---|")
+    print(f"`{args.ckpt}`\n\n| lentils in the pile | 3 scattered | pile centre y (m) | called sweep |\n|---|---|---|---|")
     total = 0
-    for n, scattered in SETTINGS:
-        calls = [est(view.render(edge_pile(np.random.default_rng(seed), n, scattered)))[0] for seed in SEEDS]
+    for n, scattered, y_range in SETTINGS:
+        calls = [est(view.render(edge_pile(np.random.default_rng(seed), n, scattered, y_range)))[0] for seed in SEEDS]
         total += calls.count("sweep")
-        print(f"| {n} | {'yes' if scattered else 'no'} | {calls.count('sweep')} / {len(calls)} |")
+        print(f"| {n} | {'yes' if scattered else 'no'} | {y_range[0]}–{y_range[1]} | {calls.count('sweep')} / {len(calls)} |")
     print(f"\n{total} of {len(SETTINGS) * len(SEEDS)} called sweep")

@@ -1,11 +1,12 @@
 """Does the shipped estimator still call a faint, partly wiped scribble "wipe"? (the table before passes 2, 3)
 
-    .venv/bin/python benchmarks/estimator_faint_ink.py
+    .venv/bin/python benchmarks/estimator_faint_ink.py [--ckpt models/estimator/default.safetensors]
 
 Renders sampled scribbles (seeds 500-511) cut to a fraction of their strokes and faded to a fraction of
 their ink, with EyeView, and counts the "wipe" calls per setting.
 """
 
+import argparse
 import warnings
 
 import numpy as np
@@ -20,7 +21,10 @@ SEEDS = range(500, 512)
 
 if __name__ == "__main__":
     warnings.simplefilter("ignore")
-    view, est = EyeView(), load_estimator("models/estimator/default.safetensors", num_threads=1)
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--ckpt", default="models/estimator/default.safetensors")
+    args = parser.parse_args()
+    view, est = EyeView(), load_estimator(args.ckpt, num_threads=1)
     print("| ink left | strokes kept | called wipe |\n|---|---|---|")
     total = 0
     for amount, keep in SETTINGS:
