@@ -4,16 +4,18 @@
 
 Prints Markdown: counts per task and split, partly cleaned tables, contact-trajectory length (mean ± std),
 recording duration, worst accepted tracking error, retries and failed attempts, the frames' positions
-(mean ± std and range) and circular mean headings, and for sweeps the share that slid along the edge.
+(mean ± std and range) and circular mean headings, for sweeps the share that slid along the edge, and the lentils left on partly swept tables.
 """
 
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 import numpy as np
 
 from icub_drake.demonstrations.dataset import load_dataset
+from icub_drake.dirt.spec import load_dirt_spec
 
 
 def _circ_mean(theta: np.ndarray) -> tuple[float, float]:
@@ -51,6 +53,11 @@ def stats(records: list[dict]) -> str:
         moved = np.array(slid) > 0
         lines += ["", f"Sweeps that slid along the edge: {moved.sum()} of {len(slid)}"
                       + (f", by {100 * np.mean(np.array(slid)[moved]):.1f} cm on average." if moved.any() else ".")]
+    swept = [len(load_dirt_spec(Path(r["folder"]) / "dirt.json").lentils) for r in by["sweep"] if r["partly_cleaned"]]
+    if swept:
+        n = np.array(swept)
+        lines += ["", f"Lentils on the {len(n)} partly swept tables: median {np.median(n):.0f}, range {n.min()}–{n.max()}; "
+                      f"{np.sum(n <= 8)} with 1–8, {np.sum(n <= 2)} with 1 or 2."]
     lines += ["", "Frame positions, mean ± std (m) [range], and circular mean heading (rad; resultant length):", "",
               "| frame | wipe x | wipe y | wipe θ | sweep x | sweep y | sweep θ |", "|---|---|---|---|---|---|---|"]
     for k, name in enumerate(("initial", "intermediate", "final")):

@@ -68,8 +68,9 @@ def test_faint_partly_wiped_scribbles_are_still_read_as_wipe():
 def test_lentils_piled_along_the_edge_are_read_as_sweep():
     # What a sweep pass leaves before passes 2 and 3: the lentils it did not get into the bin, in a line
     # along the table's edge. The v2 network called 48 of 48 such piles "wipe" (it had seen only lentils
-    # taken out of bands where they lay); this one calls 49 of 60 probes "sweep", all 12 piles of 24
-    # lentils, 6 of the 12 of 3 (benchmarks/estimator_edge_piles.py); here 8 piles of 24.
+    # taken out of bands where they lay); v4's called 6 of 12 piles of 3 "sweep" and 3 of 12 piles of 3
+    # past a slide's end (where a good pass leaves them); this one 12 of 12 and 11 of 12
+    # (benchmarks/estimator_edge_piles.py). Here the first 8 seeds of those and of the piles of 24.
     import importlib.util
 
     from icub_drake.eye_view import EyeView
@@ -79,6 +80,12 @@ def test_lentils_piled_along_the_edge_are_read_as_sweep():
     probes = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(probes)
     est, view = load_estimator(SHIPPED), EyeView()
-    calls = [(est(view.render(probes.edge_pile(np.random.default_rng(seed), n, False)))[0], seed, n)
-             for n in (24,) for seed in range(600, 608)]
-    assert all(c[0] == "sweep" for c in calls), [c for c in calls if c[0] != "sweep"]
+    def calls(n, y_range):
+        return [(est(view.render(probes.edge_pile(np.random.default_rng(seed), n, False, y_range)))[0], seed)
+                for seed in range(600, 608)]
+
+    for n in (24, 3):
+        anywhere = calls(n, probes.ANYWHERE)
+        assert all(c[0] == "sweep" for c in anywhere), (n, [c for c in anywhere if c[0] != "sweep"])
+    past_slide = calls(3, probes.PAST_SLIDE)
+    assert sum(c[0] == "sweep" for c in past_slide) >= 7, [c for c in past_slide if c[0] != "sweep"]
