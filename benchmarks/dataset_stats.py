@@ -4,7 +4,8 @@
 
 Prints Markdown: counts per task and split, partly cleaned tables, contact-trajectory length (mean ± std),
 recording duration, worst accepted tracking error, retries and failed attempts, the frames' positions
-(mean ± std and range) and circular mean headings, for sweeps the share that slid along the edge, and the lentils left on partly swept tables.
+(mean ± std and range) and circular mean headings, for sweeps the share that slid along the edge, and the
+lentils left on the partly swept tables.
 """
 
 from __future__ import annotations

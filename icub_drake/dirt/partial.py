@@ -108,9 +108,9 @@ def partly_swept(spec: DirtSpec, rng: np.random.Generator) -> DirtSpec:
 
     In a lane, SWEEP_BINNED of the lentils go in the bin; of the others SWEEP_LEFT_BEHIND stay part-way
     to the edge and the rest join the pile along it past the slide's end. Lentils never overlap (a lentil
-    with no room left is counted in the bin); at least 3 and MIN_LEFT of them stay on the table after each pass. In
-    THINNED of the tables only THINNED_LEFT (1–8) of them stay, drawn at random. Returns a spec marked partly
-    cleaned, whose lentils may lie up to PUSHED_X_MAX and PUSHED_Y_MAX."""
+    with no room left is counted in the bin); at least 3 and MIN_LEFT of them stay on the table after each
+    pass. On THINNED of the tables only THINNED_LEFT (1–8) of them stay, drawn at random. Returns a spec
+    marked partly cleaned, whose lentils may lie up to PUSHED_X_MAX and PUSHED_Y_MAX."""
     lentils = np.asarray(spec.lentils, float)
     keep_at_least = max(3, int(np.ceil(MIN_LEFT * len(lentils))))
     for _ in range(int(rng.integers(BANDS[0], BANDS[1] + 1))):

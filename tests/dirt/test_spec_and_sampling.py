@@ -119,10 +119,9 @@ def test_a_partly_cleaned_table_keeps_some_dirt_inside_the_workspace(task):
         part = partly_cleaned(spec, rng)
         assert part.meta["partly_cleaned"] and part.task == task
         again = dirt_from_dict(part.to_dict())  # a valid spec: inside the workspace, strokes of 2+ points
+        assert 1 <= len(again.points()) <= len(spec.points())  # a thinned sweep table may keep 1 lentil
         if task == "wipe":
             assert len(again.points()) >= max(2, MIN_LEFT * len(spec.points()) - 1)
-        assert len(again.points()) <= len(spec.points())
-        if task == "wipe":
             assert 0.12 - 1e-9 <= part.scribble.amount <= 1.0
     lentils = sample_dirt(np.random.default_rng(0), "sweep")
     thinned = [len(partly_cleaned(lentils, np.random.default_rng(k)).lentils) for k in range(20)]
@@ -150,7 +149,7 @@ def test_some_partly_swept_tables_keep_only_a_few_lentils():
     counts = np.array([len(partly_cleaned(sample_dirt(rng := np.random.default_rng(seed), "sweep"), rng).lentils)
                        for seed in range(60)])
     assert counts.min() == THINNED_LEFT[0] and np.sum(counts <= 2) >= 5
-    assert np.sum(counts > THINNED_LEFT[1]) >= 20  # most tables still hold more
+    assert np.sum(counts > THINNED_LEFT[1]) >= 20  # many still hold more
 
 
 def test_lentils_by_the_edge_need_a_spec_marked_partly_cleaned():
