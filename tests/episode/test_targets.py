@@ -23,9 +23,6 @@ SWEEP_SHORT = pytest.mark.xfail(reason="sweeping: lentils in the bin below the 9
 # 5.4 mm (median 5.2 > 5 mm; the check stops there). Over the 50-seed campaign the median is
 # 4.21 mm (truth) and 4.87 mm (cnn), the worst 5.9 mm (README): not analysed yet.
 TRUTH_WIPE_TRACKING = pytest.mark.xfail(reason="tracking: worst-pass RMS median 5.2 mm on seeds 101-103", strict=False)
-# The same on seed 103 with the v4 estimator's frames: 5.09 mm (v3's: within 5 mm). Its other targets are
-# asserted by the CNN test; tracking alone is the known failure.
-CNN_WIPE_TRACKING = pytest.mark.xfail(reason="tracking: worst-pass RMS 5.09 mm on seed 103 with the v4 estimator", strict=False)
 _RUNS: dict = {}
 
 
@@ -77,6 +74,8 @@ def test_three_passes_with_the_shipped_cnn_meet_the_targets(scenario, task, seed
 
 
 @pytest.mark.skipif(not DEFAULT_CHECKPOINT.is_file(), reason=f"{DEFAULT_CHECKPOINT} not shipped")
-@CNN_WIPE_TRACKING
 def test_wipes_with_the_shipped_cnn_track_within_5_mm(scenario):
+    # Its own test, on the episode the CNN test above runs: the worst pass's RMS on seed 103 sits near the
+    # target and moves with the estimator's frames (v3's network: within 5 mm; v4's: 5.09 mm, a known
+    # failure then; v5's: 4.82 mm).
     check_tracking(episodes(scenario, "cnn", "wipe", (103,)))
