@@ -47,7 +47,11 @@ if __name__ == "__main__":
     parser.add_argument("--ckpt", default="models/estimator/default.safetensors")
     args = parser.parse_args()
     warnings.simplefilter("ignore")
-    view, est = EyeView(), load_estimator(args.ckpt, num_threads=1)
+    try:
+        est = load_estimator(args.ckpt, num_threads=1)
+    except (FileNotFoundError, ValueError) as exc:  # names the checkpoint and what was expected
+        raise SystemExit(str(exc)) from None
+    view = EyeView()
     print(f"`{args.ckpt}`\n\n| lentils in the pile | 3 scattered | pile centre y (m) | called sweep |\n|---|---|---|---|")
     total = 0
     for n, scattered, y_range in SETTINGS:

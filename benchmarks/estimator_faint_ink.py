@@ -24,7 +24,11 @@ if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--ckpt", default="models/estimator/default.safetensors")
     args = parser.parse_args()
-    view, est = EyeView(), load_estimator(args.ckpt, num_threads=1)
+    try:
+        est = load_estimator(args.ckpt, num_threads=1)
+    except (FileNotFoundError, ValueError) as exc:  # names the checkpoint and what was expected
+        raise SystemExit(str(exc)) from None
+    view = EyeView()
     print("| ink left | strokes kept | called wipe |\n|---|---|---|")
     total = 0
     for amount, keep in SETTINGS:

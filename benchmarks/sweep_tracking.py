@@ -38,14 +38,16 @@ def track(seed: int) -> dict:
         wrists = [plant.GetJointActuatorByName(f"{j.name()}_motor") for j in episode.station.robot.arm_joints[4:]]
         actuation = plant.get_net_actuation_output_port()
 
+        plant_context = plant.GetMyContextFromRoot(context)
+
         def on_sample(t):
             plan = source.plan(source.GetMyContextFromRoot(context))
             if not plan.in_contact(t):  # pass 1 starts at t = 0
                 return
             # Copies: Eval hands back the cached RigidTransform, which the next step overwrites in place.
             desired = np.array(episode.diagram.GetOutputPort("trajectory_source.X_WE_desired").Eval(context).translation())
-            actual = np.array(face.CalcPoseInWorld(plant.GetMyContextFromRoot(context)).translation())
-            u = actuation.Eval(plant.GetMyContextFromRoot(context))
+            actual = np.array(face.CalcPoseInWorld(plant_context).translation())
+            u = actuation.Eval(plant_context)
             saturated = any(abs(u[int(a.input_start())]) >= 0.99 * a.effort_limit() for a in wrists)
             rows.append((t, plan, desired, actual, saturated))
 
