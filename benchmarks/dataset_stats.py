@@ -5,7 +5,7 @@
 Prints Markdown: counts per task and split, partly cleaned tables, contact-trajectory length (mean ± std),
 recording duration, worst accepted tracking error, retries and failed attempts, the frames' positions
 (mean ± std and range) and circular mean headings, for sweeps the share that slid along the edge, and the
-lentils left on the partly swept tables.
+lentils left on the partly swept tables and in their bins.
 """
 
 from __future__ import annotations
@@ -54,11 +54,13 @@ def stats(records: list[dict]) -> str:
         moved = np.array(slid) > 0
         lines += ["", f"Sweeps that slid along the edge: {moved.sum()} of {len(slid)}"
                       + (f", by {100 * np.mean(np.array(slid)[moved]):.1f} cm on average." if moved.any() else ".")]
-    swept = [len(load_dirt_spec(Path(r["folder"]) / "dirt.json").lentils) for r in by["sweep"] if r["partly_cleaned"]]
-    if swept:
-        n = np.array(swept)
+    specs = [load_dirt_spec(Path(r["folder"]) / "dirt.json") for r in by["sweep"] if r["partly_cleaned"]]
+    if specs:
+        n = np.array([len(s.lentils) for s in specs])
+        b = np.array([0 if s.binned is None else len(s.binned) for s in specs])
         lines += ["", f"Lentils on the {len(n)} partly swept tables: median {np.median(n):.0f}, range {n.min()}–{n.max()}; "
-                      f"{np.sum(n <= 8)} with 1–8, {np.sum(n <= 2)} with 1 or 2."]
+                      f"{np.sum(n <= 8)} with 1–8, {np.sum(n <= 2)} with 1 or 2. In their bins: median {np.median(b):.0f}, "
+                      f"range {b.min()}–{b.max()}."]
     lines += ["", "Frame positions, mean ± std (m) [range], and circular mean heading (rad; resultant length):", "",
               "| frame | wipe x | wipe y | wipe θ | sweep x | sweep y | sweep θ |", "|---|---|---|---|---|---|---|"]
     for k, name in enumerate(("initial", "intermediate", "final")):

@@ -22,9 +22,9 @@ import warnings
 import numpy as np
 
 
-def first_pass(seed: int, tpgmm=None, watch=None) -> dict:
+def first_pass(seed: int, tpgmm=None, watch=None, scenario: str = "default") -> dict:
     """One pass of the sweep dirt of `seed` with the teacher's frames and the TP-GMMs `tpgmm` (default: the
-    shipped ones). Returns the episode, its context, the scenario, the lentil positions (n, 3) before and
+    shipped ones), in `scenario` (a name or a YAML path). Returns the episode, its context, the scenario, the lentil positions (n, 3) before and
     after, and `on_table` (n,) bool. `watch(episode, context)`, if given, returns the `on_sample(t)` that
     `run_pass` calls as the pass runs."""
     from pydrake.systems.analysis import Simulator
@@ -34,7 +34,7 @@ def first_pass(seed: int, tpgmm=None, watch=None) -> dict:
     from icub_drake.episode import build_episode, run_pass
     from icub_drake.simulate import load_models, make_estimator
 
-    scenario = load_scenario()
+    scenario = load_scenario(scenario)
     estimator, uses_dirt = make_estimator("truth", "sweep", scenario, seed)
     models = load_models() if tpgmm is None else load_models(tpgmm)
     episode = build_episode(scenario, sample_dirt(np.random.default_rng(seed), "sweep"), estimator, models,

@@ -26,7 +26,7 @@ from sweep_diagnosis import first_pass
 PARTS = ("stroke", "slide", "lift-off")
 
 
-def track(seed: int) -> dict:
+def track(seed: int, scenario: str = "default") -> dict:
     """Per contact sample of pass 1: part (str), error (3,) in m, set-point (3,)."""
     from icub_drake.station import sponge_face_frame
 
@@ -53,7 +53,7 @@ def track(seed: int) -> dict:
 
         return on_sample
 
-    first_pass(seed, watch=watch)
+    first_pass(seed, watch=watch, scenario=scenario)
     plan = rows[0][1]
     edge_x = plan.path_W[plan.contact > 0.99, 0].max()
     out = {"part": [], "error": [], "desired": [], "wrist_saturated": []}
@@ -72,14 +72,15 @@ def track(seed: int) -> dict:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", default="0,1,2")
+    parser.add_argument("--scenario", default="default", help="a scenario name or YAML path (e.g. other arm gains)")
     args = parser.parse_args()
     warnings.simplefilter("ignore")
-    print(f"`benchmarks/sweep_tracking.py --seeds {args.seeds}` — {platform.platform()}, Python {platform.python_version()}, "
+    print(f"`benchmarks/sweep_tracking.py --seeds {args.seeds} --scenario {args.scenario}` — {platform.platform()}, Python {platform.python_version()}, "
           f"{os.cpu_count()} cores, {datetime.datetime.now(datetime.timezone.utc):%Y-%m-%d %H:%M} UTC\n")
     print("| seed | part | samples | RMS (mm) | RMS x / y / z (mm) | mean x error (mm) | set-point x, mean (m) | max (mm) | a wrist at its effort limit |\n"
           "|---|---|---|---|---|---|---|---|---|")
     for seed in (int(s) for s in args.seeds.split(",")):
-        r = track(seed)
+        r = track(seed, args.scenario)
         e = 1e3 * r["error"]
         for part in ("all",) + PARTS:
             sel = np.ones(len(e), bool) if part == "all" else r["part"] == part

@@ -73,6 +73,10 @@ class ArmConfig:
     kd: list[float] = field(default_factory=lambda: [3.5, 3.5, 2.6, 2.6, 0.17, 0.17, 0.17])
     home_deg: list[float] = field(default_factory=lambda: [-95.0, 110.0, 0.0, 20.0, 0.0, 0.0, 0.0])
     gravity_compensation: bool = True
+    # Viscous damping of the 7 joints, N·m·s/rad; empty: the URDF's (icub-models gives every joint 1, with a
+    # velocity limit of 100 rad/s: placeholders). The motor must overcome it, so at the wrist (0.45–0.65 N·m)
+    # it caps the speed near 0.5 rad/s (benchmarks/sweep_tracking.md).
+    joint_damping: list[float] = field(default_factory=list)
 
 
 @dataclass
@@ -157,6 +161,9 @@ def validate(scenario: Scenario) -> Scenario:
         values = getattr(scenario.arm, key)
         if len(values) != n:
             raise ScenarioError(f"arm.{key}: expected {n} values (one per right-arm joint), got {len(values)}")
+    damping = scenario.arm.joint_damping
+    if damping and (len(damping) != n or min(damping) < 0):
+        raise ScenarioError(f"arm.joint_damping: expected {n} values >= 0 N·m·s/rad (or none: the URDF's), got {damping}")
     arm_in_fixed = sorted(set(scenario.fixed_joints_deg) & set(RIGHT_ARM_JOINTS))
     if arm_in_fixed:
         raise ScenarioError(f"fixed_joints_deg.{arm_in_fixed[0]}: a right-arm joint cannot be fixed; set arm.home_deg")

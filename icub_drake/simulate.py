@@ -6,7 +6,8 @@ The run folder (every file written atomically):
   final, sim_time_s, wall_time_s, realtime_factor, seed, scenario, package_version; plus status
   ("complete", "interrupted", or "diverged: ..." when the physics blew up) and how the run was made.
 - ``pass_<k>.png`` — what the eye saw at the start of pass k with the predicted frames and the planned
-  path drawn on it (the paper's Fig. 7), 2× upscaled.
+  path drawn on it (the paper's Fig. 7), 2× upscaled; ``look_<k>.png`` — the same image as the estimator
+  got it (320×240, nothing drawn), to probe an estimator with.
 - ``episode.mp4`` — the overview camera at 10 frames per simulated second (with ``video``).
 - ``replay.html`` — a self-contained Meshcat replay (with ``replay``).
 - ``scenario.yaml``, ``dirt.json`` — the resolved inputs.
@@ -86,8 +87,8 @@ class _Video:
         return path
 
 
-def _pass_image(episode: Episode, context, scenario: Scenario) -> np.ndarray:
-    """The eye's image now, with the latched frames and the planned path drawn, 2× upscaled."""
+def _pass_images(episode: Episode, context, scenario: Scenario) -> tuple[np.ndarray, np.ndarray]:
+    """The eye's image now (240, 320, 3), and with the latched frames and the planned path drawn, 2× upscaled."""
     import cv2
 
     from icub_drake.demonstrations.overlay import draw_overlay
@@ -97,7 +98,7 @@ def _pass_image(episode: Episode, context, scenario: Scenario) -> np.ndarray:
     rgb = np.ascontiguousarray(diagram.GetOutputPort("camera.rgb_image").Eval(context).data[:, :, :3])
     _, frames = unpack_task_frames(diagram.GetOutputPort("frame_estimator.task_frames").Eval(context))
     path = diagram.GetOutputPort("trajectory_source.planned_path").Eval(context).reshape(-1, 3)
-    return cv2.resize(draw_overlay(rgb, frames, path, scenario), None, fx=2, fy=2, interpolation=cv2.INTER_NEAREST)
+    return rgb, cv2.resize(draw_overlay(rgb, frames, path, scenario), None, fx=2, fy=2, interpolation=cv2.INTER_NEAREST)
 
 
 def simulate_episode(scenario: Scenario, spec: DirtSpec, estimator, uses_dirt: bool, models: dict, *, passes: int = 3,
@@ -138,7 +139,7 @@ def simulate_episode(scenario: Scenario, spec: DirtSpec, estimator, uses_dirt: b
     try:
         def on_look(ctx):
             if out is not None:
-                images.append(_pass_image(episode, ctx, scenario))
+                images.append(_pass_images(episode, ctx, scenario))
 
         for k in range(passes):
             records.append(run_pass(episode, simulator, k, on_sample=on_sample, on_look=on_look))
@@ -196,8 +197,9 @@ def _write_run(out: Path, metrics: dict, images: list, clip, meshcat, episode: E
     out.mkdir(parents=True, exist_ok=True)
     write_atomic(out / "scenario.yaml", yaml.safe_dump(scenario_to_dict(scenario), sort_keys=False))
     save_dirt_spec(spec, out / "dirt.json")
-    for k, image in enumerate(images):
-        write_png(out / f"pass_{k + 1}.png", image)
+    for k, (look, overlay) in enumerate(images):
+        write_png(out / f"look_{k + 1}.png", look)
+        write_png(out / f"pass_{k + 1}.png", overlay)
     if clip is not None:
         clip.write(out / "episode.mp4")
     if meshcat is not None:

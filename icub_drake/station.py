@@ -312,21 +312,47 @@ def build_station(scenario: Scenario, *, camera: bool = True, feedforward_input:
     return Station(diagram, plant, scene_graph, robot, scenario, X_WC, dirt, lentil_bodies)
 
 
+# The bin's inside around its model frame, m (models/urdf/bin.urdf): 6 cm in x, 36 cm in y, its bottom 15 cm
+# below the rim.
+BIN_HALF_INSIDE = (0.03, 0.18)
+BIN_DEPTH = 0.15
+
+
+def bin_inside(scenario: Scenario) -> tuple[tuple[float, float], tuple[float, float]]:
+    """The x and y ranges (m, root frame) of the scenario's bin's inside."""
+    (x, y, _), (hx, hy) = scenario.bin.xyz, BIN_HALF_INSIDE
+    return (x - hx, x + hx), (y - hy, y + hy)
+
+
 def set_dirt(station: Station, context, spec: DirtSpec | None) -> None:
     """Put `spec`'s dirt on the table in `context` (a context of `station.diagram` or of a diagram
-    containing it): the scribble's ink into TableDirt, the lentils resting on the table; `None` cleans."""
+    containing it): the scribble's ink into TableDirt, the lentils resting on the table and its binned
+    lentils on the bin's bottom; `None` cleans."""
     dirt_context = station.table_dirt.GetMyMutableContextFromRoot(context)
     plant_context = station.plant.GetMyMutableContextFromRoot(context)
     grid = rasterize(spec.scribble) if spec is not None and spec.scribble is not None else InkGrid.empty()
     station.table_dirt.set_ink(dirt_context, grid)
     xy = spec.lentils if spec is not None and spec.lentils is not None else np.zeros((0, 2))
-    if len(xy) > len(station.lentils):
-        raise ValueError(f"the dirt has {len(xy)} lentils but the station was built with {len(station.lentils)}; "
-                         f"build it with lentils={len(xy)} or more")
-    # A lentil lies flat (its disc axis is the body's z), its centre 1 mm above the table top.
-    z = station.scenario.table.xyz[2] + 0.001
+    binned = spec.binned if spec is not None and spec.binned is not None else np.zeros((0, 2))
+    if len(xy) + len(binned) > len(station.lentils):
+        raise ValueError(f"the dirt has {len(xy)} lentils (+ {len(binned)} in the bin) but the station was built with "
+                         f"{len(station.lentils)}; build it with lentils={len(xy) + len(binned)} or more")
+    (x0, x1), (y0, y1) = bin_inside(station.scenario)
+    outside = ~((binned[:, 0] >= x0) & (binned[:, 0] <= x1) & (binned[:, 1] >= y0) & (binned[:, 1] <= y1))
+    if outside.any():
+        bad = binned[np.argmax(outside)]
+        raise ValueError(f"binned lentil ({bad[0]:.3f}, {bad[1]:.3f}) m is outside the bin's inside, "
+                         f"x in [{x0:.3f}, {x1:.3f}], y in [{y0:.3f}, {y1:.3f}] (root frame)")
+    # A lentil lies flat (its disc axis is the body's z), its centre 1 mm above the table top (the bin's bottom).
+    z_table = station.scenario.table.xyz[2] + 0.001
+    z_bin = station.scenario.bin.xyz[2] - BIN_DEPTH + 0.001
     for k, body in enumerate(station.lentils):
-        p = np.array([xy[k, 0], xy[k, 1], z]) if k < len(xy) else _parking(k)
+        if k < len(xy):
+            p = np.array([xy[k, 0], xy[k, 1], z_table])
+        elif k < len(xy) + len(binned):
+            p = np.r_[binned[k - len(xy)], z_bin]
+        else:
+            p = _parking(k)
         station.plant.SetFreeBodyPose(plant_context, body, RigidTransform(p))
 
 

@@ -82,10 +82,27 @@ def test_semantic_errors_are_named():
     data["contact"]["discrete_contact_approximation"] = "magic"
     with pytest.raises(ScenarioError, match=r"expected sap, lagged, similar or tamsi, got 'magic'"):
         scenario_from_dict(data)
+    for damping in ([1.0] * 6, [1.0] * 6 + [-0.1]):
+        data = default_dict()
+        data["arm"]["joint_damping"] = damping
+        with pytest.raises(ScenarioError, match=r"arm\.joint_damping: expected 7 values >= 0"):
+            scenario_from_dict(data)
     data = default_dict()
     data["fixed_joints_deg"]["r_elbow"] = 10.0
     with pytest.raises(ScenarioError, match=r"fixed_joints_deg\.r_elbow: a right-arm joint cannot be fixed"):
         scenario_from_dict(data)
+
+
+def test_joint_damping_overrides_the_urdfs_placeholder():
+    from icub_drake.station import build_station
+
+    assert load_scenario("default").arm.joint_damping == []  # the URDF's: 1 N·m·s/rad on every joint
+    urdf = build_station(load_scenario("default"), camera=False).robot.arm_joints
+    assert [j.default_damping() for j in urdf] == [1.0] * 7
+    scenario = load_scenario("default")
+    scenario.arm.joint_damping = [1.0, 1.0, 1.0, 1.0, 0.3, 0.3, 0.3]
+    joints = build_station(scenario, camera=False).robot.arm_joints
+    assert [j.default_damping() for j in joints] == scenario.arm.joint_damping
 
 
 def test_joint_errors_are_named_when_building():

@@ -129,3 +129,29 @@ def test_without_gravity_compensation_the_arm_sags(fresh_scenario):
     Simulator(diagram, context).AdvanceTo(1.0)
     error = diagram.GetOutputPort("right_arm.position_measured").Eval(context) - station.home_positions
     assert np.abs(error).max() > np.deg2rad(0.5)
+
+
+def test_binned_lentils_lie_on_the_bins_bottom_in_the_eyes_view(scenario):
+    from icub_drake.dirt.partial import BIN_INSIDE
+    from icub_drake.dirt.spec import DirtSpec
+    from icub_drake.eye_view import EyeView
+    from icub_drake.station import bin_inside, set_dirt
+
+    # The data set's bin positions lie inside the default bin.
+    (x0, x1), (y0, y1) = bin_inside(scenario)
+    assert x0 < BIN_INSIDE.x[0] < BIN_INSIDE.x[1] < x1 and y0 < BIN_INSIDE.y[0] < BIN_INSIDE.y[1] < y1
+    view = EyeView(scenario, lentil_pool=12)
+    table = np.array([[-0.22, 0.12]])
+    empty = view.render(DirtSpec("sweep", lentils=table)).astype(int)
+    binned = np.c_[np.full(10, -0.12), np.linspace(0.10, 0.20, 10)]
+    full = view.render(DirtSpec("sweep", lentils=table, binned=binned)).astype(int)
+    changed = np.abs(full - empty).sum(axis=2) > 30
+    rows = np.flatnonzero(changed.any(axis=1))
+    assert changed.sum() >= 10 and rows.min() > 0.7 * changed.shape[0]  # seen, below the table's edge
+    plant_context = view.station.plant.GetMyContextFromRoot(view.context)
+    z = view.station.plant.EvalBodyPoseInWorld(plant_context, view.station.lentils[1]).translation()[2]
+    assert z == pytest.approx(scenario.bin.xyz[2] - 0.15 + 0.001)
+    with pytest.raises(ValueError, match=r"binned lentil \(-0.200, 0.100\) m is outside the bin's inside"):
+        set_dirt(view.station, view.context, DirtSpec("sweep", lentils=table, binned=np.array([[-0.2, 0.1]])))
+    with pytest.raises(ValueError, match=r"the dirt has 1 lentils \(\+ 12 in the bin\)"):
+        set_dirt(view.station, view.context, DirtSpec("sweep", lentils=table, binned=np.zeros((12, 2))))

@@ -10,6 +10,8 @@ faded by earlier wiping.
 
 A sweep's leftovers (``"meta": {"partly_cleaned": true}``) may lie between the workspace and the table's
 edge, and a little past the workspace in +y, where a pass pushes the lentils it does not get into the bin.
+The lentils an earlier pass got into the bin may be given as ``"binned": [[x, y], ...]``: they lie on the
+bin's bottom, in the eye's view, and are not dirt (the station checks they lie inside its bin).
 
 Dirt outside the workspace the robot can clean is an error (never silently clipped): a spec file is a
 statement of the experiment, and moving its dirt would change the experiment without saying so.
@@ -69,12 +71,14 @@ class Scribble:
 
 @dataclass(frozen=True)
 class DirtSpec:
-    """What is on the table: a scribble (task "wipe") or lentils (task "sweep", positions (n_lentils, 2))."""
+    """What is on the table: a scribble (task "wipe") or lentils (task "sweep", positions (n_lentils, 2));
+    for a sweep, `binned` (n_binned, 2) the lentils already in the bin (seen, not dirt)."""
 
     task: str
     scribble: Scribble | None = None
     lentils: np.ndarray | None = None
     meta: dict = field(default_factory=dict)
+    binned: np.ndarray | None = None
 
     def points(self) -> np.ndarray:
         """Every dirt point (n, 2): stroke vertices or lentil centres."""
@@ -91,6 +95,8 @@ class DirtSpec:
                 out["scribble"]["amount"] = float(self.scribble.amount)
         if self.lentils is not None:
             out["lentils"] = np.round(self.lentils, 6).tolist()
+        if self.binned is not None and len(self.binned):
+            out["binned"] = np.round(self.binned, 6).tolist()
         if self.meta:
             out["meta"] = self.meta
         return out
@@ -115,7 +121,7 @@ def dirt_from_dict(data, workspace: Workspace = WORKSPACE) -> DirtSpec:
     task = data.get("task")
     if task not in TASKS:
         raise DirtSpecError(f"task: expected one of {list(TASKS)}, got {task!r}")
-    allowed = {"task", "meta", "scribble" if task == "wipe" else "lentils"}
+    allowed = {"task", "meta"} | ({"scribble"} if task == "wipe" else {"lentils", "binned"})
     unknown = sorted(set(data) - allowed)
     if unknown:
         raise DirtSpecError(f"unknown key {unknown[0]!r} for task {task!r}; expected {sorted(allowed)}")
@@ -149,7 +155,8 @@ def dirt_from_dict(data, workspace: Workspace = WORKSPACE) -> DirtSpec:
         lentils = _points(data["lentils"], "lentils") if data["lentils"] else np.zeros((0, 2))
         if len(lentils) == 0:
             raise DirtSpecError("lentils: expected at least one lentil, got none")
-        spec = DirtSpec("sweep", lentils=lentils, meta=meta)
+        binned = _points(data["binned"], "binned") if data.get("binned") else None
+        spec = DirtSpec("sweep", lentils=lentils, meta=meta, binned=binned)
         if meta.get("partly_cleaned") is True:
             workspace = Workspace((workspace.x[0], max(workspace.x[1], PUSHED_X_MAX)),
                                   (workspace.y[0], max(workspace.y[1], PUSHED_Y_MAX)))

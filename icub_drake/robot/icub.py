@@ -78,6 +78,8 @@ def add_icub(plant: MultibodyPlant, parser: Parser, scenario: Scenario) -> Robot
         _weld_joint_at(plant, joint, angle)
 
     arm = [plant.GetJointByName(name, instance) for name in RIGHT_ARM_JOINTS]
+    for joint, damping in zip(arm, scenario.arm.joint_damping):
+        joint.set_default_damping(damping)
     efforts = _effort_limits(model.urdf)
     for joint, kp, kd in zip(arm, scenario.arm.kp, scenario.arm.kd):
         # Effort limits are the URDF's (the real motors'); the press force must respect them.

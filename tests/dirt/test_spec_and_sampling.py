@@ -5,7 +5,7 @@ import pytest
 
 from icub_drake.dirt.ink import CELL, InkGrid, rasterize
 from icub_drake.demonstrations import teacher
-from icub_drake.dirt.partial import MIN_LEFT, PILE_X, SLIDE_END_Y_MAX, SWEEP_SLIDE, THINNED_LEFT, partly_cleaned
+from icub_drake.dirt.partial import BIN_INSIDE, MIN_LEFT, PILE_X, SLIDE_END_Y_MAX, SWEEP_SLIDE, THINNED_LEFT, partly_cleaned, partly_swept
 from icub_drake.dirt.sampling import LENTIL_DIAMETER, sample_dirt, sample_lentils, sample_scribble
 from icub_drake.dirt.spec import PUSHED_X_MAX, PUSHED_Y_MAX, WORKSPACE, DirtSpecError, Scribble, dirt_from_dict, load_dirt_spec, save_dirt_spec
 
@@ -150,6 +150,38 @@ def test_some_partly_swept_tables_keep_only_a_few_lentils():
                        for seed in range(60)])
     assert counts.min() == THINNED_LEFT[0] and np.sum(counts <= 2) >= 5
     assert np.sum(counts > THINNED_LEFT[1]) >= 20  # many still hold more
+
+
+def test_the_lentils_a_partly_swept_table_lost_lie_in_the_bin(tmp_path, monkeypatch):
+    for seed in range(20):
+        rng = np.random.default_rng(seed)
+        spec = sample_dirt(rng, "sweep")
+        part = partly_swept(spec, rng)
+        # Every lentil off the table is in the bin, unless the bin had no room for it (never, at 60 lentils).
+        assert len(part.lentils) + len(part.binned) == len(spec.lentils)
+        assert np.all(BIN_INSIDE.contains(part.binned))
+        gaps = np.linalg.norm(part.binned[:, None] - part.binned[None], axis=2) + np.eye(len(part.binned))
+        assert gaps.min() >= LENTIL_DIAMETER
+        again = load_dirt_spec(save_dirt_spec(part, tmp_path / "d.json"))
+        assert np.array_equal(again.binned, np.round(part.binned, 6))
+    # The bin is drawn from a child generator, which leaves the demo's own draws (its teacher plan) as before.
+    import icub_drake.dirt.partial as partial
+
+    rng, seen = np.random.default_rng(3), []
+    spec = sample_dirt(rng, "sweep")
+    monkeypatch.setattr(partial, "bin_positions", lambda y, child: seen.append(child) or np.zeros((0, 2)))
+    partly_swept(spec, rng)
+    state = rng.bit_generator.state
+    assert seen[0] is not rng and rng.spawn(1) and rng.bit_generator.state == state
+
+
+def test_binned_lentils_are_checked():
+    spec = dirt_from_dict({"task": "sweep", "lentils": [[-0.21, 0.12]], "binned": [[-0.12, 0.1]]})
+    assert spec.binned.shape == (1, 2)
+    with pytest.raises(DirtSpecError, match="binned: expected a list of"):
+        dirt_from_dict({"task": "sweep", "lentils": [[-0.21, 0.12]], "binned": [[-0.12]]})
+    with pytest.raises(DirtSpecError, match="unknown key 'binned' for task 'wipe'"):
+        dirt_from_dict({"task": "wipe", "scribble": {"strokes": [[[-0.22, 0.05], [-0.20, 0.09]]]}, "binned": []})
 
 
 def test_lentils_by_the_edge_need_a_spec_marked_partly_cleaned():

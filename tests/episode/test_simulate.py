@@ -42,8 +42,11 @@ def test_a_short_wipe_episode_removes_ink_and_writes_a_complete_run(tmp_path, sc
     assert metrics["sim_time_s"] == pytest.approx(SHORT.period)
     on_disk = json.loads((out / "metrics.json").read_text())
     assert on_disk["passes"][0]["ink_removed_fraction"] == p["ink_removed_fraction"]
-    for name in ("pass_1.png", "episode.mp4", "replay.html", "scenario.yaml", "dirt.json"):
+    for name in ("pass_1.png", "look_1.png", "episode.mp4", "replay.html", "scenario.yaml", "dirt.json"):
         assert (out / name).stat().st_size > 0, name
+    import cv2
+
+    assert cv2.imread(str(out / "look_1.png")).shape == (240, 320, 3)  # the estimator's input, as it got it
     assert "<html" in (out / "replay.html").read_text()[:2000].lower()
     assert not list(out.glob(".*"))
 
