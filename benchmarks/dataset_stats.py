@@ -5,7 +5,7 @@
 Prints Markdown: counts per task and split, partly cleaned tables, contact-trajectory length (mean ± std),
 recording duration, worst accepted tracking error, retries and failed attempts, the frames' positions
 (mean ± std and range) and circular mean headings, for sweeps the share that slid along the edge, and the
-lentils left on the partly swept tables and in their bins.
+lentils left on the partly swept tables (and in their bins, where a dirt spec gives them).
 """
 
 from __future__ import annotations
@@ -59,8 +59,8 @@ def stats(records: list[dict]) -> str:
         n = np.array([len(s.lentils) for s in specs])
         b = np.array([0 if s.binned is None else len(s.binned) for s in specs])
         lines += ["", f"Lentils on the {len(n)} partly swept tables: median {np.median(n):.0f}, range {n.min()}–{n.max()}; "
-                      f"{np.sum(n <= 8)} with 1–8, {np.sum(n <= 2)} with 1 or 2. In their bins: median {np.median(b):.0f}, "
-                      f"range {b.min()}–{b.max()}."]
+                      f"{np.sum(n <= 8)} with 1–8, {np.sum(n <= 2)} with 1 or 2."
+                      + (f" In their bins: median {np.median(b):.0f}, range {b.min()}–{b.max()}." if b.any() else "")]
     lines += ["", "Frame positions, mean ± std (m) [range], and circular mean heading (rad; resultant length):", "",
               "| frame | wipe x | wipe y | wipe θ | sweep x | sweep y | sweep θ |", "|---|---|---|---|---|---|---|"]
     for k, name in enumerate(("initial", "intermediate", "final")):

@@ -57,11 +57,13 @@ UNCARRIED_DY = (0.012, 0.012)
 # at the edge past the slide's end (seeds 11, 14: 3 and 2 lentils there, read "wipe").
 THINNED = 0.4
 THINNED_LEFT = (1, 8)  # lentils, inclusive
-# The lentils the passes took off the table lie in the bin, and the eye sees part of its bottom below the
-# table's edge. Data sets up to v5 showed an empty bin on every table: in the v5 sweep campaign the CNN
-# read "wipe" on a later look in 15 of 47 episodes, on tables with a few lentils left and a dozen in the
-# bin (seed 27's third look). A binned lentil lies on the bin's bottom near the y where it went over the
-# edge (its lane, carried on by the slide), anywhere across the bin's 6 cm in x.
+# The lentils a pass takes off the table lie in the bin, and the eye sees part of its bottom below the
+# table's edge; the data set's images show an empty bin. Tried (session 6, not kept): the partly swept
+# tables' lost lentils drawn in the bin (`bin_positions`): the network trained on it read the real looks of
+# 8 sweep episodes exactly as v5's did (15 of 24 right, `benchmarks/estimator_looks.py`), and the probes
+# with 15 lentils in the bin as without (`estimator_edge_piles.py --binned 15`: 88 and 90 of 96). Also
+# tried: half the sweep tables partly swept and 1–2 lentils on half the thinned ones: test task accuracy
+# 97.7 % (partly wiped tables read "sweep"), 19 of 30 real looks right (v5's network 21).
 BIN_INSIDE = Workspace(x=(-0.147, -0.093), y=(-0.047, 0.307))  # m: the default bin's inside less a lentil's half-width (tested)
 BIN_DY = (0.01, 0.04)  # m, mean and sd of a binned lentil's y past the y it left the table at
 
@@ -117,10 +119,8 @@ def partly_swept(spec: DirtSpec, rng: np.random.Generator) -> DirtSpec:
     to the edge and the rest join the pile along it past the slide's end. Lentils never overlap (a lentil
     with no room left is counted in the bin); at least 3 and MIN_LEFT of them stay on the table after each
     pass. On THINNED of the tables only THINNED_LEFT (1–8) of them stay, drawn at random. Returns a spec
-    marked partly cleaned, whose lentils may lie up to PUSHED_X_MAX and PUSHED_Y_MAX, with every lentil
-    taken off the table in `binned` (`bin_positions`)."""
+    marked partly cleaned, whose lentils may lie up to PUSHED_X_MAX and PUSHED_Y_MAX."""
     lentils = np.asarray(spec.lentils, float)
-    went_in: list[float] = []  # the y at which each binned lentil left the table
     keep_at_least = max(3, int(np.ceil(MIN_LEFT * len(lentils))))
     for _ in range(int(rng.integers(BANDS[0], BANDS[1] + 1))):
         y_lane = lentils[rng.integers(len(lentils)), 1]
@@ -132,7 +132,6 @@ def partly_swept(spec: DirtSpec, rng: np.random.Generator) -> DirtSpec:
         slide_end = min(y_lane + rng.uniform(*SWEEP_SLIDE), SLIDE_END_Y_MAX)
         left_behind = rng.uniform(*SWEEP_LEFT_BEHIND)
         placed = list(lentils[~in_lane])
-        gone = list(lentils[binned, 1])
         for p in lentils[in_lane & ~binned]:
             for _ in range(30):
                 if rng.random() < left_behind:
@@ -144,27 +143,19 @@ def partly_swept(spec: DirtSpec, rng: np.random.Generator) -> DirtSpec:
                 if has_room(placed, q):
                     placed.append(q)
                     break
-            else:
-                gone.append(p[1])
         if len(placed) >= keep_at_least:
             lentils = np.array(placed)
-            went_in += gone
     if rng.random() < THINNED:
         n = int(rng.integers(THINNED_LEFT[0], THINNED_LEFT[1] + 1))
         if n < len(lentils):
-            kept = np.zeros(len(lentils), bool)
-            kept[rng.choice(len(lentils), size=n, replace=False)] = True
-            went_in += list(lentils[~kept, 1])
-            lentils = lentils[kept]
-    # A child generator: drawing the bin from `rng` itself would change every later draw of the demo (its
-    # teacher plan), and with it the sweep TP-GMM fitted on the demos.
-    in_bin = bin_positions(np.asarray(went_in), rng.spawn(1)[0])
-    return DirtSpec("sweep", lentils=lentils, meta=dict(spec.meta, partly_cleaned=True), binned=in_bin)
+            lentils = lentils[np.sort(rng.choice(len(lentils), size=n, replace=False))]
+    return DirtSpec("sweep", lentils=lentils, meta=dict(spec.meta, partly_cleaned=True))
 
 
 def bin_positions(y_left: np.ndarray, rng: np.random.Generator, inside: Workspace = BIN_INSIDE) -> np.ndarray:
-    """(m, 2) positions on the bin's bottom of lentils that left the table at y `y_left` (n,): m ≤ n, a
-    lentil with no room left in 30 draws (a full bin) is left out."""
+    """(m, 2) positions on the bin's bottom (`DirtSpec.binned`) of lentils that left the table at y
+    `y_left` (n,): anywhere across the bin in x, BIN_DY past their y; m ≤ n, a lentil with no room left
+    in 30 draws (a full bin) is left out."""
     placed: list[np.ndarray] = []
     for y in y_left:
         for _ in range(30):

@@ -5,9 +5,9 @@ import pytest
 
 from icub_drake.dirt.ink import CELL, InkGrid, rasterize
 from icub_drake.demonstrations import teacher
-from icub_drake.dirt.partial import BIN_INSIDE, MIN_LEFT, PILE_X, SLIDE_END_Y_MAX, SWEEP_SLIDE, THINNED_LEFT, partly_cleaned, partly_swept
+from icub_drake.dirt.partial import BIN_INSIDE, MIN_LEFT, PILE_X, SLIDE_END_Y_MAX, SWEEP_SLIDE, THINNED_LEFT, bin_positions, partly_cleaned
 from icub_drake.dirt.sampling import LENTIL_DIAMETER, sample_dirt, sample_lentils, sample_scribble
-from icub_drake.dirt.spec import PUSHED_X_MAX, PUSHED_Y_MAX, WORKSPACE, DirtSpecError, Scribble, dirt_from_dict, load_dirt_spec, save_dirt_spec
+from icub_drake.dirt.spec import PUSHED_X_MAX, PUSHED_Y_MAX, WORKSPACE, DirtSpec, DirtSpecError, Scribble, dirt_from_dict, load_dirt_spec, save_dirt_spec
 
 
 @pytest.mark.parametrize("task", ["wipe", "sweep"])
@@ -152,27 +152,16 @@ def test_some_partly_swept_tables_keep_only_a_few_lentils():
     assert np.sum(counts > THINNED_LEFT[1]) >= 20  # many still hold more
 
 
-def test_the_lentils_a_partly_swept_table_lost_lie_in_the_bin(tmp_path, monkeypatch):
-    for seed in range(20):
-        rng = np.random.default_rng(seed)
-        spec = sample_dirt(rng, "sweep")
-        part = partly_swept(spec, rng)
-        # Every lentil off the table is in the bin, unless the bin had no room for it (never, at 60 lentils).
-        assert len(part.lentils) + len(part.binned) == len(spec.lentils)
-        assert np.all(BIN_INSIDE.contains(part.binned))
-        gaps = np.linalg.norm(part.binned[:, None] - part.binned[None], axis=2) + np.eye(len(part.binned))
-        assert gaps.min() >= LENTIL_DIAMETER
-        again = load_dirt_spec(save_dirt_spec(part, tmp_path / "d.json"))
-        assert np.array_equal(again.binned, np.round(part.binned, 6))
-    # The bin is drawn from a child generator, which leaves the demo's own draws (its teacher plan) as before.
-    import icub_drake.dirt.partial as partial
-
-    rng, seen = np.random.default_rng(3), []
-    spec = sample_dirt(rng, "sweep")
-    monkeypatch.setattr(partial, "bin_positions", lambda y, child: seen.append(child) or np.zeros((0, 2)))
-    partly_swept(spec, rng)
-    state = rng.bit_generator.state
-    assert seen[0] is not rng and rng.spawn(1) and rng.bit_generator.state == state
+def test_binned_lentils_lie_apart_inside_the_bin_and_round_trip(tmp_path):
+    rng = np.random.default_rng(3)
+    binned = bin_positions(np.r_[np.full(30, 0.12), np.full(10, 0.25)], rng)
+    assert len(binned) == 40 and np.all(BIN_INSIDE.contains(binned))
+    gaps = np.linalg.norm(binned[:, None] - binned[None], axis=2) + np.eye(len(binned))
+    assert gaps.min() >= LENTIL_DIAMETER
+    assert abs(np.median(binned[:30, 1]) - 0.13) < 0.02  # near the y they left the table at
+    spec = DirtSpec("sweep", lentils=np.array([[-0.21, 0.12]]), meta={"partly_cleaned": True}, binned=binned)
+    again = load_dirt_spec(save_dirt_spec(spec, tmp_path / "d.json"))
+    assert np.array_equal(again.binned, np.round(binned, 6))
 
 
 def test_binned_lentils_are_checked():
