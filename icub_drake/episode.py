@@ -15,7 +15,7 @@ from pydrake.systems.framework import Diagram, DiagramBuilder, EventStatus
 
 from icub_drake.config import Scenario
 from icub_drake.dirt.ink import InkGrid
-from icub_drake.dirt.spec import DirtSpec
+from icub_drake.dirt.spec import DirtSpec, DirtSpecError
 from icub_drake.robot.ik import sponge_ik
 from icub_drake.robot.pass_plan import PassTiming
 from icub_drake.station import Station, build_station, set_dirt, sponge_face_frame
@@ -58,6 +58,10 @@ def build_episode(scenario: Scenario, spec: DirtSpec, estimator, models: dict, *
     models: {"wipe": TP-GMM, "sweep": TP-GMM}; `overview` adds the overview camera (videos); `meshcat`
     a MeshcatVisualizer (replays). Returns an Episode whose context holds the dirt.
     """
+    if spec.binned is not None and len(spec.binned):
+        # Every lentil body of an episode is dirt: its metrics count the ones that reach the bin.
+        raise DirtSpecError(f"binned: an episode starts with an empty bin, got {len(spec.binned)} lentils in it; "
+                            f"'binned' is for images of later looks (EyeView)")
     n_lentils = 0 if spec.lentils is None else len(spec.lentils)
     station = build_station(scenario, lentils=n_lentils, overview=overview)
     plant, joints, face = station.plant, station.robot.arm_joints, sponge_face_frame(station)

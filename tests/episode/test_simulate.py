@@ -90,6 +90,15 @@ def test_simulate_rejects_a_bad_dirt_spec_in_one_line(tmp_path, capsys, content,
     assert not (tmp_path / "r").exists()
 
 
+def test_simulate_rejects_lentils_already_in_the_bin(tmp_path, capsys):
+    spec = tmp_path / "dirt.json"
+    spec.write_text('{"task": "sweep", "lentils": [[-0.21, 0.12]], "binned": [[-0.12, 0.12]]}')
+    code = main(["simulate", "--task", "sweep", "--dirt", str(spec), "--frames", "truth", "--out", str(tmp_path / "r")])
+    err = capsys.readouterr().err
+    assert code == 2 and "binned: an episode starts with an empty bin, got 1 lentils in it" in err
+    assert not (tmp_path / "r").exists()
+
+
 def test_simulate_names_a_missing_model_file(tmp_path, capsys):
     save_dirt_spec(small_scribble(), tmp_path / "dirt.json")
     code = main(["simulate", "--task", "wipe", "--dirt", str(tmp_path / "dirt.json"), "--frames", "truth",
