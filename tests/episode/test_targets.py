@@ -9,6 +9,7 @@ perception; the CNN variant runs with the shipped estimator.
 import numpy as np
 import pytest
 
+from icub_drake.config import load_scenario
 from icub_drake.dirt.sampling import sample_dirt
 from icub_drake.simulate import DEFAULT_CHECKPOINT, DEFAULT_TPGMM, load_models, make_estimator, simulate_episode
 
@@ -28,7 +29,7 @@ _RUNS: dict = {}
 
 def episodes(scenario, frames, task, seeds):
     """The episodes of `seeds`, run once per module (the CNN's target and tracking tests share them)."""
-    key = (frames, task, tuple(seeds))
+    key = (scenario.name, frames, task, tuple(seeds))
     if key in _RUNS:
         return _RUNS[key]
     runs = []
@@ -79,3 +80,10 @@ def test_wipes_with_the_shipped_cnn_track_within_5_mm(scenario):
     # target and moves with the estimator's frames (v3's network: within 5 mm; v4's: 5.09 mm, a known
     # failure then; v5's: 4.82 mm).
     check_tracking(episodes(scenario, "cnn", "wipe", (103,)))
+
+
+@pytest.mark.parametrize("task, seeds", [("wipe", (101, 102, 103)), ("sweep", (102,))])
+def test_the_stiff_arm_meets_the_targets_with_ground_truth_frames(task, seeds):
+    # The default's known failures above, with the arm of models/scenarios/stiff_arm.yaml (PD gains x2,
+    # the wrist's placeholder joint damping moved into its PD; BENCHMARKS.md "stiff_arm").
+    check(episodes(load_scenario("stiff_arm"), "truth", task, seeds), task)
