@@ -49,7 +49,7 @@ if __name__ == "__main__":
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--ckpt", default="models/estimator/default.safetensors")
-    parser.add_argument("--binned", type=int, default=0, help="lentils in the bin (0: an empty bin, as before v6)")
+    parser.add_argument("--binned", type=int, default=0, help="lentils in the bin (0: an empty bin, as in the data set's images)")
     args = parser.parse_args()
     warnings.simplefilter("ignore")
     try:

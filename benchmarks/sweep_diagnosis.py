@@ -24,14 +24,15 @@ import numpy as np
 
 def first_pass(seed: int, tpgmm=None, watch=None, scenario: str = "default") -> dict:
     """One pass of the sweep dirt of `seed` with the teacher's frames and the TP-GMMs `tpgmm` (default: the
-    shipped ones), in `scenario` (a name or a YAML path). Returns the episode, its context, the scenario, the lentil positions (n, 3) before and
-    after, and `on_table` (n,) bool. `watch(episode, context)`, if given, returns the `on_sample(t)` that
-    `run_pass` calls as the pass runs."""
+    shipped ones), in `scenario` (a name or a YAML path). Returns the episode, its context, the scenario,
+    the lentil positions (n, 3) before and after, and `on_table` (n,) bool. `watch(episode, context)`, if
+    given, returns the `on_sample(t)` that `run_pass` calls as the pass runs. A pass whose physics blows
+    up raises RuntimeError (`episode.watch_for_divergence`) instead of aborting the process."""
     from pydrake.systems.analysis import Simulator
 
     from icub_drake.config import load_scenario
     from icub_drake.dirt.sampling import sample_dirt
-    from icub_drake.episode import build_episode, run_pass
+    from icub_drake.episode import build_episode, run_pass, watch_for_divergence
     from icub_drake.simulate import load_models, make_estimator
 
     scenario = load_scenario(scenario)
@@ -40,6 +41,7 @@ def first_pass(seed: int, tpgmm=None, watch=None, scenario: str = "default") -> 
     episode = build_episode(scenario, sample_dirt(np.random.default_rng(seed), "sweep"), estimator, models,
                             uses_dirt=uses_dirt)
     simulator = Simulator(episode.diagram, episode.context)
+    watch_for_divergence(episode, simulator)
     context = simulator.get_mutable_context()
     simulator.Initialize()
 
