@@ -96,11 +96,11 @@ def test_semantic_errors_are_named():
 def test_joint_damping_overrides_the_urdfs_placeholder():
     from icub_drake.station import build_station
 
-    assert load_scenario("default").arm.joint_damping == []  # the URDF's: 1 N·m·s/rad on every joint
-    urdf = build_station(load_scenario("default"), camera=False).robot.arm_joints
+    assert load_scenario("soft_arm").arm.joint_damping == []  # the URDF's: 1 N·m·s/rad on every joint
+    urdf = build_station(load_scenario("soft_arm"), camera=False).robot.arm_joints
     assert [j.default_damping() for j in urdf] == [1.0] * 7
     scenario = load_scenario("default")
-    scenario.arm.joint_damping = [1.0, 1.0, 1.0, 1.0, 0.3, 0.3, 0.3]
+    assert scenario.arm.joint_damping == [1.0, 1.0, 1.0, 1.0, 0.3, 0.3, 0.3]
     joints = build_station(scenario, camera=False).robot.arm_joints
     assert [j.default_damping() for j in joints] == scenario.arm.joint_damping
 

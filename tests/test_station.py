@@ -120,15 +120,21 @@ def test_pd_holds_a_commanded_pose_under_gravity(fresh_scenario):
 
 def test_without_gravity_compensation_the_arm_sags(fresh_scenario):
     """The hold above is owed to gravity compensation, not to a frozen simulation."""
-    fresh_scenario.arm.gravity_compensation = False
-    station = build_station(fresh_scenario, camera=False)
-    diagram = station.diagram
-    context = diagram.CreateDefaultContext()
-    diagram.GetInputPort("right_arm.position_commanded").FixValue(context, station.home_positions)
-    diagram.GetInputPort("right_arm.torque_feedforward").FixValue(context, np.zeros(7))
-    Simulator(diagram, context).AdvanceTo(1.0)
-    error = diagram.GetOutputPort("right_arm.position_measured").Eval(context) - station.home_positions
-    assert np.abs(error).max() > np.deg2rad(0.5)
+
+    def sag(compensated: bool) -> float:
+        fresh_scenario.arm.gravity_compensation = compensated
+        station = build_station(fresh_scenario, camera=False)
+        diagram = station.diagram
+        context = diagram.CreateDefaultContext()
+        diagram.GetInputPort("right_arm.position_commanded").FixValue(context, station.home_positions)
+        diagram.GetInputPort("right_arm.torque_feedforward").FixValue(context, np.zeros(7))
+        Simulator(diagram, context).AdvanceTo(1.0)
+        return np.abs(diagram.GetOutputPort("right_arm.position_measured").Eval(context) - station.home_positions).max()
+
+    # The PD alone holds the raised arm within a fraction of a degree (0.27° with the default gains), so
+    # the check is relative: gravity, uncompensated, moves it far more than the compensated hold does.
+    with_compensation, without = sag(True), sag(False)
+    assert without > np.deg2rad(0.1) and without > 20 * with_compensation, (without, with_compensation)
 
 
 def test_binned_lentils_lie_on_the_bins_bottom_in_the_eyes_view(scenario):

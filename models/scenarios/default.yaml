@@ -18,10 +18,19 @@ fixed_joints_deg:
 arm:
   # PD set-point gains of the 7 right-arm actuators (N·m/rad, N·m·s/rad): shoulder pitch, roll, yaw,
   # elbow, wrist prosup, pitch, yaw. Gravity is compensated (as the iCub's controllers do), so the PD
-  # only resists the press, friction and tracking errors. Measured on a wipe episode (seed 5): a third
-  # of these gains tracked the path with 7.4 mm RMS error in contact, these with 3.4 mm (target 5 mm).
-  kp: [120.0, 120.0, 90.0, 90.0, 18.0, 18.0, 18.0]
-  kd: [3.5, 3.5, 2.6, 2.6, 0.17, 0.17, 0.17]
+  # only resists the press, friction and tracking errors. These are twice the gains of the first
+  # default (models/scenarios/soft_arm.yaml; kd x 1.41, the same damping ratio), which tracked within
+  # 5 mm in wiping but not in sweeping (worst 9.3 mm): with these, 50 episodes per task and condition
+  # stayed within 4.8 mm (README, "Closed loop"; benchmarks/sweep_tracking.md).
+  kp: [240.0, 240.0, 180.0, 180.0, 36.0, 36.0, 36.0]
+  kd: [4.95, 4.95, 3.68, 3.68, 1.23, 1.23, 1.23]
+  # Viscous damping in the joints themselves (N·m·s/rad). icub-models gives every joint 1 (with a
+  # 100 rad/s velocity limit: placeholders); a joint's damping brakes any motion, so the wrist motors
+  # (0.45-0.65 N·m) could not turn it faster than ~0.5 rad/s and sat at their effort limit through most
+  # of a sweep's slide along the table's edge. At the wrist most of it moved into the PD's kd, which acts
+  # on the error to the set-point's velocity, so following a moving set-point costs nothing. 0.3 is kept
+  # at the joint: with 0.05 (kd 1.0) the first sweep pass of seed 0 diverged.
+  joint_damping: [1.0, 1.0, 1.0, 1.0, 0.3, 0.3, 0.3]
   # Raised to the side, out of the camera's view (shoulder roll near 30° would hang in front of the eye).
   home_deg: [-95.0, 110.0, 0.0, 20.0, 0.0, 0.0, 0.0]
   gravity_compensation: true

@@ -1,5 +1,12 @@
-# The default station with a stiffer right arm (see arm:). Everything else is models/scenarios/default.yaml's.
-name: stiff_arm
+# The cleaning station of "iCub, clean the table!" (Section III-B): the Lisbon iCub, torso at zero,
+# head gazing at the table, right arm raised out of the right eye's view, a table 15 cm in front of
+# the robot and 3 cm below its root frame, a bin in the gap, a sponge on the right palm.
+# Angles in degrees, lengths in metres, root frame: x backward, y to the robot's right, z up.
+#
+# The default station with the first default's softer arm (until session 7): half the PD gains, the
+# wrist's damping in the joint. The campaigns made before the default's arm changed (sweep_v5,
+# wipe_cnn_v5, wipe, ... in benchmarks/campaigns/) ran on this arm; kept to reproduce and compare them.
+name: soft_arm
 robot: iCubLisboa01
 
 # Everything but the right arm is welded here. The paper keeps torso and head fixed; this gaze puts the
@@ -13,17 +20,14 @@ fixed_joints_deg:
   neck_yaw: -10.0
 
 arm:
-  # The default scenario's arm made stiffer (session 6; benchmarks/sweep_tracking.md, BENCHMARKS.md
-  # "stiff_arm"): the shoulder and elbow gains doubled (kd x 1.41, the same damping ratio), and at the
-  # wrist the viscous damping moved from the joint into the PD. icub-models gives every joint a damping of
-  # 1 N·m·s/rad (with a 100 rad/s velocity limit: placeholders); a joint's damping brakes any motion, so
-  # the wrist motors (0.45-0.65 N·m) cannot turn it faster than ~0.5 rad/s and sat at their effort limit
-  # through most of a sweep's slide along the table's edge. The PD's damping acts on the error to the
-  # set-point's velocity instead, so following a moving set-point costs it nothing. 0.3 is kept at the
-  # joint: with 0.05 (kd 1.0) the first sweep pass of seed 0 diverged.
-  kp: [240.0, 240.0, 180.0, 180.0, 36.0, 36.0, 36.0]
-  kd: [4.95, 4.95, 3.68, 3.68, 1.23, 1.23, 1.23]
-  joint_damping: [1.0, 1.0, 1.0, 1.0, 0.3, 0.3, 0.3]
+  # PD set-point gains of the 7 right-arm actuators (N·m/rad, N·m·s/rad): shoulder pitch, roll, yaw,
+  # elbow, wrist prosup, pitch, yaw. Gravity is compensated (as the iCub's controllers do), so the PD
+  # only resists the press, friction and tracking errors. Measured on a wipe episode (seed 5): a third
+  # of these gains tracked the path with 7.4 mm RMS error in contact, these with 3.4 mm (target 5 mm).
+  kp: [120.0, 120.0, 90.0, 90.0, 18.0, 18.0, 18.0]
+  kd: [3.5, 3.5, 2.6, 2.6, 0.17, 0.17, 0.17]
+  # Every joint keeps icub-models' damping of 1 N·m·s/rad (arm.joint_damping left empty).
+  # Raised to the side, out of the camera's view (shoulder roll near 30° would hang in front of the eye).
   home_deg: [-95.0, 110.0, 0.0, 20.0, 0.0, 0.0, 0.0]
   gravity_compensation: true
 
