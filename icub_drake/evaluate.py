@@ -286,8 +286,11 @@ def run_campaign(config: CampaignConfig, out, *, command: str = "", progress: bo
               "arguments": asdict(config), "command": command, "package_version": icub_drake.__version__,
               "machine": _machine(), "source": _source(), "created": previous["created"] if previous else _now(),
               "updated": _now()}
+    # Each run keeps its own machine and commit: a resumed campaign may be finished elsewhere, and a sweep's
+    # episodes do not repeat exactly on another CPU (README, "One sweep episode is one draw").
     runs = [*(previous or {}).get("runs", []), {"date": _now(), "command": command, "planned": result.planned,
-                                                "skipped": result.skipped}]
+                                                "skipped": result.skipped, "machine": record["machine"],
+                                                "source": record["source"]}]
     write_atomic(json_path, json.dumps({"format": FORMAT, **record, "runs": runs}, indent=1))
     write_atomic(out / "scenario.yaml", scenario_yaml)
 

@@ -285,7 +285,8 @@ def test_a_killed_campaign_resumes_with_only_the_remaining_episodes(tmp_path, ti
     reference = {results.key(r): r for r in campaign[2]}
     assert resumed.keys() == reference.keys()
     assert all(same_figures(resumed[key], reference[key]) for key in reference)  # as if never interrupted
-    assert len(json.loads((out / "campaign.json").read_text())["runs"]) == 2
+    runs = json.loads((out / "campaign.json").read_text())["runs"]
+    assert len(runs) == 2 and all(r["machine"]["platform"] and "source" in r for r in runs)  # where each part ran
 
 
 def test_a_terminated_campaign_stops_its_episode_processes(tmp_path, tiny):
