@@ -5,7 +5,8 @@ failed; successes (a complete episode whose cleaned fraction after the last pass
 `SUCCESS_THRESHOLD[task]`; diverged and failed episodes count as not successful) with their 95 % Wilson
 interval; and, over the complete episodes, statistics (n, mean, median, q25, q75, min, max) of the
 cleaned fraction after each pass, lentils off the table, peak and mean contact force, tracking RMS, the
-real-time factor, and the task accuracy. `summary_markdown` renders them as a table;
+real-time factor, and the task accuracy; the median after the last pass also with a 95 % bootstrap
+interval (a sweep's episode is partly chance: README). `summary_markdown` renders them as a table;
 `cleaned_vs_pass_png` draws the median cleaned fraction per pass with its interquartile band.
 """
 
@@ -51,6 +52,17 @@ def stats(values: Sequence) -> dict:
             "q75": float(q75), "min": float(x.min()), "max": float(x.max())}
 
 
+def median_interval(values: Sequence, resamples: int = 10_000, seed: int = 0) -> tuple[float, float] | None:
+    """The 95 % percentile-bootstrap interval (lower, upper) of the median of the finite `values` (seeded,
+    so a summary repeats); None for fewer than 2 values."""
+    x = np.array([v for v in values if v is not None and not (isinstance(v, float) and math.isnan(v))], float)
+    if x.size < 2:
+        return None
+    medians = np.median(x[np.random.default_rng(seed).integers(0, x.size, size=(resamples, x.size))], axis=1)
+    lo, hi = np.percentile(medians, [2.5, 97.5])
+    return float(lo), float(hi)
+
+
 def _order(rows: list[dict]) -> list[tuple[str, str]]:
     def rank(value, known):
         return (known.index(value), "") if value in known else (len(known), value)
@@ -80,6 +92,7 @@ def summarise(rows: list[dict], passes: int) -> list[dict]:
             "success_threshold": SUCCESS_THRESHOLD[task], "successes": wins, "success_rate": wins / len(group),
             "success_ci95": [lo, hi],
             "cleaned": [stats([r.get(f"pass{k}") for r in complete]) for k in range(1, passes + 1)],
+            "cleaned_last_median_ci95": median_interval([r.get(f"pass{passes}") for r in complete]),
             "task_accuracy": (sum(bool(r["task_correct"]) for r in complete) / len(complete)) if complete else None,
             "episodes_with_arm_table_contact": sum((r["arm_table_contacts"] or 0) > 0 for r in complete),
             "not_complete": [{"seed": r["seed"], "status": r["status"], "error": r["error"]}
@@ -118,6 +131,12 @@ def summary_markdown(summaries: list[dict], passes: int, command: str, note: str
               f"(wipe) or {SUCCESS_THRESHOLD['sweep']:.0%} of the lentils in the bin (sweep) after pass {passes}; "
               "diverged and failed episodes count as unsuccessful. Cleaned fraction: mean (median); "
               "off table: mean (max); force and tracking: median (max); all over the complete episodes."]
+    intervals = [f"{s['task']} / {s['condition']} {s['cleaned'][-1]['median']:.1%} "
+                 f"({s['cleaned_last_median_ci95'][0]:.1%}–{s['cleaned_last_median_ci95'][1]:.1%})"
+                 for s in summaries if s.get("cleaned_last_median_ci95")]
+    if intervals:
+        lines += ["", f"Median cleaned after pass {passes}, with its 95 % bootstrap interval (10 000 resamples of the "
+                  "complete episodes, seeded): " + "; ".join(intervals) + "."]
     failures = [(s, f) for s in summaries for f in s["not_complete"]]
     if failures:
         lines += ["", "Not complete:", ""]

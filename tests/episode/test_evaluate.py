@@ -18,7 +18,8 @@ import pytest
 from icub_drake.campaign import results
 from icub_drake.campaign.episode import BlindEstimator, EpisodeJob, centred, mean_frames, run_episode
 from icub_drake.campaign.executors import LocalProcesses, run_jobs
-from icub_drake.campaign.summary import cleaned_vs_pass_png, summarise, summary_markdown, wilson_interval
+from icub_drake.campaign.summary import (cleaned_vs_pass_png, median_interval, summarise, summary_markdown,
+                                         wilson_interval)
 from icub_drake.cli import main
 from icub_drake.dirt.spec import WORKSPACE
 from icub_drake.evaluate import DEFAULT_CHECKPOINT, CampaignConfig, run_campaign
@@ -134,8 +135,21 @@ def test_summary_counts_successes_with_wilson_intervals_and_reports_failures(tmp
     assert md.startswith("`icub-drake evaluate --task both`\n")
     assert "| wipe | truth | 10 | 6 (60%; 31%–83%) | 0.700 (0.700) |" in md
     assert "- wipe / truth / seed 9: failed — TimeoutError: timed out" in md
+    lo, hi = wipe["cleaned_last_median_ci95"]
+    values = [r["pass3"] for r in results.read_episodes(path, cols) if r["task"] == "wipe" and r["status"] == "complete"]
+    assert min(values) <= lo <= wipe["cleaned"][2]["median"] <= hi <= max(values)
+    assert f"wipe / truth 96.5% ({lo:.1%}–{hi:.1%})" in md
     png = cleaned_vs_pass_png(results.read_episodes(path, cols), 3)
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 5000
+
+
+def test_the_median_interval_is_seeded_and_narrows_with_more_episodes():
+    rng = np.random.default_rng(1)
+    few, many = rng.uniform(0.6, 1.0, 20), rng.uniform(0.6, 1.0, 500)
+    assert median_interval(few) == median_interval(list(few))  # repeatable
+    (a, b), (c, d) = median_interval(few), median_interval(many)
+    assert a < np.median(few) < b and c < np.median(many) < d and d - c < b - a
+    assert median_interval([0.9]) is None and median_interval([None, float("nan")]) is None
 
 
 def test_blind_frames_average_headings_on_the_circle_and_sit_at_the_workspace_centre():
