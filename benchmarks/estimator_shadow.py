@@ -53,14 +53,15 @@ class Shadow:
 
         task, frames = self.cnn(rgb)
         plans = []
-        for _ in range(self.redraws):
+        for _ in range(self.redraws if dirt is not None else 0):  # None: nothing left on the table
             try:
                 plans.append(teacher_frames(dirt, self.table_z, self.rng))
             except ValueError:  # nothing reachable left: the teacher has no plan
                 break
-        n = len(dirt.lentils) if dirt.lentils is not None else "—"  # a wipe's ink has no count to show
+        lentils = None if dirt is None or dirt.lentils is None else np.array(dirt.lentils)
+        n = 0 if dirt is None else len(lentils) if lentils is not None else "—"  # a wipe's ink has no count
         self.looks.append({"rgb": np.array(rgb), "task": task, "frames": np.array(frames), "plans": plans, "n": n,
-                           "lentils": None if dirt.lentils is None else np.array(dirt.lentils)})
+                           "lentils": lentils})
         return task, frames
 
 
@@ -132,6 +133,7 @@ def score(folder: Path, ckpts: list[str]) -> None:
     """Print, per checkpoint, its task accuracy and frame errors on the looks recorded in `folder`."""
     import cv2
 
+    from icub_drake.dirt.partial import SLIDE_END_Y_MAX as REACH_Y  # the teacher's reach along the table's edge
     from icub_drake.perception.estimator import load_estimator
 
     records = sorted(folder.glob("seed*_look*.json"))
@@ -139,27 +141,40 @@ def score(folder: Path, ckpts: list[str]) -> None:
     images = [cv2.cvtColor(cv2.imread(str(p.with_name(p.stem + "_raw.png"))), cv2.COLOR_BGR2RGB) for p in records]
     if not looks:
         raise SystemExit(f"--score: no seed*_look*.json in {folder} (write them with --seeds … --out {folder})")
-    print(f"{len(looks)} looks from {folder}\n")
-    print("| checkpoint | looks | task right | position error, one plan / closest (cm) | angle error (rad) | looks 2-3 read right: position one / closest (cm) |")
-    print("|---|---|---|---|---|---|")
+    later = [lk for lk in looks if lk["look"] > 1]
+    on_table = np.concatenate([np.reshape(lk["lentils"] or [], (-1, 2)) for lk in later]) if later else np.zeros((0, 2))
+    print(f"{len(looks)} looks from {folder}; at the {len(later)} later ones {len(on_table)} lentils on the table, "
+          f"{int((on_table[:, 1] > REACH_Y).sum())} of them past y = {REACH_Y} (where the teacher's slide stops: "
+          f"out of reach; in {sum(1 for lk in later if lk['lentils'] and min(y for _, y in lk['lentils']) > REACH_Y)} "
+          f"looks all of them)\n")
+    print("| checkpoint | task right, look 1 / later looks | position error, look 1: one plan / closest (cm) "
+          "| later looks read right: position one / closest (cm) | angle, one plan: look 1 / later (rad) |")
+    print("|---|---|---|---|---|")
     for ckpt in ckpts:
         estimator = load_estimator(ckpt, num_threads=1)
-        right, errs, late = 0, [], []
+        right = {True: 0, False: 0}
+        errs = {True: [], False: []}  # first look or not -> (position one, closest, angle one)
         for look, rgb in zip(looks, images):
             task, frames = estimator(rgb)
-            right += task == look["task"]
+            first = look["look"] == 1
+            right[first] += task == look["task"]
             plans = [np.array(f) for f in look["teacher_frames"]]
             if not plans or task != look["task"]:
                 continue
             one = frame_errors(frames, plans[0])
             best = min((frame_errors(frames, f) for f in plans), key=lambda e: e[0])
-            errs.append((*one, best[0]))
-            if look["look"] > 1:
-                late.append((one[0], best[0]))
-        e, l = np.array(errs), np.array(late)
-        late_text = f"{100 * l[:, 0].mean():.1f} / {100 * l[:, 1].mean():.1f} ({len(l)})" if len(l) else "—"
-        print(f"| {ckpt} | {len(looks)} | {right} | {100 * e[:, 0].mean():.1f} / {100 * e[:, 2].mean():.1f} | "
-              f"{e[:, 1].mean():.2f} | {late_text} |")
+            errs[first].append((one[0], best[0], one[1]))
+
+        def cm(rows, i):
+            return f"{100 * np.mean([r[i] for r in rows]):.1f}" if rows else "—"
+
+        def rad(rows):
+            return f"{np.mean([r[2] for r in rows]):.2f}" if rows else "—"
+
+        n_first = sum(lk["look"] == 1 for lk in looks)
+        print(f"| {ckpt} | {right[True]} of {n_first} / {right[False]} of {len(looks) - n_first} "
+              f"| {cm(errs[True], 0)} / {cm(errs[True], 1)} | {cm(errs[False], 0)} / {cm(errs[False], 1)} ({len(errs[False])}) "
+              f"| {rad(errs[True])} / {rad(errs[False])} |")
 
 
 def main(argv=None) -> int:
@@ -191,8 +206,12 @@ def main(argv=None) -> int:
     rows = []
     with ProcessPoolExecutor(max_workers=args.workers) as pool:
         futures = [pool.submit(episode, s, args.task, ckpts[0], args.redraws, args.out) for s in seeds]
-        for f in futures:
-            seed, r, info = f.result()
+        for seed, f in zip(seeds, futures):
+            try:
+                seed, r, info = f.result()
+            except Exception as exc:  # noqa: BLE001 - one broken episode must not lose the others' looks
+                print(f"seed {seed}: failed ({type(exc).__name__}: {exc})", file=sys.stderr, flush=True)
+                continue
             print(f"seed {seed}: {info['status']}, {len(r)} looks", file=sys.stderr, flush=True)
             rows += r
 
