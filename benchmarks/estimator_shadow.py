@@ -11,9 +11,15 @@ set's figures (models/estimator/README.md) are on generated tables; these are on
 closed loop leaves. Per look: the lentils on the table (sweeps), the CNN's task, and the position and
 angle error of the CNN's three frames against one seeded teacher plan (as the test set's labels) and
 against the closest of `--redraws` plans (the teacher's random choices redrawn: the floor of what an
-image can tell). Writes `<out>/seed<S>_look<k>.png`: the look with the CNN's frames and path (yellow)
-and the teacher's (path in magenta). Prints Markdown. ~60 s an episode. `--score DIR` reads those looks back and scores each `--ckpt` on them (task
-and frames against the recorded teacher plans) in seconds: the closed loop's own tables, as a test set.
+image can tell). Writes `<out>/seed<S>_look<k>.png`, the look with the CNN's frames (large circles,
+joined in yellow) and the teacher's first plan (small circles, its path in magenta); `…_raw.png`, the
+look as the estimator got it; and `….json`, the lentils on the table, the CNN's and the teacher's frames.
+Prints Markdown. ~60 s an episode.
+
+`--score DIR` reads those looks back and scores each `--ckpt` on them (task, and frames against the
+recorded teacher plans) in seconds: the closed loop's own tables as a test set. They are the tables the
+driving checkpoint's own passes left, on the machine that ran them (a sweep's last digits differ
+between CPUs, README).
 """
 
 from __future__ import annotations
@@ -43,8 +49,8 @@ class Shadow:
     """Estimator callable (image, remaining dirt) → (task, frames): the CNN's answer; the teacher's plans
     for the same dirt are recorded beside it (the teacher never drives)."""
 
-    def __init__(self, cnn, task: str, table_z: float, seed: int, redraws: int):
-        self.cnn, self.task, self.table_z, self.redraws = cnn, task, table_z, redraws
+    def __init__(self, cnn, table_z: float, seed: int, redraws: int):
+        self.cnn, self.table_z, self.redraws = cnn, table_z, redraws
         self.rng = np.random.default_rng(seed)
         self.looks: list[dict] = []
 
@@ -77,7 +83,7 @@ def episode(seed: int, task: str, ckpt: str, redraws: int, out: str) -> tuple[in
     scenario = load_scenario("default")
     models = load_models()
     cnn, _ = make_estimator("cnn", task, scenario, seed, checkpoint=ckpt)
-    shadow = Shadow(cnn, task, scenario.table.xyz[2], seed, redraws)
+    shadow = Shadow(cnn, scenario.table.xyz[2], seed, redraws)
     spec = sample_dirt(np.random.default_rng(seed), task)
     metrics = simulate_episode(scenario, spec, shadow, True, models, passes=3, seed=seed, video=False,
                                replay=False, progress=False)

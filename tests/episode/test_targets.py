@@ -19,6 +19,8 @@ pytestmark = [pytest.mark.slow, pytest.mark.skipif(not DEFAULT_TPGMM.is_file(), 
 # would sweep, or it reads one or two lentils left as "wipe". Kept as a known failure that reports when it
 # starts to pass. The ground-truth seeds below are those the first default's softer arm failed on
 # (models/scenarios/soft_arm.yaml: wipe tracking 4.6 / 5.2 / 5.4 mm on 101-103, sweep 102 short of 90 %).
+# A sweep episode is one draw: its last digits, and with them its lentils, differ between CPUs (SD ~6
+# points after pass 3, benchmarks/sweep_chaos.md); seed 102 passed on both machines it ran on so far.
 CNN_SWEEP_SHORT = pytest.mark.xfail(reason="sweeping with the CNN: lentils in the bin below the 90 % target", strict=False)
 _RUNS: dict = {}
 
