@@ -20,6 +20,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "demos": ("icub_drake.commands.demos", "generate the dataset of scripted kinesthetic demonstrations"),
     "simulate": ("icub_drake.commands.simulate", "run a cleaning episode: look, predict, execute for each pass"),
     "evaluate": ("icub_drake.commands.evaluate", "a resumable campaign of seeded episodes per task and condition, summarised"),
+    "summarise": ("icub_drake.commands.summarise", "rewrite a campaign folder's summary from its episodes, running nothing"),
     "overlay": ("icub_drake.commands.overlay", "draw a demonstration's frames and trajectory on its image (Fig. 5)"),
 }
 

@@ -209,11 +209,13 @@ def _describe(row: dict, passes: int) -> str:
     return f"{row['task']}/{row['condition']}/seed {row['seed']}: {row['status']} {tail}"
 
 
-def write_summary(out: Path, rows: list[dict], passes: int, command: str) -> list[dict]:
-    """summary.json, summary.md and cleaned_vs_pass.png of `rows` into `out`; returns the summaries."""
+def write_summary(out: Path, rows: list[dict], passes: int, command: str, note: str | None = None) -> list[dict]:
+    """summary.json, summary.md and cleaned_vs_pass.png of `rows` into `out`; returns the summaries.
+    `note` (under the command in summary.md) defaults to the episode count, version, date and machine."""
     summaries = summary.summarise(rows, passes)
-    note = (f"{len(rows)} episodes; icub_drake {icub_drake.__version__}, {datetime.date.today()}, "
-            f"{platform.machine()}, {os.cpu_count()} cores.")
+    if note is None:
+        note = (f"{len(rows)} episodes; icub_drake {icub_drake.__version__}, {datetime.date.today()}, "
+                f"{platform.machine()}, {os.cpu_count()} cores.")
     write_atomic(out / "summary.json", json.dumps({"command": command, "passes": passes, "created": _now(),
                                                    "episodes": len(rows), "groups": summaries}, indent=1))
     write_atomic(out / "summary.md", summary.summary_markdown(summaries, passes, command, note))

@@ -405,3 +405,24 @@ def test_ray_runs_the_same_episodes_as_local_processes(tmp_path, tiny, campaign)
     rows = results.read_episodes(tmp_path / "ray" / "episodes.csv", results.columns(1))
     reference = {results.key(r): r for r in campaign[2]}
     assert all(r["status"] == "complete" and same_figures(r, reference[results.key(r)]) for r in rows)
+
+
+def test_summarise_rewrites_a_folders_summary_from_its_episodes(tmp_path, capsys):
+    out = tmp_path / "campaign"
+    out.mkdir()
+    cols = results.columns(3)
+    for row in synthetic_rows():
+        results.append_row(out / "episodes.csv", row, cols)
+    (out / "campaign.json").write_text(json.dumps({"settings": {"passes": 3}, "command": "icub-drake evaluate …",
+                                                   "created": "2026-12-01T00:00:00", "updated": "2026-12-02T00:00:00"}))
+    before = (out / "episodes.csv").read_bytes()
+    assert main(["summarise", str(out)]) == 0
+    md = (out / "summary.md").read_text()
+    assert md.startswith("`icub-drake evaluate …`") and "run 2026-12-01 to 2026-12-02" in md
+    assert "bootstrap interval" in md and json.loads((out / "summary.json").read_text())["episodes"] == 12
+    assert (out / "cleaned_vs_pass.png").is_file() and (out / "episodes.csv").read_bytes() == before
+    (out / "campaign.json").write_text("{}")
+    assert main(["summarise", str(out)]) == 2
+    assert "not a campaign record" in capsys.readouterr().err
+    assert main(["summarise", str(tmp_path / "none")]) == 2
+    assert "campaign.json: not found" in capsys.readouterr().err

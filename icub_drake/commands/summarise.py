@@ -1,0 +1,50 @@
+"""`icub-drake summarise DIR`: rewrite a campaign folder's summary from its episodes, running nothing.
+
+    icub-drake summarise benchmarks/campaigns/sweep_stiff_arm
+
+Reads DIR/campaign.json (the number of passes, the last command) and DIR/episodes.csv, and writes
+DIR/summary.json, summary.md and cleaned_vs_pass.png with the summary code of this version (e.g. the
+median intervals added after a campaign ran). It does not touch episodes.csv or campaign.json, and needs
+neither the scenario nor the model files the episodes ran with.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("folder", type=Path, metavar="DIR", help="a folder written by `icub-drake evaluate`")
+
+
+def run(args) -> int:
+    from icub_drake.campaign import results
+    from icub_drake.cli import CommandError
+    from icub_drake.evaluate import write_summary
+
+    record_path, csv_path = args.folder / "campaign.json", args.folder / "episodes.csv"
+    for path in (record_path, csv_path):
+        if not path.is_file():
+            raise CommandError(f"{path}: not found; expected a campaign folder written by `icub-drake evaluate`")
+    try:
+        record = json.loads(record_path.read_text())
+        passes, command = int(record["settings"]["passes"]), str(record["command"])
+    except (json.JSONDecodeError, KeyError, TypeError, ValueError) as exc:
+        raise CommandError(f"{record_path}: not a campaign record ({type(exc).__name__}: {exc}); "
+                           f"expected settings.passes and command") from None
+    rows = results.read_episodes(csv_path, results.columns(passes))  # a bad file raises ResultsError (a ValueError)
+    if not rows:
+        raise CommandError(f"{csv_path}: no episodes to summarise")
+    import datetime
+
+    import icub_drake
+
+    ran = record.get("created", "?")[:10], record.get("updated", "?")[:10]
+    note = (f"{len(rows)} episodes, run {ran[0]} to {ran[1]} (machines and commits: campaign.json); summarised "
+            f"{datetime.date.today()} by `icub-drake summarise` (icub_drake {icub_drake.__version__}).")
+    write_summary(args.folder, rows, passes, command, note)
+    print((args.folder / "summary.md").read_text())
+    print(f"wrote {args.folder}/summary.md, summary.json, cleaned_vs_pass.png ({len(rows)} episodes)")
+    return 0
