@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sweep_chaos import parse_seeds  # benchmarks/ is the script's directory, first on sys.path
+from sweep_diagnosis import parse_seeds  # benchmarks/ is the script's directory, first on sys.path
 
 
 def later_looks(folder: Path, hold_out: set[int]) -> tuple[list[np.ndarray], list[int], list[np.ndarray], int]:

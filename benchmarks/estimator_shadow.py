@@ -35,14 +35,15 @@ from pathlib import Path
 
 import numpy as np
 
-from sweep_chaos import parse_seeds  # benchmarks/ is the script's directory, first on sys.path
+from sweep_diagnosis import parse_seeds  # benchmarks/ is the script's directory, first on sys.path
 
 
 def frame_errors(a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
     """Mean position (m) and wrapped angle (rad) error between frames (3, 3) rows (x, y, θ)."""
-    pos = np.linalg.norm(a[:, :2] - b[:, :2], axis=1).mean()
-    ang = np.abs(np.angle(np.exp(1j * (a[:, 2] - b[:, 2])))).mean()
-    return float(pos), float(ang)
+    from icub_drake.learning.metrics import frame_errors as per_frame
+
+    pos, ang = per_frame(a, b)
+    return float(pos.mean()), float(ang.mean())
 
 
 class Shadow:

@@ -26,18 +26,9 @@ from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
+from sweep_diagnosis import parse_seeds  # benchmarks/ is the script's directory, first on sys.path
+
 NUDGE_M = 1e-9
-
-
-def parse_seeds(text: str) -> list[int]:
-    """"0-5" or "0,3,7" → seeds."""
-    try:
-        if "-" in text:
-            lo, hi = (int(v) for v in text.split("-"))
-            return list(range(lo, hi + 1))
-        return [int(v) for v in text.split(",")]
-    except ValueError:
-        raise SystemExit(f"--seeds: expected 'A-B' or 'A,B,…' with integers, got {text!r}") from None
 
 
 def episode(seed: int, nudge: int, frames: str) -> tuple[int, int, str, list[float]]:

@@ -22,6 +22,17 @@ import warnings
 import numpy as np
 
 
+def parse_seeds(text: str) -> list[int]:
+    """"0-5" or "0,3,7" → seeds."""
+    try:
+        if "-" in text:
+            lo, hi = (int(v) for v in text.split("-"))
+            return list(range(lo, hi + 1))
+        return [int(v) for v in text.split(",")]
+    except ValueError:
+        raise SystemExit(f"--seeds: expected 'A-B' or 'A,B,…' with integers, got {text!r}") from None
+
+
 def first_pass(seed: int, tpgmm=None, watch=None, scenario: str = "default") -> dict:
     """One pass of the sweep dirt of `seed` with the teacher's frames and the TP-GMMs `tpgmm` (default: the
     shipped ones), in `scenario` (a name or a YAML path). Returns the episode, its context, the scenario,

@@ -18,7 +18,7 @@ import warnings
 
 import numpy as np
 
-from sweep_diagnosis import first_pass  # benchmarks/ is the script's directory, first on sys.path
+from sweep_diagnosis import first_pass, parse_seeds  # benchmarks/ is the script's directory, first on sys.path
 
 PILED_X = -0.19
 
@@ -46,8 +46,7 @@ def main() -> None:
     parser.add_argument("--seeds", default="0-11", help="a range a-b or a comma list")
     parser.add_argument("--tpgmm", default=None, help="TP-GMMs npz (default: the shipped models/estimator/tpgmm.npz)")
     args = parser.parse_args()
-    a, _, b = args.seeds.partition("-")
-    seeds = range(int(a), int(b) + 1) if b else [int(s) for s in args.seeds.split(",")]
+    seeds = parse_seeds(args.seeds)
     warnings.simplefilter("ignore")
     tp = f" --tpgmm {args.tpgmm}" if args.tpgmm else ""
     print(f"`.venv/bin/python benchmarks/sweep_leftovers.py --seeds {args.seeds}{tp}` ({platform.machine()})\n")

@@ -11,6 +11,7 @@ neither the scenario nor the model files the episodes ran with.
 from __future__ import annotations
 
 import argparse
+import datetime
 import json
 from pathlib import Path
 
@@ -20,6 +21,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args) -> int:
+    import icub_drake
     from icub_drake.campaign import results
     from icub_drake.cli import CommandError
     from icub_drake.evaluate import write_summary
@@ -37,10 +39,6 @@ def run(args) -> int:
     rows = results.read_episodes(csv_path, results.columns(passes))  # a bad file raises ResultsError (a ValueError)
     if not rows:
         raise CommandError(f"{csv_path}: no episodes to summarise")
-    import datetime
-
-    import icub_drake
-
     ran = record.get("created", "?")[:10], record.get("updated", "?")[:10]
     note = (f"{len(rows)} episodes, run {ran[0]} to {ran[1]} (machines and commits: campaign.json); summarised "
             f"{datetime.date.today()} by `icub-drake summarise` (icub_drake {icub_drake.__version__}).")
