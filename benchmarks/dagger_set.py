@@ -11,7 +11,11 @@ DAgger (Ross et al., 2011) closes that gap the standard way: run the learner, ha
 states it visited, train on the union. `benchmarks/estimator_shadow.py --out DIR` records those states
 — each look's image and the teacher's plans for the dirt then on the table — and this adds the later
 looks (2 and 3; the first look is a fresh table, as in the data set) of every seed outside `--hold-out`
-to the data set's "fit" split, each `--repeat` times, labelled with the teacher's first (seeded) plan.
+to the data set's "fit" split, each `--repeat` times, labelled with the episode's task and the teacher's
+first (seeded) plan. A look the teacher has no plan for (a wipe's table once no ink cell holds 0.2 of a
+pen line, `RemainingDirt`'s rule; lentils all out of reach) keeps the frames of the episode's latest
+look that had one: what `TruthEstimator` repeats there, and a label that still names the task — without
+those looks a network trained on sweeps' later looks learns to read nearly clean wipes "sweep".
 "val" and "test" stay the data set's. Writes a dev-set npz (`perception.data.load_npz`: images, tasks,
 frames, split_*; no trajectories) through a temporary file.
 """
@@ -29,25 +33,36 @@ from sweep_diagnosis import parse_seeds  # benchmarks/ is the script's directory
 
 
 def later_looks(folder: Path, hold_out: set[int]) -> tuple[list[np.ndarray], list[int], list[np.ndarray], int]:
-    """(images, task indices, frames (3, 3), held-out looks) of the later looks in `folder`."""
+    """(images (240, 320, 3) uint8, task indices, frames (3, 3) rows (x, y, θ), held-out looks) of the
+    later looks in `folder`."""
     import cv2
 
     from icub_drake.perception.data import TASKS
 
-    images, tasks, frames, held = [], [], [], 0
-    for path in sorted(folder.glob("seed*_look*.json")):
-        look = json.loads(path.read_text())
-        if look["look"] < 2 or not look["teacher_frames"]:
+    images, tasks, frames, held, unlabelled = [], [], [], 0, 0
+    looks = [json.loads(p.read_text()) for p in folder.glob("seed*_look*.json")]
+    last: dict[int, np.ndarray] = {}  # seed -> the frames of its latest look the teacher had a plan for
+    for look in sorted(looks, key=lambda lk: (lk["seed"], lk["look"])):
+        if look["teacher_frames"]:
+            last[look["seed"]] = np.array(look["teacher_frames"][0])
+        if look["look"] < 2:
+            continue
+        if look["seed"] not in last:  # no plan at any look so far: nothing to label it with
+            unlabelled += 1
             continue
         if look["seed"] in hold_out:
             held += 1
             continue
+        path = folder / f"seed{look['seed']}_look{look['look']}.json"
         bgr = cv2.imread(str(path.with_name(path.stem + "_raw.png")), cv2.IMREAD_COLOR)
         if bgr is None:
             raise SystemExit(f"{path.stem}_raw.png: missing or not an image (rerun estimator_shadow.py --out {folder})")
         images.append(cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB))
         tasks.append(TASKS.index(look["task"]))
-        frames.append(np.array(look["teacher_frames"][0]))
+        frames.append(last[look["seed"]])
+    if unlabelled:
+        print(f"{folder}: {unlabelled} later looks without a teacher plan at any look of their episode left out",
+              file=sys.stderr)
     return images, tasks, frames, held
 
 
@@ -75,7 +90,7 @@ def main(argv=None) -> int:
         frames += f
         held += h
     if not images:
-        raise SystemExit(f"no later looks with a teacher plan in {[str(f) for f in args.looks]}")
+        raise SystemExit(f"no labelled later looks in {[str(f) for f in args.looks]}")
     n = len(data)
     added = np.arange(n, n + len(images))
     splits = dict(data.splits)
