@@ -228,6 +228,7 @@ def run_pass(episode: Episode, simulator: Simulator, k: int, sample_dt: float = 
         "mean_contact_force_N": float(np.mean(contact_forces)) if contact_forces else 0.0,
         "tracking_error_rms_m": float(np.sqrt(np.mean(np.square(record.tracking)))) if record.tracking else 0.0,
         "arm_table_contact_samples": record.arm_table_contacts,
+        "path_clipped": plan.clipped,  # the frames or their path left REACH and were moved into it
     }
     if episode.spec.task == "wipe":
         out["ink_removed_fraction"] = float(diagram.GetOutputPort("table_dirt.ink_removed_fraction").Eval(context)[0])

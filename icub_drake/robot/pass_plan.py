@@ -77,6 +77,7 @@ class PassPlan:
         if path.ndim != 2 or path.shape[1] != 3 or len(path) < 2 or not np.all(np.isfinite(path)):
             raise ValueError(f"path has shape {path.shape}; expected (n_steps ≥ 2, 3) finite points")
         self.timing = timing
+        self.clipped = False  # set by the trajectory source when the frames or path were moved into reach
         self.press_N = float(press_N)
         self.q_home = np.asarray(q_home, dtype=float)
         height = np.clip(path[:, 2] - table_z - ON_TABLE, 0.0, timing.hover)

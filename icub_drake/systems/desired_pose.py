@@ -16,6 +16,7 @@ from pydrake.common.value import AbstractValue, Value
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
+from icub_drake.demonstrations.teacher import y_bounds
 from icub_drake.dirt.spec import Workspace
 from icub_drake.learning.postprocess import phase_time
 from icub_drake.learning.task_frames import task_frames as frames_to_tp
@@ -24,18 +25,26 @@ from icub_drake.robot.pass_plan import PassPlan, PassTiming
 from icub_drake.systems.task_frames import TASK_FRAMES_SIZE, unpack_task_frames
 
 # Where the sponge centre can follow a path with the face flat (differential IK tracks 20 cm lines
-# anywhere in it, tests/systems/test_position_command.py); x up to −0.175 puts the sponge's robot-side
-# edge on the table's front edge, where swept lentils drop into the bin.
+# in it, tests/systems/test_position_command.py); x up to −0.175 puts the sponge's robot-side edge on
+# the table's front edge, where swept lentils drop into the bin. Its far right corner is cut off by
+# the flat sponge's reach (`clip_to_reach`).
 REACH = Workspace(x=(-0.28, -0.175), y=(0.03, 0.26))
 N_PATH = 200
 
 
 def clip_to_reach(points: np.ndarray, reach: Workspace = REACH) -> tuple[np.ndarray, bool]:
-    """Points (n, ≥2) with x, y clipped into `reach`; and whether any was moved."""
+    """Points (n, ≥2) with x, y clipped into `reach` and y also into the flat sponge's reach at that x
+    (`teacher.y_bounds`, the region the teacher plans in); and whether any was moved.
+
+    The second bound only bites in the far right corner (x < −0.25: y ≤ 0.21 at x = −0.28), where the
+    wrist cannot hold the face flat: a wipe the CNN aimed at a faint remnant there (seed 33, pass 2, one
+    candidate network) tracked at 7.1 mm RMS within the rectangle, 18 mm at its worst sample; clipped
+    to this region the same frames track at 3.2 mm."""
     points = np.array(points, dtype=float)
     clipped = points.copy()
     clipped[:, 0] = np.clip(points[:, 0], *reach.x)
-    clipped[:, 1] = np.clip(points[:, 1], *reach.y)
+    lo, hi = y_bounds(clipped[:, 0])
+    clipped[:, 1] = np.clip(points[:, 1], np.maximum(reach.y[0], lo), np.minimum(reach.y[1], hi))
     return clipped, bool(np.any(np.abs(clipped - points) > 1e-12))
 
 
@@ -109,9 +118,11 @@ class TpGmrTrajectorySource(LeafSystem):
         clipped_path, moved_path = clip_to_reach(path)
         if moved_frames or moved_path:
             warnings.warn(f"predicted frames {np.round(frames[:, :2], 3).tolist()} or their path leave the reachable "
-                          f"region x in {REACH.x}, y in {REACH.y}; clipped to it", RuntimeWarning, stacklevel=2)
+                          f"region x in {REACH.x}, y in {REACH.y} (narrower at x < −0.25); clipped to it", RuntimeWarning,
+                          stacklevel=2)
         plan = PassPlan(clipped_path, self._ik, self._q_home, self._table_z, self._press[task], self._modulus,
                         self._timing)
+        plan.clipped = moved_frames or moved_path
         value.set_value(plan)
 
     def _setpoint(self, context):

@@ -8,7 +8,7 @@ from icub_drake.learning.tp_gmm import TaskParameterizedGMM
 from icub_drake.robot.ik import sponge_ik
 from icub_drake.robot.press_motion import sponge_compression
 from icub_drake.station import build_station, sponge_face_frame
-from icub_drake.systems.desired_pose import REACH, TpGmrTrajectorySource
+from icub_drake.systems.desired_pose import REACH, TpGmrTrajectorySource, clip_to_reach
 from icub_drake.systems.task_frames import pack_task_frames
 
 TABLE_Z = -0.03
@@ -91,6 +91,26 @@ def test_unreachable_frames_are_clipped_with_a_warning(source):
     with pytest.warns(RuntimeWarning, match="leave the reachable region"):
         path = system.GetOutputPort("planned_path").Eval(context).reshape(200, 3)
     assert REACH.contains(path[:, :2]).all()
+
+
+def test_the_far_right_corner_is_cut_off():
+    """Inside the REACH rectangle, but where the flat sponge cannot go: moved to y_bounds' edge."""
+    corner = np.array([[-0.278, 0.25, 0.5], [-0.22, 0.25, 0.5], [-0.21, 0.10, 0.5]])
+    clipped, moved = clip_to_reach(corner)
+    assert moved and REACH.contains(clipped[:, :2]).all()
+    assert clipped[0, 1] == pytest.approx(np.interp(-0.278, [-0.29, -0.27], [0.19, 0.23]))  # 0.214
+    np.testing.assert_array_equal(clipped[1:], corner[1:])  # nearer the edge the rectangle's 0.26 holds
+    np.testing.assert_array_equal(clipped[:, 2], corner[:, 2])
+
+
+def test_a_clipped_plan_says_so(source):
+    system, _ = source
+    plan = system.plan(at(system, FRAMES, 1.0))
+    assert not plan.clipped
+    far = FRAMES.copy()
+    far[2, :2] = [-0.278, 0.25]
+    with pytest.warns(RuntimeWarning, match="leave the reachable region"):
+        assert system.plan(at(system, far, 1.0)).clipped
 
 
 def test_missing_task_model_is_named(scenario):
