@@ -1,7 +1,7 @@
 """The shipped estimator (models/estimator/) on images these tests render: EyeView + sampled dirt, labelled
 by the scripted teacher's plan (`devdata`). Tolerances (stated in models/estimator/README.md): every task
 right; every sweep frame within 3 cm; every frame within 10 cm; mean position error over the set ≤ 3 cm
-(1.8 cm when shipped; the test split's mean is 1.87 cm, see models/estimator/README.md). A wipe's frames
+(1.9 cm when shipped; the test split's mean is 1.91 cm, see models/estimator/README.md). A wipe's frames
 get the looser bound: the intermediate frame lies where the middle stroke is at mid-time, which the
 demonstrator's speed changes move by a centimetre or two."""
 
@@ -46,9 +46,9 @@ def test_shipped_estimator_gets_task_and_frames(rendered):
 
 def test_faint_partly_wiped_scribbles_are_still_read_as_wipe():
     # What the eye sees before passes 2 and 3. The first network trained with partly cleaned tables
-    # (faded only to 35 %) called every scribble faded to 15 % "sweep", so late passes swept. This one
-    # reads 59 of 60 such probes as "wipe" (amount 0.1-0.3, 5-100 % of the strokes, seeds 500-511);
-    # here 12 of them, allowing the one miss (seed 500 at 15 % ink, whole strokes).
+    # (faded only to 35 %) called every scribble faded to 15 % "sweep", so late passes swept. The shipped
+    # one reads 55 of 60 such probes as "wipe" (amount 0.1-0.3, 5-100 % of the strokes, seeds 500-511;
+    # v5 60, the misses at 10-20 % ink and 5-30 % of the strokes); here 12 of them, allowing one miss.
     from icub_drake.dirt.sampling import sample_dirt
     from icub_drake.dirt.spec import DirtSpec, Scribble
     from icub_drake.eye_view import EyeView
@@ -69,8 +69,8 @@ def test_lentils_piled_along_the_edge_are_read_as_sweep():
     # What a sweep pass leaves before passes 2 and 3: the lentils it did not get into the bin, in a line
     # along the table's edge. The v2 network called 48 of 48 such piles "wipe" (it had seen only lentils
     # taken out of bands where they lay); v4's called 6 of 12 piles of 3 "sweep" and 3 of 12 piles of 3
-    # past a slide's end (where a good pass leaves them); this one 12 of 12 and 11 of 12
-    # (benchmarks/estimator_edge_piles.py). Here the first 8 seeds of those and of the piles of 24.
+    # past a slide's end (where a good pass leaves them); v5's 12 of 12 and 11 of 12, the shipped one
+    # 12 and 12 (benchmarks/estimator_edge_piles.py). Here the first 8 seeds of those and of the piles of 24.
     import importlib.util
 
     from icub_drake.eye_view import EyeView
