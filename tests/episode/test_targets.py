@@ -17,8 +17,9 @@ pytestmark = [pytest.mark.slow, pytest.mark.skipif(not DEFAULT_TPGMM.is_file(), 
 # Sweeping with the CNN's frames meets the 90 % target in the median since the DAgger network (README,
 # "Closed loop": 92.3 % over 50 seeds), but seed 104 stays short: 54 / 54 / 60 % (truth frames 56 / 90 /
 # 96 %), every look read "sweep", the second and third strokes miss the lentils the teacher's would
-# sweep (v5's network failed it too). Kept as a known failure that reports when it starts to pass. The ground-truth seeds below are those the first default's softer arm failed on
-# (models/scenarios/soft_arm.yaml: wipe tracking 4.6 / 5.2 / 5.4 mm on 101-103, sweep 102 short of 90 %).
+# sweep (v5's network failed it too). Kept as a known failure that reports when it starts to pass.
+# The ground-truth seeds below are those the first default's softer arm failed on (models/scenarios/
+# soft_arm.yaml: wipe tracking 4.6 / 5.2 / 5.4 mm on 101-103, sweep 102 short of 90 %).
 # A sweep episode is one draw: its last digits, and with them its lentils, differ between CPUs (SD ~6
 # points after pass 3, benchmarks/sweep_chaos.md); seed 102 passed on both machines it ran on so far.
 CNN_SWEEP_SHORT = pytest.mark.xfail(reason="sweeping with the CNN: lentils in the bin below the 90 % target", strict=False)
