@@ -22,7 +22,7 @@ pytestmark = [pytest.mark.slow, pytest.mark.skipif(not DEFAULT_TPGMM.is_file(), 
 # soft_arm.yaml: wipe tracking 4.6 / 5.2 / 5.4 mm on 101-103, sweep 102 short of 90 %).
 # A sweep episode is one draw: its last digits, and with them its lentils, differ between CPUs (SD ~6
 # points after pass 3, benchmarks/sweep_chaos.md); seed 102 passed on both machines it ran on so far.
-CNN_SWEEP_SHORT = pytest.mark.xfail(reason="sweeping with the CNN: lentils in the bin below the 90 % target", strict=False)
+CNN_SWEEP_SHORT = pytest.mark.xfail(reason="sweeping with the CNN on seed 104: lentils in the bin below 90 %", strict=False)
 _RUNS: dict = {}
 
 
