@@ -41,9 +41,18 @@ def run(args) -> int:
     metrics = simulate_episode(scenario, spec, estimator, uses_dirt, models, passes=args.passes, out=args.out,
                                seed=args.seed, video=not args.no_video, replay=not args.no_replay,
                                command=" ".join(["icub-drake", *sys.argv[1:]]))
-    key = "ink_removed_fraction" if args.task == "wipe" else "lentils_in_bin_fraction"
-    per_pass = ", ".join(f"{p[key]:.0%}" for p in metrics["passes"])
-    print(f"{args.task}: {key} after each pass: {per_pass}; peak force {max(p['max_contact_force_N'] for p in metrics['passes']):.1f} N; "
-          f"{metrics['realtime_factor']:.2f}x real time; {metrics['status']}")
+    print(summary_line(args.task, metrics))
     print(f"wrote {args.out}/metrics.json and the run folder")
     return 130 if metrics["status"] == "interrupted" else 0
+
+
+def summary_line(task: str, metrics: dict) -> str:
+    """The one-line result of an episode's metrics; also for one that ended before its first pass did
+    (a diverged or interrupted pass 1 leaves `passes` empty)."""
+    passes = metrics["passes"]
+    if not passes:
+        return f"{task}: no pass completed; {metrics['status']}"
+    key = "ink_removed_fraction" if task == "wipe" else "lentils_in_bin_fraction"
+    per_pass = ", ".join(f"{p[key]:.0%}" for p in passes)
+    return (f"{task}: {key} after each pass: {per_pass}; peak force {max(p['max_contact_force_N'] for p in passes):.1f} N; "
+            f"{metrics['realtime_factor']:.2f}x real time; {metrics['status']}")

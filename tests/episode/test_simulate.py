@@ -133,3 +133,17 @@ def test_a_state_that_blows_up_ends_the_episode_as_diverged_not_as_an_abort(scen
     # the blown-up state without stepping on it first.
     with pytest.raises(RuntimeError, match=NOT_FINITE):
         simulator.Initialize()
+
+
+def test_the_result_line_of_an_episode_that_ended_in_its_first_pass():
+    # `icub-drake simulate --task sweep --seed 1` with the shipped CNN diverges at 7.2 s, in pass 1: the
+    # command used to fail on max() of no passes instead of reporting it.
+    from icub_drake.commands.simulate import summary_line
+
+    diverged = {"passes": [], "status": "diverged: the plant state is not finite at t = 7.246 s", "realtime_factor": 0.3}
+    assert summary_line("sweep", diverged) == "sweep: no pass completed; diverged: the plant state is not finite at t = 7.246 s"
+    done = {"passes": [{"lentils_in_bin_fraction": 0.5, "max_contact_force_N": 3.0},
+                       {"lentils_in_bin_fraction": 0.9, "max_contact_force_N": 4.0}],
+            "status": "complete", "realtime_factor": 0.42}
+    assert summary_line("sweep", done) == ("sweep: lentils_in_bin_fraction after each pass: 50%, 90%; peak force 4.0 N; "
+                                           "0.42x real time; complete")
