@@ -40,9 +40,9 @@ def later_looks(folder: Path, hold_out: set[int]) -> tuple[list[np.ndarray], lis
     from icub_drake.perception.data import TASKS
 
     images, tasks, frames, held, unlabelled = [], [], [], 0, 0
-    looks = [json.loads(p.read_text()) for p in folder.glob("seed*_look*.json")]
+    looks = [(json.loads(p.read_text()), p) for p in folder.glob("seed*_look*.json")]
     last: dict[int, np.ndarray] = {}  # seed -> the frames of its latest look the teacher had a plan for
-    for look in sorted(looks, key=lambda lk: (lk["seed"], lk["look"])):
+    for look, path in sorted(looks, key=lambda lp: (lp[0]["seed"], lp[0]["look"])):
         if look["teacher_frames"]:
             last[look["seed"]] = np.array(look["teacher_frames"][0])
         if look["look"] < 2:
@@ -53,7 +53,6 @@ def later_looks(folder: Path, hold_out: set[int]) -> tuple[list[np.ndarray], lis
         if look["seed"] in hold_out:
             held += 1
             continue
-        path = folder / f"seed{look['seed']}_look{look['look']}.json"
         bgr = cv2.imread(str(path.with_name(path.stem + "_raw.png")), cv2.IMREAD_COLOR)
         if bgr is None:
             raise SystemExit(f"{path.stem}_raw.png: missing or not an image (rerun estimator_shadow.py --out {folder})")

@@ -68,16 +68,17 @@ class PassPlan:
     `press_N`; where the model lifts it (a demonstrator's lift-off at the end of a sweep) the press fades
     out over `RELEASE_HEIGHT`, so the sponge is not dragged back across the table. ik: p_W (3,) → arm
     angles (7,) putting the sponge face flat at p_W; q_home (7,); table_z: the table top's height;
-    modulus: the sponge's (for the compression, see press_motion).
+    modulus: the sponge's (for the compression, see press_motion); clipped: whether the trajectory source
+    moved the frames or the path into reach (each pass reports it as ``path_clipped``).
     """
 
     def __init__(self, path: np.ndarray, ik, q_home: np.ndarray, table_z: float, press_N: float, modulus: float,
-                 timing: PassTiming = PassTiming()):
+                 timing: PassTiming = PassTiming(), clipped: bool = False):
         path = np.asarray(path, dtype=float)
         if path.ndim != 2 or path.shape[1] != 3 or len(path) < 2 or not np.all(np.isfinite(path)):
             raise ValueError(f"path has shape {path.shape}; expected (n_steps ≥ 2, 3) finite points")
         self.timing = timing
-        self.clipped = False  # set by the trajectory source when the frames or path were moved into reach
+        self.clipped = bool(clipped)  # whether the frames or the path were moved into reach to make it
         self.press_N = float(press_N)
         self.q_home = np.asarray(q_home, dtype=float)
         height = np.clip(path[:, 2] - table_z - ON_TABLE, 0.0, timing.hover)

@@ -16,7 +16,7 @@ from pydrake.common.value import AbstractValue, Value
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
-from icub_drake.demonstrations.teacher import y_bounds
+from icub_drake.demonstrations.teacher import clip_to_contact
 from icub_drake.dirt.spec import Workspace
 from icub_drake.learning.postprocess import phase_time
 from icub_drake.learning.task_frames import task_frames as frames_to_tp
@@ -33,8 +33,8 @@ N_PATH = 200
 
 
 def clip_to_reach(points: np.ndarray, reach: Workspace = REACH) -> tuple[np.ndarray, bool]:
-    """Points (n, ≥2) with x, y clipped into `reach` and y also into the flat sponge's reach at that x
-    (`teacher.y_bounds`, the region the teacher plans in); and whether any was moved.
+    """Points (n, ≥2) with x, y clipped into `reach` and then into the flat sponge's reach
+    (`teacher.clip_to_contact` without margins: the region the teacher plans in); and whether any was moved.
 
     The second bound only bites in the far right corner (x < −0.25: y ≤ 0.21 at x = −0.28), where the
     wrist cannot hold the face flat: a wipe the shipped CNN aimed at a faint remnant there (seed 33,
@@ -43,8 +43,8 @@ def clip_to_reach(points: np.ndarray, reach: Workspace = REACH) -> tuple[np.ndar
     points = np.array(points, dtype=float)
     clipped = points.copy()
     clipped[:, 0] = np.clip(points[:, 0], *reach.x)
-    lo, hi = y_bounds(clipped[:, 0])
-    clipped[:, 1] = np.clip(points[:, 1], np.maximum(reach.y[0], lo), np.minimum(reach.y[1], hi))
+    clipped[:, 1] = np.clip(points[:, 1], *reach.y)
+    clipped[:, :2] = clip_to_contact(clipped[:, :2], margin=0.0, front_margin=0.0)
     return clipped, bool(np.any(np.abs(clipped - points) > 1e-12))
 
 
@@ -121,8 +121,7 @@ class TpGmrTrajectorySource(LeafSystem):
                           f"region x in {REACH.x}, y in {REACH.y} (narrower at x < −0.25); clipped to it", RuntimeWarning,
                           stacklevel=2)
         plan = PassPlan(clipped_path, self._ik, self._q_home, self._table_z, self._press[task], self._modulus,
-                        self._timing)
-        plan.clipped = moved_frames or moved_path
+                        self._timing, clipped=moved_frames or moved_path)
         value.set_value(plan)
 
     def _setpoint(self, context):
