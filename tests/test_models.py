@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 from pydrake.geometry import Box, Sphere
+from pydrake.math import RigidTransform
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
 from pydrake.systems.framework import DiagramBuilder
@@ -93,3 +94,30 @@ def test_a_lentil_rests_still_on_the_table(fresh_scenario):
         assert np.linalg.norm(X.translation()[:2] - xy) < 1e-4
         assert X.translation()[2] == pytest.approx(fresh_scenario.table.xyz[2] + 0.001, abs=1e-4)
         assert np.abs(station.plant.EvalBodySpatialVelocityInWorld(plant_context, body).rotational()).max() < 1e-3
+
+
+def test_a_spinning_lentil_in_flight_keeps_its_spin(fresh_scenario):
+    """Torque-free, a lentil's spin is constant. The discrete plant integrates the gyroscopic term
+    ω × (I ω) explicitly, which pumps energy into a body spinning about a non-principal axis at a 2 ms
+    step (a disc's inertia, 100x enlarged, went from 340 to 2300 rad/s in a campaign episode and its
+    quaternion overflowed: "the plant state is not finite"); the lentil's isotropic inertia has no
+    gyroscopic term at all."""
+    from pydrake.multibody.math import SpatialVelocity
+    from pydrake.systems.analysis import Simulator
+
+    from icub_drake.station import build_station
+
+    station = build_station(fresh_scenario, camera=False, lentils=1)
+    diagram, plant, (lentil,) = station.diagram, station.plant, station.lentils
+    context = diagram.CreateDefaultContext()
+    diagram.GetInputPort("right_arm.position_commanded").FixValue(context, station.home_positions)
+    diagram.GetInputPort("right_arm.torque_feedforward").FixValue(context, np.zeros(7))
+    plant_context = plant.GetMyMutableContextFromRoot(context)
+    # High above the floor, far from the robot: 1 s of free fall touches nothing.
+    plant.SetFreeBodyPose(plant_context, lentil, RigidTransform([-1.0, 1.5, 10.0]))
+    w0 = 400.0 * np.array([1.0, 0.3, 1.0]) / np.linalg.norm([1.0, 0.3, 1.0])
+    plant.SetFreeBodySpatialVelocity(plant_context, lentil, SpatialVelocity(w0, np.zeros(3)))
+    Simulator(diagram, context).AdvanceTo(1.0)
+    w = plant.EvalBodySpatialVelocityInWorld(plant_context, lentil).rotational()
+    assert np.linalg.norm(w) == pytest.approx(400.0, rel=1e-3)
+    assert np.isfinite(plant.GetPositions(plant_context)).all()

@@ -11,10 +11,12 @@
     <inertial>
       <mass value="6.0e-5"/>
       <!-- A solid cylinder r = 2.5 mm, h = 2 mm has Ixx = Iyy = m(3r^2 + h^2)/12 = 1.14e-10, Izz = m r^2 / 2
-           = 1.9e-10 kg m^2. Those are 100x larger here: with the real values a lentil caught under the
-           pressed sponge spun up without bound at the 2 ms step (measured: NaN within 1.5 s); a lentil's
-           spin does not matter to where it is swept. -->
-      <inertia ixx="1.14e-8" iyy="1.14e-8" izz="1.875e-8" ixy="0" ixz="0" iyz="0"/>
+           = 1.9e-10 kg m^2. Here the three are equal, at their mean: the discrete plant integrates the
+           gyroscopic torque w x (I w) explicitly, and for a disc spinning about a tilted axis that gains
+           energy at every 2 ms step (a lentil spun by the sponge went from 340 to 2300 rad/s in flight
+           and its quaternion overflowed; tests/test_models.py). An isotropic body has no gyroscopic
+           torque, and a lentil's precession does not matter to where it is swept. -->
+      <inertia ixx="1.4e-10" iyy="1.4e-10" izz="1.4e-10" ixy="0" ixz="0" iyz="0"/>
     </inertial>
     <visual>
       <geometry><cylinder radius="0.0025" length="0.002"/></geometry>
