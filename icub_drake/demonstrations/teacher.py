@@ -8,14 +8,15 @@ points are joint-space moves, made by the recorder):
   starting at the scribble's end on the robot's left (smaller y) so that the image decides where a wipe
   starts and ends; when the scribble is wider than the sponge's reach across that direction, parallel
   lanes (farthest from the robot first) joined by short shifts, an odd number of strokes in all.
-- **sweep**: one stroke from behind the lentils (more negative x) to the table's front edge, where the bin
-  stands, along the lane (a sponge's width in y) that holds the most lentils; the sponge's robot-side edge
-  reaches the edge at x = −0.15 (centre at x ≈ −0.175); then 3–5 cm along the edge towards +y. Near the
-  edge the wrist holds the flat sponge only turned by up to ~60°, so the lentils gather along its long
-  edge, which faces +x+y, and a centimetre short of the table's edge; sliding along +y that edge carries
-  them over (first pass of seeds 0–2, teacher's frames: 45 → 52 % in the bin;
-  `benchmarks/sweep_diagnosis.py`). Lentils outside the lane are left for the next pass (look, predict,
-  execute: the robot looks again).
+- **sweep**: one stroke from behind the lentils to the table's front edge, where the bin stands, on the
+  robot's right (y 0.20–0.25), where the arm reaches past the edge with the flat sponge turned by ~30°:
+  there its long side leads and pushes what it carries over the edge. Near the robot's midline the wrist
+  turns the sponge by 70–80° and stops its centre 2.5 cm short of the edge, so a straight stroke there
+  pushed the lentils aside along the turned sponge and left them on the table (first pass of seeds 0–2,
+  teacher's frames: 45 % in the bin; `benchmarks/sweep_diagnosis.py`). The stroke comes in at 20–65° from
+  straight, through the swath (the sponge's reach across the stroke) that holds the most lentils, so the
+  sponge's long side lies across it (`sweep_line`). Lentils outside the swath are left for the next pass
+  (look, predict, execute: the robot looks again).
 
 Human variability, drawn from the generator: overshoot past the dirt, the glide-in direction (up to ±15°
 from the first stroke), a sweep's sideways bend, per-demo speed (mean 7–14 cm/s, minimum-jerk segments, so
@@ -46,22 +47,33 @@ SPONGE_HALF = np.array([0.025, 0.065])  # m, half the face along the hand's x (f
 # with sponge_ik over the reachable region: 0 on the right, up to ~50° near the robot on the left.
 YAW_RANGE = np.deg2rad([-10.0, 55.0])
 TABLE_EDGE_X = -0.15
-SWEEP_END_X = -0.175  # sponge centre when its robot-side edge is at the table edge
 HOVER = 0.03  # m above the table: approach and lift height
-SWEEP_SLIDE = (0.03, 0.05)  # m: a sweep's slide along the edge towards +y, drawn uniformly
 
 # Where the sponge face reaches the table flat (sponge_ik maps, 1 cm inside what was found): x range and
 # y bounds interpolated over x. Lifted, the arm cannot reach the front: see `reachable`.
 CONTACT_X = (-0.29, -0.175)
+# How far towards the robot the flat sponge's centre reaches at the table's front edge, over y (sponge_ik,
+# 5 mm inside what was found; `CONTACT_X[1]` where that is less). In the middle the wrist turns the sponge
+# by 70-80° and the centre stops 2.5 cm short of the edge; on the right (y ≥ 0.18), turned by ~30°, the
+# centre passes over the edge, so the sponge's leading side pushes what it carries over it into the bin.
+_EDGE_Y = np.array([0.0, 0.02, 0.04, 0.06, 0.14, 0.16, 0.18, 0.20, 0.22, 0.24, 0.26])
+_EDGE_X = np.array([-0.145, -0.16, -0.17, -0.175, -0.175, -0.17, -0.16, -0.14, -0.135, -0.14, -0.145])
 _YB_X = np.array([-0.29, -0.27, -0.25, -0.175])
 _YB_LO = np.array([0.03, -0.01, -0.03, -0.03])
 _YB_HI = np.array([0.19, 0.23, 0.27, 0.27])
 # (height above table, largest reachable x): near the robot the flat sponge cannot be lifted far.
 _LIFT_X = ((0.003, -0.175), (0.013, -0.185), (0.04, -0.205))
 LIFTED_MIN_X = -0.295
+# (heights above the table, how much less than `edge_reach_x` the lifted centre reaches there).
+_EDGE_LIFT = ((0.003, 0.013, 0.04), (0.0, 0.02, 0.04))
 
 _TURNS = np.deg2rad([0, 30, -30, 60, -60, 90, -90, 120, -120, 150, -150, 180])
 PHASES = {"descend": 1, "stroke": 2, "lift": 3, "air": 4}
+
+
+def edge_reach_x(y) -> np.ndarray:
+    """The largest x (m) the flat sponge's centre reaches on the table at root y (any shape)."""
+    return np.interp(y, _EDGE_Y, _EDGE_X)
 
 
 def y_bounds(x) -> tuple[np.ndarray, np.ndarray]:
@@ -76,18 +88,22 @@ def reachable(p, table_z: float) -> np.ndarray:
     lo, hi = y_bounds(p[:, 0])
     ok = (p[:, 1] >= lo) & (p[:, 1] <= hi) & (h >= -0.005) & (h <= _LIFT_X[-1][0])
     x_max = np.select([h <= lim for lim, _ in _LIFT_X], [x for _, x in _LIFT_X], -np.inf)
+    # Where the arm reaches the edge (the right), it also lifts the sponge closer to it.
+    x_max = np.maximum(x_max, edge_reach_x(p[:, 1]) - np.interp(h, *_EDGE_LIFT))
     x_min = np.where(h <= _LIFT_X[0][0], CONTACT_X[0], LIFTED_MIN_X)
     return ok & (p[:, 0] <= x_max) & (p[:, 0] >= x_min)
 
 
-def clip_to_contact(xy, margin: float = 0.005, front_margin: float | None = None) -> np.ndarray:
+def clip_to_contact(xy, margin: float = 0.005, front_margin: float | None = None, edge: bool = False) -> np.ndarray:
     """Table points (n, 2) moved into the flat-reachable region shrunk by `margin` (along x, then y).
 
     The margin leaves room for the strokes' lateral jitter; `front_margin` (default `margin`) is the one
-    at the robot side, 0 for a sweep's end at the table edge."""
+    at the robot side, 0 for a sweep's end at the table edge. The robot side is `CONTACT_X[1]`, or with
+    `edge` the whole reach towards the robot (`edge_reach_x`: past the table's edge on the right)."""
     xy = np.atleast_2d(np.asarray(xy, dtype=float)).copy()
     front = margin if front_margin is None else front_margin
-    xy[:, 0] = np.clip(xy[:, 0], CONTACT_X[0] + margin, CONTACT_X[1] - front)
+    x_max = np.maximum(edge_reach_x(xy[:, 1]), CONTACT_X[1]) if edge else CONTACT_X[1]
+    xy[:, 0] = np.clip(xy[:, 0], CONTACT_X[0] + margin, x_max - front)
     lo, hi = y_bounds(xy[:, 0])
     xy[:, 1] = np.clip(xy[:, 1], lo + margin, hi - margin)
     return xy
@@ -168,6 +184,18 @@ def _bezier(p0, c, p1):
     p0, c, p1 = (np.asarray(v, float) for v in (p0, c, p1))
     return lambda s: ((1 - np.asarray(s)[:, None]) ** 2 * p0 + 2 * (1 - np.asarray(s)[:, None]) * np.asarray(s)[:, None] * c
                       + np.asarray(s)[:, None] ** 2 * p1)
+
+
+def _within_reach(shape):
+    """`shape` with its table points moved into the flat sponge's reach towards the robot: a stroke to
+    the edge on the right runs close to where the arm stops short of it, and follows that border."""
+
+    def clipped(s):
+        p = shape(s)
+        p[:, :2] = clip_to_contact(p[:, :2], margin=0.0, front_margin=0.0, edge=True)
+        return p
+
+    return clipped
 
 
 def _glide(p_air, p_table, down: bool):
@@ -307,48 +335,71 @@ class Teacher:
 
     def plan_sweep(self, spec: DirtSpec, rng: np.random.Generator) -> Plan:
         lentils = spec.points()
-        h_y = sponge_reach([0.0, 1.0])
-        y_l = sweep_lane(lentils[:, 1], h_y) + rng.normal(0, 0.003)
+        drop, heading, half, in_lane = sweep_line(lentils)
+        drop = drop + rng.normal(0, 0.003, 2)
+        drop = clip_to_contact([edge_reach_x(drop[1]) - rng.uniform(0.0, 0.004), drop[1]], front_margin=0.0, edge=True)[0]
+        u = np.array([np.cos(heading), np.sin(heading)])
+        # Start behind the farthest lentil of the swath (along the stroke), by a few millimetres to 2 cm.
+        behind = ((lentils[in_lane] - drop) @ u).min() if in_lane.any() else ((lentils - drop) @ u).min()
+        start = clip_to_contact(drop + (behind - sponge_reach(u) - rng.uniform(0.005, 0.02)) * u)[0]
         v_mean = rng.uniform(0.07, 0.14)
         segs: list[Segment] = []
-        near = np.abs(lentils[:, 1] - y_l) <= h_y + 0.01
-        x_behind = lentils[near, 0].min() if near.any() else lentils[:, 0].min()
-        start = clip_to_contact([x_behind - SPONGE_HALF[0] - rng.uniform(0.005, 0.02), y_l])[0]
-        end = clip_to_contact([SWEEP_END_X - rng.uniform(0.0, 0.004), y_l + rng.normal(0, 0.005)], front_margin=0.0)[0]
         # The start direction varies a little: a control point off the line bends the first part sideways.
-        chord = end - start
+        chord = drop - start
         normal = np.array([-chord[1], chord[0]])
         c = clip_to_contact(start + 0.5 * chord + normal * rng.normal(0, 0.06))[0]
         d0 = c - start
         deviation = float(np.arctan2(d0[1], d0[0]) - np.arctan2(chord[1], chord[0]))
         self._descend(rng, start, np.arctan2(d0[1], d0[0]), segs)
-        p0, pc, p1 = np.array([*start, self.z]), np.array([*c, self.z]), np.array([*end, self.z])
-        segs.append(Segment("stroke", self._stroke_time(rng, p0, p1, v_mean) * 1.1, _bezier(p0, pc, p1), p1))
+        p0, pc, p1 = np.array([*start, self.z]), np.array([*c, self.z]), np.array([*drop, self.z])
+        segs.append(Segment("stroke", self._stroke_time(rng, p0, p1, v_mean) * 1.1, _within_reach(_bezier(p0, pc, p1)), p1))
         d1 = p1[:2] - pc[:2]
-        # Then along the edge towards +y (see the module docstring), unless the lane ends at the border.
-        slide = clip_to_contact([end[0], end[1] + rng.uniform(*SWEEP_SLIDE)], front_margin=0.0)[0]
-        slid = float(slide[1] - end[1])
-        if slid >= 0.01:
-            p2 = np.array([*slide, self.z])
-            segs.append(Segment("stroke", self._stroke_time(rng, p1, p2, v_mean), _line(p1, p2), p2))
-            end, d1 = slide, slide - end
-        self._lift(rng, end, np.arctan2(d1[1], d1[0]), segs)
-        params = {"n_strokes": 1, "lane_y": float(y_l), "lentils_in_lane": int(near.sum()), "v_mean": v_mean,
-                  "start_deviation": deviation, "slide_m": slid if slid >= 0.01 else 0.0}
+        self._lift(rng, drop, np.arctan2(d1[1], d1[0]), segs)
+        params = {"n_strokes": 1, "drop_y": float(drop[1]), "heading": float(heading), "lentils_in_lane": int(in_lane.sum()),
+                  "v_mean": v_mean, "start_deviation": deviation}
         return self._finish(rng, "sweep", segs, params)
 
 
-def sweep_lane(y, half_width: float) -> float:
-    """The centre (m) of the y window of ±`half_width` that holds the most of the lentils at y (n,).
+# Where a sweep pushes the lentils over the table's edge: where the arm reaches past it (`edge_reach_x`),
+# with the sponge turned by ~30° so that its long side leads. Towards the robot's midline the wrist turns
+# the sponge by 70-80° (its long side along the stroke) and stops it short of the edge, so a straight
+# stroke there only pushes the lentils aside; a person who can reach the box only on the right sweeps
+# towards the right.
+DROP_Y = (0.20, 0.25)
+# Stroke directions (rad from +x, towards the robot) a sweep may take: 20-65° to the right, so that the
+# sponge's long side, turned by 30-45° at the edge, lies across the stroke (a straight stroke slides the
+# lentils along it and off its right end).
+HEADINGS = np.deg2rad(np.linspace(20.0, 65.0, 19))
 
-    Ties (a plateau of windows holding as many) take the middle of the first plateau, so the lane is
-    centred on the group it covers."""
-    y = np.sort(np.asarray(y, float))
-    candidates = np.linspace(y[0] - half_width, y[-1] + half_width, 401)
-    counts = (np.abs(y[None, :] - candidates[:, None]) <= half_width).sum(1)
-    first = int(np.argmax(counts))
-    last = first + int(np.argmin(counts[first:] == counts[first])) - 1 if (counts[first:] < counts[first]).any() else len(counts) - 1
-    return float(0.5 * (candidates[first] + candidates[last]))
+
+def sweep_line(lentils) -> tuple[np.ndarray, float, float, np.ndarray]:
+    """The stroke that carries the most of the lentils (n, 2) over the edge: (drop point (2,), heading
+    (rad), the swath's half-width (m), which lentils lie in the swath (n,) bool).
+
+    Candidate strokes end at the table's edge at y in `DROP_Y` and arrive along one of `HEADINGS`; a lentil
+    is in a stroke's swath when it lies behind the drop point within the sponge's smallest reach across
+    the stroke. Ties (a plateau of headings holding as many) take the middle of the first plateau of the
+    best drop point, so the swath is centred on the group it covers."""
+    lentils = np.asarray(lentils, float).reshape(-1, 2)
+    best = None
+    for y_drop in np.linspace(*DROP_Y, 4):
+        drop = np.array([float(edge_reach_x(y_drop)), y_drop])
+        counts, halves, masks = [], [], []
+        for h in HEADINGS:
+            u, w = np.array([np.cos(h), np.sin(h)]), np.array([-np.sin(h), np.cos(h)])
+            half = sponge_reach(w)
+            d = lentils - drop
+            mask = (d @ u < 0) & (np.abs(d @ w) <= half)
+            counts.append(int(mask.sum()))
+            halves.append(half)
+            masks.append(mask)
+        counts = np.array(counts)
+        first = int(np.argmax(counts))
+        last = first + int(np.argmin(counts[first:] == counts[first])) - 1 if (counts[first:] < counts[first]).any() else len(counts) - 1
+        k = (first + last) // 2
+        if best is None or counts[first] > best[0]:
+            best = (counts[first], drop, float(HEADINGS[k]), halves[k], masks[k])
+    return best[1], best[2], best[3], best[4]
 
 
 def covered_fraction(points, path_xy, yaw, in_contact=None) -> float:

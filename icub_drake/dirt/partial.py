@@ -19,7 +19,10 @@ the slide's end in +y (10thâ€“90th percentile, median 3.3 cm), carried there by 
 edge; the others stayed part-way along the lane, most where the sponge rode on a thick pile. With
 lentils simply taken out of bands, the CNN read the pile along the edge as a scribble and wiped in 7 of
 19 sweep episodes; trained on piles where a pass without the slide leaves them, it misread the tables a
-sliding pass leaves in 5 of 8.
+sliding pass leaves in 5 of 8. The teacher now strokes diagonally to where the arm reaches past the
+edge instead; what its passes leave (the lentils it landed on, strays beside the swath, a pile slid off
+the sponge's right end) is a subset of these kinds of leftovers, so the figures stay those of the
+sliding teacher.
 """
 
 from __future__ import annotations
@@ -41,8 +44,8 @@ SWEEP_LANE_WIDTH = (0.06, 0.13)  # m: the sponge's 13 cm side, turned up to ~60Â
 SWEEP_BINNED = (0.2, 0.9)
 SWEEP_LEFT_BEHIND = (0.0, 0.7)
 LEFT_BEHIND_DY = (0.01, 0.01)  # m, mean and sd of the sideways push of a lentil left part-way
-SWEEP_SLIDE = (0.03, 0.05)  # m: the teacher's slide along the edge (teacher.SWEEP_SLIDE, tested equal)
-SLIDE_END_Y_MAX = 0.265  # m: where the reachable region stops the teacher's slide at the edge (tested equal)
+SWEEP_SLIDE = (0.03, 0.05)  # m: the sliding teacher's slide along the edge
+SLIDE_END_Y_MAX = 0.265  # m: where the reachable region stopped that slide at the edge
 PILE_X = (-0.185, PUSHED_X_MAX)
 PILE_DY = (0.035, 0.01)  # m, mean and sd of a piled lentil's y past the slide's end
 # In this share of passes the slide carries nothing (the lane ends at the reach's border, or the lentils

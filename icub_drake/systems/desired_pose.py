@@ -28,7 +28,7 @@ from icub_drake.systems.task_frames import TASK_FRAMES_SIZE, unpack_task_frames
 # in it, tests/systems/test_position_command.py); x up to −0.175 puts the sponge's robot-side edge on
 # the table's front edge, where swept lentils drop into the bin. Its far right corner is cut off by
 # the flat sponge's reach (`clip_to_reach`).
-REACH = Workspace(x=(-0.28, -0.175), y=(0.03, 0.26))
+REACH = Workspace(x=(-0.28, -0.135), y=(0.03, 0.26))
 N_PATH = 200
 
 
@@ -44,7 +44,7 @@ def clip_to_reach(points: np.ndarray, reach: Workspace = REACH) -> tuple[np.ndar
     clipped = points.copy()
     clipped[:, 0] = np.clip(points[:, 0], *reach.x)
     clipped[:, 1] = np.clip(points[:, 1], *reach.y)
-    clipped[:, :2] = clip_to_contact(clipped[:, :2], margin=0.0, front_margin=0.0)
+    clipped[:, :2] = clip_to_contact(clipped[:, :2], margin=0.0, front_margin=0.0, edge=True)
     return clipped, bool(np.any(np.abs(clipped - points) > 1e-12))
 
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from icub_drake.demonstrations.teacher import (
-    PHASES, SWEEP_END_X, YAW_RANGE, Teacher, covered_fraction, reachable, sponge_reach, sweep_lane)
+    DROP_Y, PHASES, TABLE_EDGE_X, YAW_RANGE, Teacher, covered_fraction, edge_reach_x, reachable, sponge_reach, sweep_line)
 from icub_drake.dirt.sampling import sample_dirt
 from icub_drake.dirt.spec import DirtSpec, Scribble
 
@@ -49,21 +49,22 @@ def test_wipes_cover_the_scribble_for_any_yaw_the_arm_takes():
     assert np.mean(fractions >= 0.95) >= 0.95
 
 
-def test_sweeps_end_with_the_sponge_edge_at_the_table_edge_and_slide_along_it():
-    slides = []
+def test_sweeps_carry_the_lentils_over_the_edge_where_the_arm_reaches_past_it():
+    headings = []
     for spec, plan in _plans("sweep"):
-        strokes = [s for s in plan.segments if s.kind == "stroke"]
-        for s in strokes:
-            assert SWEEP_END_X - 0.0041 <= s.end[0] <= SWEEP_END_X + 1e-9
-        if len(strokes) == 2:  # to the edge, then along it towards +y
-            slides.append(strokes[1].end[1] - strokes[0].end[1])
-            assert plan.params["slide_m"] == pytest.approx(slides[-1])
-        else:
-            assert len(strokes) == 1 and plan.params["slide_m"] == 0.0
-        start = strokes[0].shape(np.zeros(1))[0]
-        # Starts behind the lentils (farther from the robot) unless the arm cannot reach farther.
-        assert start[0] < spec.points()[:, 0].min() or start[0] <= -0.284
-    assert len(slides) >= len(_plans("sweep")) // 2 and 0.01 <= min(slides) and max(slides) <= 0.05 + 1e-9
+        (stroke,) = [s for s in plan.segments if s.kind == "stroke"]
+        end = stroke.end
+        # One stroke to the edge on the right, where the sponge's centre passes over the table's edge.
+        assert DROP_Y[0] - 0.012 <= end[1] <= DROP_Y[1] + 0.012
+        assert edge_reach_x(end[1]) - 0.0041 <= end[0] <= edge_reach_x(end[1]) + 1e-9 and end[0] > TABLE_EDGE_X - 0.003
+        start = stroke.shape(np.zeros(1))[0]
+        # Starts behind the lentils (farther from the robot along the stroke) unless the arm cannot reach farther.
+        u = np.array([np.cos(plan.params["heading"]), np.sin(plan.params["heading"])])
+        in_lane = sweep_line(spec.points())[3]
+        assert (start[:2] - end[:2]) @ u < ((spec.points()[in_lane] - end[:2]) @ u).min() or start[0] <= -0.284
+        headings.append(plan.params["heading"])
+    # Diagonally towards the robot's right: the sponge's long side across the stroke.
+    assert np.deg2rad(20) - 1e-9 <= min(headings) and max(headings) > np.deg2rad(40)
 
 
 def test_human_variability_within_bounds_and_decisions_fixed_by_the_dirt():
@@ -86,13 +87,17 @@ def test_human_variability_within_bounds_and_decisions_fixed_by_the_dirt():
         assert len(firsts) >= 3 and np.ptp(np.array(firsts), axis=0).max() < 0.03
 
 
-def test_a_sweep_takes_the_lane_with_most_lentils_in_one_stroke():
-    assert sweep_lane([0.10, 0.11, 0.12], 0.05) == pytest.approx(0.11, abs=1e-3)
-    assert sweep_lane([0.00, 0.01, 0.30, 0.31, 0.32], 0.05) == pytest.approx(0.31, abs=1e-3)
-    lentils = np.array([[-0.23, 0.05], [-0.235, 0.06], [-0.22, 0.07], [-0.23, 0.22]])
+def test_a_sweep_takes_the_stroke_that_carries_most_lentils_over_the_edge():
+    # A group on the left and a single lentil on the right: the stroke runs diagonally through the group.
+    lentils = np.array([[-0.23, 0.05], [-0.235, 0.06], [-0.22, 0.07], [-0.25, 0.24]])
+    drop, heading, half, in_lane = sweep_line(lentils)
+    assert in_lane.tolist() == [True, True, True, False] and np.deg2rad(30) < heading < np.deg2rad(65)
+    assert drop[0] == pytest.approx(edge_reach_x(drop[1])) and DROP_Y[0] <= drop[1] <= DROP_Y[1]
+    # A group on the right: as straight towards the robot as the stroke may go.
+    _, heading, _, in_lane = sweep_line(np.array([[-0.24, 0.21], [-0.25, 0.22], [-0.23, 0.215]]))
+    assert in_lane.all() and heading < np.deg2rad(30)
     plan = Teacher(Z).plan(DirtSpec("sweep", lentils=lentils), np.random.default_rng(0))
-    stroke = [s for s in plan.segments if s.kind == "stroke"][0]
-    assert plan.params["lentils_in_lane"] == 3 and abs(stroke.end[1] - 0.06) < 0.02
+    assert plan.params["lentils_in_lane"] == 3
 
 
 def test_same_rng_same_plan_and_speed_scale_slows():
@@ -109,6 +114,7 @@ def test_reach_and_coverage_geometry():
     spec = DirtSpec("wipe", scribble=Scribble((np.array([[-0.23, 0.10], [-0.23, 0.20]]),)))
     assert covered_fraction(spec.points(), [[-0.23, 0.10]], 0.0) == pytest.approx(0.5, abs=0.05)
     assert not reachable([[-0.17, 0.10, Z]], Z)[0] and reachable([[-0.2, 0.10, Z]], Z)[0]
+    assert reachable([[-0.145, 0.21, Z]], Z)[0]  # on the right the sponge reaches past the table's edge
     assert not reachable([[-0.19, 0.10, Z + 0.03]], Z)[0]  # lifted near the robot: out of reach
     with pytest.raises(ValueError, match="expected 'wipe' or 'sweep'"):
         Teacher(Z).plan(DirtSpec("mop"), np.random.default_rng(0))

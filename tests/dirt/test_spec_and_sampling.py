@@ -4,8 +4,7 @@ import numpy as np
 import pytest
 
 from icub_drake.dirt.ink import CELL, InkGrid, rasterize
-from icub_drake.demonstrations import teacher
-from icub_drake.dirt.partial import BIN_INSIDE, MIN_LEFT, PILE_X, SLIDE_END_Y_MAX, SWEEP_SLIDE, THINNED_LEFT, bin_positions, partly_cleaned
+from icub_drake.dirt.partial import BIN_INSIDE, MIN_LEFT, PILE_X, THINNED_LEFT, bin_positions, partly_cleaned
 from icub_drake.dirt.sampling import LENTIL_DIAMETER, sample_dirt, sample_lentils, sample_scribble
 from icub_drake.dirt.spec import PUSHED_X_MAX, PUSHED_Y_MAX, WORKSPACE, DirtSpec, DirtSpecError, Scribble, dirt_from_dict, load_dirt_spec, save_dirt_spec
 
@@ -129,10 +128,8 @@ def test_a_partly_cleaned_table_keeps_some_dirt_inside_the_workspace(task):
 
 
 def test_a_partly_swept_table_leaves_a_pile_along_the_edge_and_no_overlaps():
-    # What a real pass leaves (dirt.partial's docstring): lentils pushed up to the table's edge, past the
-    # slide's end in +y, as far as the reachable region and the CNN's crop go.
-    assert SWEEP_SLIDE == teacher.SWEEP_SLIDE
-    assert teacher.clip_to_contact([teacher.SWEEP_END_X, 1.0], front_margin=0.0)[0, 1] == pytest.approx(SLIDE_END_Y_MAX)
+    # What a pass leaves (dirt.partial's docstring): lentils pushed up to the table's edge and along it
+    # in +y, as far as the reachable region and the CNN's crop go.
     piles = 0
     for seed in range(30):
         rng = np.random.default_rng(seed)
