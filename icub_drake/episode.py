@@ -23,7 +23,7 @@ from icub_drake.systems.desired_pose import TpGmrTrajectorySource
 from icub_drake.systems.position_command import DiffIkController
 from icub_drake.systems.press_torque import PressFeedforward
 from icub_drake.systems.remaining_dirt import RemainingDirt, lentils_on_table
-from icub_drake.systems.task_frames import FrameEstimator, unpack_task_frames
+from icub_drake.systems.task_frames import NOTHING, FrameEstimator, unpack_task_frames
 
 # The press of each task (N): a firm wipe that removes marker, a light sweep that pushes lentils without
 # pinning them under the sponge. Both well inside the 2–10 N the sponge model is made for.
@@ -51,12 +51,14 @@ class Episode:
 
 def build_episode(scenario: Scenario, spec: DirtSpec, estimator, models: dict, *, uses_dirt: bool = False,
                   timing: PassTiming = PassTiming(), overview: bool = False, press_N: dict = PRESS_N,
-                  meshcat=None) -> Episode:
+                  meshcat=None, skip_clean: bool = True) -> Episode:
     """The episode diagram for the dirt `spec`.
 
     estimator: image → (task, frames (3, 3)) (with ``uses_dirt``: (image, remaining DirtSpec) → ...);
     models: {"wipe": TP-GMM, "sweep": TP-GMM}; `overview` adds the overview camera (videos); `meshcat`
-    a MeshcatVisualizer (replays). Returns an Episode whose context holds the dirt.
+    a MeshcatVisualizer (replays); `skip_clean`: a look whose image shows nothing left to clean skips its
+    pass (`CleanTableCheck`; off for an estimator that must not see the image, the blind baseline).
+    Returns an Episode whose context holds the dirt.
     """
     if spec.binned is not None and len(spec.binned):
         # Every lentil body of an episode is dirt: its metrics count the ones that reach the bin.
@@ -74,7 +76,13 @@ def build_episode(scenario: Scenario, spec: DirtSpec, estimator, models: dict, *
     q_mid = ik([-0.23, 0.14, table_z])
     builder = DiagramBuilder()
     sub = builder.AddSystem(station.diagram)
-    look = builder.AddNamedSystem("frame_estimator", FrameEstimator(estimator, timing.period, uses_dirt=uses_dirt))
+    clean_check = None
+    if skip_clean:
+        from icub_drake.clean_table import CleanTableCheck
+
+        clean_check = CleanTableCheck(scenario)
+    look = builder.AddNamedSystem("frame_estimator", FrameEstimator(estimator, timing.period, uses_dirt=uses_dirt,
+                                                                    clean_check=clean_check))
     source = builder.AddNamedSystem("trajectory_source", TpGmrTrajectorySource(
         models, ik, station.home_positions, table_z, press_N, scenario.contact.sponge_hydroelastic_modulus, timing))
     controller = builder.AddNamedSystem("diff_ik", DiffIkController(plant, joints, face, station.home_positions, q_nominal=q_mid))
@@ -195,7 +203,8 @@ def watch_for_divergence(episode: Episode, simulator: Simulator) -> None:
 
 def run_pass(episode: Episode, simulator: Simulator, k: int, sample_dt: float = 0.02, on_sample=None,
              on_look=None) -> dict:
-    """Simulate pass k (0-based) to its end; returns its metrics.
+    """Simulate pass k (0-based) to its end; returns its metrics (``skipped``: the look saw nothing left to
+    clean; such a pass is not simulated past its look, since the arm rests at home and nothing moves).
 
     on_look(context) is called once the pass's look has latched its frames; on_sample(t) at every sample.
     """
@@ -209,7 +218,7 @@ def run_pass(episode: Episode, simulator: Simulator, k: int, sample_dt: float = 
     plan = episode.source.plan(episode.source.GetMyContextFromRoot(context))
     record = PassRecord(frames=np.round(frames, 5).tolist(), task=task)
     t = t0 + LOOK_SETTLE
-    while t < t0 + episode.timing.period - 1e-9:
+    while task != NOTHING and t < t0 + episode.timing.period - 1e-9:
         t = min(t + sample_dt, t0 + episode.timing.period)
         simulator.AdvanceTo(t)
         _contact_sample(episode, context, record)
@@ -229,6 +238,7 @@ def run_pass(episode: Episode, simulator: Simulator, k: int, sample_dt: float = 
         "tracking_error_rms_m": float(np.sqrt(np.mean(np.square(record.tracking)))) if record.tracking else 0.0,
         "arm_table_contact_samples": record.arm_table_contacts,
         "path_clipped": plan.clipped,  # the frames or their path left REACH and were moved into it
+        "skipped": task == NOTHING,
     }
     if episode.spec.task == "wipe":
         out["ink_removed_fraction"] = float(diagram.GetOutputPort("table_dirt.ink_removed_fraction").Eval(context)[0])

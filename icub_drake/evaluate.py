@@ -54,7 +54,7 @@ class CampaignConfig:
     episodes: int
     conditions: tuple[str, ...] = ("cnn", "truth", "blind")
     seed_start: int = 0
-    passes: int = 3
+    passes: int | str = 3  # or "auto": until the eye sees a clean table, at most simulate.MAX_AUTO_PASSES
     workers: int = 1
     ray: str | None = None
     checkpoint: str = str(DEFAULT_CHECKPOINT)
@@ -87,10 +87,15 @@ def validate(config: CampaignConfig) -> None:
         raise CampaignError(f"--conditions gives {','.join(config.conditions) or 'nothing'}"
                             f"{f' ({unknown[0]!r} is unknown)' if unknown else ''}; expected a comma-separated "
                             f"list of distinct conditions from {','.join(CONDITIONS)}")
-    for flag, value, least in (("--episodes", config.episodes, 1), ("--passes", config.passes, 1),
-                               ("--workers", config.workers, 1), ("--seed-start", config.seed_start, 0)):
+    checks = [("--episodes", config.episodes, 1), ("--workers", config.workers, 1), ("--seed-start", config.seed_start, 0)]
+    if config.passes != "auto":
+        checks.append(("--passes", config.passes, 1))
+    for flag, value, least in checks:
         if isinstance(value, bool) or not isinstance(value, int) or value < least:
             raise CampaignError(f"{flag} {value!r}; expected an integer >= {least}")
+    if config.passes == "auto" and "blind" in config.conditions:
+        raise CampaignError("--passes auto looks again until the image shows a clean table; the blind condition "
+                            "never looks at the image: give --passes N for it")
     if config.timing not in TIMINGS:
         raise CampaignError(f"--timing {config.timing!r}; expected one of {sorted(TIMINGS)}")
     if not config.episode_timeout > 0:
@@ -144,6 +149,14 @@ def campaign_settings(config: CampaignConfig, table_z: float, scenario_yaml: str
     return {"passes": config.passes, "timing": {"name": config.timing, **timing_dict(config.timing)},
             "scenario": {"name": config.scenario, "sha256": hashlib.sha256(scenario_yaml.encode()).hexdigest()},
             "tpgmm": {"path": str(config.tpgmm), "sha256": sha256_file(config.tpgmm)}, "conditions": conditions}
+
+
+def column_passes(passes) -> int:
+    """The passes a campaign's rows hold: `passes`, or for "auto" the most an episode makes (an episode
+    that found the table clean earlier keeps its last value: a clean table stays clean)."""
+    from icub_drake.simulate import MAX_AUTO_PASSES
+
+    return MAX_AUTO_PASSES if passes == "auto" else passes
 
 
 def conflicts(old, new, where: str = "") -> list[str]:
@@ -279,7 +292,7 @@ def run_campaign(config: CampaignConfig, out, *, command: str = "", progress: bo
     scenario_yaml = yaml.safe_dump(scenario_to_dict(scenario), sort_keys=False)
     settings = campaign_settings(config, scenario.table.xyz[2], scenario_yaml)
     previous = _previous_campaign(out, settings)
-    cols = results.columns(config.passes)
+    cols = results.columns(column_passes(config.passes))
     done = _finished(csv_path, cols, config.retry_failed)
     planned = plan_jobs(config, settings)
     jobs = [j for j in planned if j.key not in done]
@@ -304,7 +317,7 @@ def run_campaign(config: CampaignConfig, out, *, command: str = "", progress: bo
         results.append_row(csv_path, row, cols)
         result.ran += 1
         bar.update(1)
-        bar.set_postfix_str(_describe(row, config.passes))
+        bar.set_postfix_str(_describe(row, column_passes(config.passes)))
 
     # `kill` (SIGTERM) stops a campaign as Ctrl-C does: by default it would end this process at once and
     # leave its episode processes running, orphaned, to the end of their episodes.
@@ -322,7 +335,7 @@ def run_campaign(config: CampaignConfig, out, *, command: str = "", progress: bo
         bar.close()
         if previous_handler is not None:
             signal.signal(signal.SIGTERM, previous_handler)
-    result.summaries = write_summary(out, results.read_episodes(csv_path, cols), config.passes, command)
+    result.summaries = write_summary(out, results.read_episodes(csv_path, cols), column_passes(config.passes), command)
     runs[-1] |= {"ran": result.ran, "interrupted": result.interrupted, "finished": _now()}
     write_atomic(json_path, json.dumps({"format": FORMAT, **record, "runs": runs}, indent=1))
     return result

@@ -37,6 +37,7 @@ from icub_drake.systems.press_torque import SimulationDiverged
 DEFAULT_TPGMM = REPO_ROOT / "models" / "estimator" / "tpgmm.npz"
 DEFAULT_CHECKPOINT = REPO_ROOT / "models" / "estimator" / "default.safetensors"
 VIDEO_FPS = 10.0
+MAX_AUTO_PASSES = 6  # passes="auto" looks again until the table is clean or this many passes were made
 
 
 def load_models(path=DEFAULT_TPGMM) -> dict:
@@ -92,23 +93,39 @@ def _pass_images(episode: Episode, context, scenario: Scenario) -> tuple[np.ndar
     import cv2
 
     from icub_drake.demonstrations.overlay import draw_overlay
-    from icub_drake.systems.task_frames import unpack_task_frames
+    from icub_drake.systems.task_frames import NOTHING, unpack_task_frames
 
     diagram = episode.diagram
     rgb = np.ascontiguousarray(diagram.GetOutputPort("camera.rgb_image").Eval(context).data[:, :, :3])
-    _, frames = unpack_task_frames(diagram.GetOutputPort("frame_estimator.task_frames").Eval(context))
-    path = diagram.GetOutputPort("trajectory_source.planned_path").Eval(context).reshape(-1, 3)
-    return rgb, cv2.resize(draw_overlay(rgb, frames, path, scenario), None, fx=2, fy=2, interpolation=cv2.INTER_NEAREST)
+    task, frames = unpack_task_frames(diagram.GetOutputPort("frame_estimator.task_frames").Eval(context))
+    if task == NOTHING:
+        shown = rgb.copy()
+        cv2.putText(shown, "clean: pass skipped", (8, 18), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (0, 120, 0), 1, cv2.LINE_AA)
+    else:
+        path = diagram.GetOutputPort("trajectory_source.planned_path").Eval(context).reshape(-1, 3)
+        shown = draw_overlay(rgb, frames, path, scenario)
+    return rgb, cv2.resize(shown, None, fx=2, fy=2, interpolation=cv2.INTER_NEAREST)
 
 
-def simulate_episode(scenario: Scenario, spec: DirtSpec, estimator, uses_dirt: bool, models: dict, *, passes: int = 3,
+def simulate_episode(scenario: Scenario, spec: DirtSpec, estimator, uses_dirt: bool, models: dict, *, passes=3,
                      out=None, seed: int = 0, video: bool = True, replay: bool = True, progress: bool = True,
-                     command: str = "", timing=None) -> dict:
-    """Simulate `passes` passes on the dirt `spec`; write the run folder `out` (if given); return the metrics."""
+                     command: str = "", timing=None, skip_clean: bool = True, max_passes: int = MAX_AUTO_PASSES) -> dict:
+    """Simulate the dirt `spec`; write the run folder `out` (if given); return the metrics.
+
+    passes: a number, or "auto": look again after each pass until the eye sees a clean table or
+    `max_passes` passes were made. With a number, a look that sees a clean table skips its pass and the
+    ones after it (recorded with ``skipped``: the arm rests and nothing moves); `skip_clean` False looks
+    and cleans every pass whatever the image shows (the blind baseline). ``passes_used`` in the metrics
+    counts the passes the arm made."""
     from pydrake.systems.analysis import Simulator
 
-    if passes < 1:
-        raise ValueError(f"passes = {passes}; expected at least 1")
+    auto = passes == "auto"
+    if auto:
+        if not skip_clean:
+            raise ValueError("passes = 'auto' stops when a look sees a clean table; it needs skip_clean=True")
+        passes = max_passes
+    if isinstance(passes, bool) or not isinstance(passes, (int, np.integer)) or passes < 1:
+        raise ValueError(f"passes = {passes!r}; expected a whole number of at least 1 or 'auto'")
     out = None if out is None else Path(out)
     meshcat = None
     if replay and out is not None:
@@ -118,7 +135,7 @@ def simulate_episode(scenario: Scenario, spec: DirtSpec, estimator, uses_dirt: b
     from icub_drake.robot.pass_plan import PassTiming
 
     episode = build_episode(scenario, spec, estimator, models, uses_dirt=uses_dirt, overview=video and out is not None,
-                            meshcat=meshcat, timing=PassTiming() if timing is None else timing)
+                            meshcat=meshcat, timing=PassTiming() if timing is None else timing, skip_clean=skip_clean)
     simulator = Simulator(episode.diagram, episode.context)
     watch_for_divergence(episode, simulator)
     context = simulator.get_mutable_context()
@@ -143,6 +160,11 @@ def simulate_episode(scenario: Scenario, spec: DirtSpec, estimator, uses_dirt: b
 
         for k in range(passes):
             records.append(run_pass(episode, simulator, k, on_sample=on_sample, on_look=on_look))
+            if records[-1]["skipped"]:
+                # Clean: with "auto" the episode ends here; otherwise the later passes rest too.
+                if not auto:
+                    records += [dict(records[-1]) for _ in range(k + 1, passes)]
+                break
     except KeyboardInterrupt:
         status = "interrupted"
     except SimulationDiverged as exc:
@@ -157,6 +179,7 @@ def simulate_episode(scenario: Scenario, spec: DirtSpec, estimator, uses_dirt: b
     wall = time.perf_counter() - wall0
     sim_time = context.get_time()
     metrics = _metrics(episode, records, status, sim_time, wall, seed, scenario, command)
+    metrics["passes_requested"] = f"auto (at most {passes})" if auto else passes
     if out is not None:
         _write_run(out, metrics, images, clip, meshcat, episode, scenario, spec)
     return metrics
@@ -179,6 +202,7 @@ def _metrics(episode: Episode, records: list, status: str, sim_time: float, wall
         "passes": records,
         "final": final,
         "headline": {key: final.get(key)},
+        "passes_used": sum(not r.get("skipped", False) for r in records),
         "status": status,
         "sim_time_s": round(sim_time, 4),
         "wall_time_s": round(wall, 3),

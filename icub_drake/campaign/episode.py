@@ -45,7 +45,7 @@ class EpisodeJob:
     task: str
     condition: str
     seed: int
-    passes: int
+    passes: int | str  # or "auto"
     tpgmm: str
     scenario: str = "default"
     timing: str = "default"
@@ -137,12 +137,18 @@ def run_episode(job: EpisodeJob) -> dict:
         scenario = load_scenario(job.scenario)
         estimator, uses_dirt = make_condition_estimator(job, scenario.table.xyz[2])
         spec = sample_dirt(np.random.default_rng(job.seed), job.task)
+        # The blind baseline cleans every pass: it must not see the image, not even to tell that it is clean.
         metrics = simulate_episode(scenario, spec, estimator, uses_dirt, load_models(job.tpgmm), passes=job.passes,
                                    seed=job.seed, progress=False, video=False, replay=False,
-                                   timing=TIMINGS[job.timing])
+                                   timing=TIMINGS[job.timing], skip_clean=job.condition != "blind")
     except Exception as exc:  # noqa: BLE001 - a failed episode is a row, never lost
         return failed_row(job.task, job.condition, job.seed, f"{type(exc).__name__}: {exc}",
                           round(time.perf_counter() - start, 3))
+    if job.passes == "auto" and metrics["status"] == "complete":
+        # Every row holds pass1 ... pass6: an episode that stopped on a clean table stays as it ended.
+        from icub_drake.simulate import MAX_AUTO_PASSES
+
+        metrics["passes"] += [metrics["passes"][-1]] * (MAX_AUTO_PASSES - len(metrics["passes"]))
     return row_from_metrics(job.task, job.condition, job.seed, metrics)
 
 

@@ -5,7 +5,8 @@ cleaned fraction after each pass — ink removed for wipe, lentils in the bin fo
 that did not run), off_table (lentils off the table elsewhere after the last pass run), max_force_N (peak
 over the passes), mean_force_N (mean of the passes' mean in-contact forces), tracking_rms_mm (the worst
 pass's RMS tracking error in contact), arm_table_contacts (samples, summed over the passes), task_correct
-(every pass predicted the true task), realtime_factor, wall_time_s.
+(every pass that looked at dirt predicted the true task; a pass skipped on a clean table does not
+count), realtime_factor, wall_time_s.
 
 status is ``complete``, ``diverged`` (the physics blew up; error holds Drake's message and the passes that
 ran are kept) or ``failed`` (an exception, a timeout, a worker that died; error says which). Every row is
@@ -23,6 +24,8 @@ import os
 from pathlib import Path
 
 from icub_drake.io import write_atomic
+
+SKIPPED = "none"  # the task a pass that found the table clean reports (systems.task_frames.NOTHING; tested equal)
 
 STATUSES = ("complete", "diverged", "failed")
 TASK_KEY = {"wipe": "ink_removed_fraction", "sweep": "lentils_in_bin_fraction"}
@@ -59,7 +62,7 @@ def row_from_metrics(task: str, condition: str, seed: int, metrics: dict) -> dic
                 "mean_force_N": sum(p["mean_contact_force_N"] for p in passes) / len(passes),
                 "tracking_rms_mm": 1e3 * max(p["tracking_error_rms_m"] for p in passes),
                 "arm_table_contacts": sum(p["arm_table_contact_samples"] for p in passes),
-                "task_correct": all(t == task for t in metrics["task_predicted"])}
+                "task_correct": all(t == task for t in metrics["task_predicted"] if t != SKIPPED)}
     return row | {"realtime_factor": metrics.get("realtime_factor"), "wall_time_s": metrics.get("wall_time_s")}
 
 

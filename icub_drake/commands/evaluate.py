@@ -13,6 +13,8 @@ import os
 import shlex
 from pathlib import Path
 
+from icub_drake.commands.simulate import passes_arg
+
 CONDITION_HELP = ("cnn: the shipped estimator (--ckpt); truth: the teacher's frames for the remaining dirt; "
                   "blind: the true task and the mean training frames at the workspace centre, image ignored; "
                   "paper: the paper's two-AlexNet estimator (--paper-ckpt)")
@@ -33,7 +35,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="checkpoint of the cnn condition (default: models/estimator/default.safetensors)")
     parser.add_argument("--paper-ckpt", help="checkpoint of arch 'paper', needed by the paper condition")
     parser.add_argument("--tpgmm", help="TP-GMMs npz (default: models/estimator/tpgmm.npz)")
-    parser.add_argument("--passes", type=int, default=3)
+    parser.add_argument("--passes", type=passes_arg, default=3, metavar="N|auto",
+                        help="passes per episode (default 3); auto: until the table looks clean, at most 6")
     parser.add_argument("--timing", choices=("default", "short"), default="default",
                         help="pass timing; 'short' (5.7 s passes) is for smoke runs, not comparable figures")
     parser.add_argument("--scenario", default="default")

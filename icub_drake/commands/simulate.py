@@ -10,7 +10,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--task", choices=("wipe", "sweep"), required=True)
     parser.add_argument("--dirt", help="dirt spec JSON (default: sampled from --seed)")
     parser.add_argument("--seed", type=int, default=0, help="seeds the dirt and the ground-truth teacher (default 0)")
-    parser.add_argument("--passes", type=int, default=3)
+    parser.add_argument("--passes", type=passes_arg, default=3, metavar="N|auto",
+                        help="passes to make (default 3, the paper's); auto: look again after each pass until the "
+                             "table looks clean, at most 6")
     parser.add_argument("--frames", choices=("cnn", "truth"), default="cnn",
                         help="cnn: the shipped estimator; truth: the frames the teacher would choose")
     parser.add_argument("--checkpoint", help="estimator checkpoint (default: models/estimator/default.safetensors)")
@@ -46,6 +48,19 @@ def run(args) -> int:
     return 130 if metrics["status"] == "interrupted" else 0
 
 
+def passes_arg(text: str):
+    """--passes: a whole number ≥ 1 or 'auto'."""
+    if text == "auto":
+        return text
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a whole number of at least 1 or 'auto', got {text!r}")
+    return value
+
+
 def summary_line(task: str, metrics: dict) -> str:
     """The one-line result of an episode's metrics; also for one that ended before its first pass did
     (a diverged or interrupted pass 1 leaves `passes` empty)."""
@@ -53,6 +68,7 @@ def summary_line(task: str, metrics: dict) -> str:
     if not passes:
         return f"{task}: no pass completed; {metrics['status']}"
     key = "ink_removed_fraction" if task == "wipe" else "lentils_in_bin_fraction"
-    per_pass = ", ".join(f"{p[key]:.0%}" for p in passes)
-    return (f"{task}: {key} after each pass: {per_pass}; peak force {max(p['max_contact_force_N'] for p in passes):.1f} N; "
+    per_pass = ", ".join(f"{p[key]:.0%}" + (" (clean: skipped)" if p.get("skipped") else "") for p in passes)
+    return (f"{task}: {key} after each pass: {per_pass}; {metrics.get('passes_used', len(passes))} passes made; "
+            f"peak force {max(p['max_contact_force_N'] for p in passes):.1f} N; "
             f"{metrics['realtime_factor']:.2f}x real time; {metrics['status']}")

@@ -133,6 +133,33 @@ class PassPlan:
         return Setpoint(False, self.q_end_above + s * (self.q_home - self.q_end_above), self.end_above, 0.0)
 
 
+class RestPlan:
+    """A pass with nothing to clean: the arm stays at home throughout (the look found the table clean).
+
+    Same interface as `PassPlan`; `path_W` (n_path, 3) is NaN (no path), `p_rest` the Cartesian set-point
+    reported while the arm follows its joint set-point (unused by the controller)."""
+
+    clipped = False
+    press_N = 0.0
+
+    def __init__(self, q_home: np.ndarray, p_rest: np.ndarray, timing: PassTiming = PassTiming(), n_path: int = 200):
+        self.timing = timing
+        self.q_home = np.asarray(q_home, dtype=float)
+        self.p_rest = np.asarray(p_rest, dtype=float)
+        self.path_W = np.full((n_path, 3), np.nan)
+        self.path_duration = 0.0
+
+    @property
+    def duration(self) -> float:
+        return 0.0
+
+    def in_contact(self, t: float) -> bool:
+        return False
+
+    def at(self, t: float) -> Setpoint:
+        return Setpoint(False, self.q_home, self.p_rest, 0.0)
+
+
 def _above(p_contact: np.ndarray, table_z: float, hover: float, ik) -> tuple[np.ndarray, np.ndarray]:
     """The point to descend from / lift to over `p_contact`, and its arm angles.
 

@@ -4,7 +4,8 @@ On new ``task_frames`` it retrieves the task's 200-point GMR path with the four 
 predicted) and turns it into a `PassPlan` (look, joint-space approach, descent into a controlled press,
 the path at a human speed, lift, joint-space return). The plan is a cache entry of the frames, so it is
 computed once per pass, not per port read. Frames or path points the robot cannot reach are clipped to
-`REACH` with a warning rather than driving the arm into a limit.
+`REACH` with a warning rather than driving the arm into a limit. A look that found nothing to clean
+(task ``"none"``) gives a pass that rests at home (`RestPlan`).
 """
 
 from __future__ import annotations
@@ -21,8 +22,8 @@ from icub_drake.dirt.spec import Workspace
 from icub_drake.learning.postprocess import phase_time
 from icub_drake.learning.task_frames import task_frames as frames_to_tp
 from icub_drake.robot.ik import PALM_DOWN
-from icub_drake.robot.pass_plan import PassPlan, PassTiming
-from icub_drake.systems.task_frames import TASK_FRAMES_SIZE, unpack_task_frames
+from icub_drake.robot.pass_plan import PassPlan, PassTiming, RestPlan
+from icub_drake.systems.task_frames import NOTHING, TASK_FRAMES_SIZE, unpack_task_frames
 
 # Where the sponge centre can follow a path with the face flat (differential IK tracks 20 cm lines
 # in it, tests/systems/test_position_command.py); x up to −0.175 puts the sponge's robot-side edge on
@@ -30,6 +31,7 @@ from icub_drake.systems.task_frames import TASK_FRAMES_SIZE, unpack_task_frames
 # the flat sponge's reach (`clip_to_reach`).
 REACH = Workspace(x=(-0.28, -0.135), y=(0.03, 0.26))
 N_PATH = 200
+REST_XY = (-0.23, 0.14)  # the Cartesian set-point reported (not tracked) while a skipped pass rests at home
 
 
 def clip_to_reach(points: np.ndarray, reach: Workspace = REACH) -> tuple[np.ndarray, bool]:
@@ -113,6 +115,9 @@ class TpGmrTrajectorySource(LeafSystem):
         if not np.all(np.isfinite(vector)):
             raise ValueError(f"task_frames holds non-finite values {vector}; the estimator must latch real frames")
         task, frames = unpack_task_frames(vector)
+        if task == NOTHING:  # the look saw a clean table: stay at home
+            value.set_value(RestPlan(self._q_home, [*REST_XY, self._table_z + self._timing.hover], self._timing, N_PATH))
+            return
         clipped_frames, moved_frames = clip_to_reach(frames)
         path = self.path_for(task, clipped_frames)
         clipped_path, moved_path = clip_to_reach(path)

@@ -72,6 +72,11 @@ def test_a_row_summarises_the_metrics_of_its_passes():
     assert row["pass1"] == 0.5 and row["pass3"] == 0.97 and row["status"] == "complete" and row["error"] == ""
     assert row["max_force_N"] == 10.0 and row["tracking_rms_mm"] == pytest.approx(4.0)
     assert row["arm_table_contacts"] == 3 and row["off_table"] == 0.02 and row["task_correct"] is False
+    skipped = results.row_from_metrics("sweep", "cnn", 4, fake_metrics("sweep", [0.8, 1.0, 1.0], predicted=["sweep", "sweep", "none"]))
+    assert skipped["task_correct"] is True  # a pass skipped on a clean table reads no task
+    from icub_drake.systems.task_frames import NOTHING
+
+    assert results.SKIPPED == NOTHING
     diverged = results.row_from_metrics("sweep", "truth", 1, fake_metrics("sweep", [0.3], "diverged: contact\nblew up"))
     assert diverged["status"] == "diverged" and diverged["error"] == "contact blew up" and "pass2" not in diverged
 
@@ -364,6 +369,7 @@ def evaluate(tmp_path, *extra):
     (["--episodes", "0"], "--episodes 0; expected an integer >= 1"),
     (["--conditions", "paper"], "condition 'paper' needs the paper-architecture checkpoint: give --paper-ckpt PATH"),
     (["--conditions", "truth", "--tpgmm", "nowhere.npz"], "--tpgmm nowhere.npz: TP-GMM file not found"),
+    (["--conditions", "truth,blind", "--passes", "auto"], "--passes auto looks again until the image shows a clean table"),
 ])
 def test_bad_arguments_are_one_clean_line(tmp_path, capsys, extra, message):
     assert evaluate(tmp_path, *extra) == 2

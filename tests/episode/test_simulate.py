@@ -145,5 +145,48 @@ def test_the_result_line_of_an_episode_that_ended_in_its_first_pass():
     done = {"passes": [{"lentils_in_bin_fraction": 0.5, "max_contact_force_N": 3.0},
                        {"lentils_in_bin_fraction": 0.9, "max_contact_force_N": 4.0}],
             "status": "complete", "realtime_factor": 0.42}
-    assert summary_line("sweep", done) == ("sweep: lentils_in_bin_fraction after each pass: 50%, 90%; peak force 4.0 N; "
+    assert summary_line("sweep", done) == ("sweep: lentils_in_bin_fraction after each pass: 50%, 90%; 2 passes made; peak force 4.0 N; "
                                            "0.42x real time; complete")
+
+
+def faint_scribble():
+    """Ink at 0.1 of a pen line: below what counts as dirty, and what the eye reads as a clean table."""
+    stroke = np.array([[-0.23, 0.12], [-0.22, 0.13], [-0.21, 0.15]])
+    return DirtSpec("wipe", scribble=Scribble((stroke,), 0.006, 0.1))
+
+
+class Refusing:
+    """An estimator that must not be asked: the table is clean."""
+
+    def __call__(self, rgb, dirt=None):
+        raise AssertionError("the estimator was asked to plan for a clean table")
+
+
+def test_a_clean_table_skips_every_pass_and_auto_stops_at_the_first_look(scenario, models):
+    fixed = simulate_episode(scenario, faint_scribble(), Refusing(), False, models, passes=3, timing=SHORT, progress=False)
+    assert fixed["status"] == "complete" and fixed["passes_used"] == 0 and fixed["passes_requested"] == 3
+    assert [p["skipped"] for p in fixed["passes"]] == [True] * 3 and fixed["task_predicted"] == ["none"] * 3
+    assert fixed["sim_time_s"] < 0.01  # the arm rests and nothing moves: the skipped passes are not simulated
+    auto = simulate_episode(scenario, faint_scribble(), Refusing(), False, models, passes="auto", timing=SHORT, progress=False)
+    assert len(auto["passes"]) == 1 and auto["passes_used"] == 0 and auto["passes_requested"] == "auto (at most 6)"
+    with pytest.raises(ValueError, match="passes = 0"):
+        simulate_episode(scenario, faint_scribble(), Refusing(), False, models, passes=0)
+
+
+def test_auto_passes_look_again_until_the_table_is_clean(scenario, models):
+    # A tiny blob: the first wipe clears it, the second look sees a clean table and the episode ends.
+    blob = DirtSpec("wipe", scribble=Scribble((np.array([[-0.23, 0.12], [-0.228, 0.125]]),), 0.006))
+    estimator = TruthEstimator("wipe", scenario.table.xyz[2], seed=0)
+    metrics = simulate_episode(scenario, blob, estimator, True, models, passes="auto", timing=SHORT, progress=False)
+    assert metrics["passes_used"] >= 1 and metrics["passes"][-1]["skipped"]
+    assert metrics["passes"][-1]["ink_removed_fraction"] > 0.9
+    assert len(metrics["passes"]) == metrics["passes_used"] + 1 <= 6
+
+
+def test_simulate_passes_auto_on_the_command_line(tmp_path):
+    from icub_drake.commands.simulate import passes_arg
+
+    assert passes_arg("auto") == "auto" and passes_arg("4") == 4
+    for bad in ("0", "-1", "many"):
+        with pytest.raises(Exception, match="at least 1 or 'auto'"):
+            passes_arg(bad)

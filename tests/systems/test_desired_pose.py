@@ -132,3 +132,16 @@ def test_a_path_lifted_off_the_table_releases_the_press(source, scenario):
     assert on.press_N == pytest.approx(6.0) and on.p_W[2] < TABLE_Z
     # Lifted 1 cm by the model: up off the table (the first ON_TABLE of height counts as the table).
     assert off.press_N < 0.1 and off.p_W[2] == pytest.approx(TABLE_Z + 0.01 - ON_TABLE, abs=1e-4)
+
+
+def test_nothing_to_clean_rests_at_home_for_the_whole_pass(source):
+    system, station = source
+    context = at(system, FRAMES, 0.0, task="none")
+    plan = system.plan(context)
+    assert not plan.clipped and not plan.in_contact(5.0)
+    for t in (0.1, 3.0, 6.0, system.period - 0.1):
+        context.SetTime(t)
+        assert system.GetOutputPort("cartesian").Eval(context)[0] == 0.0
+        assert system.GetOutputPort("press_force").Eval(context)[0] == 0.0
+        np.testing.assert_allclose(system.GetOutputPort("q_desired").Eval(context), station.home_positions)
+    assert np.isnan(system.GetOutputPort("planned_path").Eval(context)).all()  # no path

@@ -85,3 +85,19 @@ def test_press_feedforward_is_the_jacobian_transpose_of_a_downward_force(station
     system.GetInputPort("press_force").FixValue(context, [0.0])
     Simulator(system, context).AdvanceTo(0.03)
     assert np.all(system.GetOutputPort("torque_feedforward").Eval(context) == 0.0)
+
+
+def test_a_look_that_sees_a_clean_table_latches_nothing_and_keeps_the_frames():
+    estimator = CountingEstimator()
+    clean = {"now": False}
+    system = FrameEstimator(estimator, pass_period=10.0, clean_check=lambda rgb: clean["now"])
+    context = system.CreateDefaultContext()
+    system.GetInputPort("rgb_image").FixValue(context, image(50))
+    simulator = Simulator(system, context)
+    simulator.Initialize()
+    assert unpack_task_frames(system.GetOutputPort("task_frames").Eval(context))[0] == "wipe"
+    clean["now"] = True
+    simulator.AdvanceTo(10.1)
+    task, frames = unpack_task_frames(system.GetOutputPort("task_frames").Eval(context))
+    assert (task, frames[0, 0], estimator.calls) == ("none", 50.0, 1)  # the network was not asked
+    assert unpack_task_frames(pack_task_frames("none", frames))[0] == "none"

@@ -1,0 +1,53 @@
+"""Whether the right eye's image shows anything left to clean on the table: the robot's "is it clean?".
+
+The table is white and the dirt is not: marker ink is red, lentils are brown. A pixel is dirt where its
+chroma (the largest minus the smallest of R, G, B) exceeds `CHROMA`, counted only on the table's top
+within the arm's reach (`REGION`, projected through the eye's model, so the bin and what lies in it, the
+table's far part and the background never count). The table is `clean` when fewer than `MIN_PIXELS`
+such pixels remain: a lentil 5 mm across covers about 6 pixels at home gaze, and a pen line faded to
+`systems.remaining_dirt.INK_VISIBLE` of its ink still shows (measured: tests/test_clean_table.py).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from icub_drake.config import Scenario
+from icub_drake.dirt.spec import Workspace
+
+# The table's top the arm can clean: the passes' reach (systems.desired_pose.REACH, widened by a
+# centimetre on each side), stopped 3 mm short of the table's front edge at x = −0.15.
+REGION = Workspace(x=(-0.29, -0.153), y=(0.02, 0.27))
+CHROMA = 25  # grey levels: the white table and its shading stay below 5; a pen line at 0.2 of its ink reaches 32, at 0.15 24
+MIN_PIXELS = 3
+
+
+class CleanTableCheck:
+    """``check(image)`` → True when the image (240, 320, 3) uint8 shows no dirt on the table in reach;
+    ``check.dirt_pixels(image)`` the count it decides on. Built once per scenario (the region's mask)."""
+
+    def __init__(self, scenario: Scenario, region: Workspace = REGION):
+        import cv2
+
+        from icub_drake.demonstrations.overlay import table_to_pixels
+
+        c = scenario.camera
+        (x0, x1), (y0, y1) = region.x, region.y
+        s = np.linspace(0.0, 1.0, 60)
+        # The outline sampled densely: lens distortion bends the rectangle's sides.
+        outline = np.r_[np.c_[x0 + (x1 - x0) * s, np.full_like(s, y0)], np.c_[np.full_like(s, x1), y0 + (y1 - y0) * s],
+                        np.c_[x1 - (x1 - x0) * s, np.full_like(s, y1)], np.c_[np.full_like(s, x0), y1 - (y1 - y0) * s]]
+        pixels = np.round(table_to_pixels(outline, scenario)).astype(np.int32)
+        self.mask = np.zeros((c.height, c.width), np.uint8)
+        cv2.fillPoly(self.mask, [pixels.reshape(-1, 1, 2)], 1)
+        self.mask = self.mask.astype(bool)
+
+    def dirt_pixels(self, image: np.ndarray) -> int:
+        image = np.asarray(image)
+        if image.shape != (*self.mask.shape, 3):
+            raise ValueError(f"image has shape {image.shape}; expected {(*self.mask.shape, 3)} RGB")
+        chroma = image.max(axis=2).astype(np.int16) - image.min(axis=2).astype(np.int16)
+        return int(np.count_nonzero((chroma > CHROMA) & self.mask))
+
+    def __call__(self, image: np.ndarray) -> bool:
+        return self.dirt_pixels(image) < MIN_PIXELS

@@ -1,0 +1,49 @@
+"""CleanTableCheck on the eye's renders: a clean table, one lentil, ink at the visible threshold, the bin."""
+
+import numpy as np
+import pytest
+
+from icub_drake.clean_table import MIN_PIXELS, CleanTableCheck
+from icub_drake.dirt.sampling import sample_dirt
+from icub_drake.dirt.spec import DirtSpec, Scribble
+
+
+@pytest.fixture(scope="module")
+def view():
+    from icub_drake.eye_view import EyeView
+
+    return EyeView()
+
+
+@pytest.fixture(scope="module")
+def check(view):
+    return CleanTableCheck(view.scenario)
+
+
+def test_a_clean_table_is_clean_and_one_lentil_anywhere_in_reach_is_not(view, check):
+    assert check(view.render(None)) and check.dirt_pixels(view.render(None)) == 0
+    for xy in ((-0.28, 0.03), (-0.28, 0.26), (-0.16, 0.03), (-0.16, 0.26), (-0.155, 0.2)):
+        image = view.render(DirtSpec("sweep", lentils=np.array([xy])))
+        assert not check(image) and check.dirt_pixels(image) >= MIN_PIXELS + 1, xy
+
+
+def test_ink_counts_from_the_faintness_the_truth_counts_as_dirty(view, check):
+    # systems.remaining_dirt.INK_VISIBLE = 0.2: a cell with less is not worth a pass.
+    strokes = sample_dirt(np.random.default_rng(3), "wipe").scribble
+    for amount, clean in ((0.15, True), (0.2, False), (1.0, False)):
+        spec = DirtSpec("wipe", scribble=Scribble(strokes.strokes, strokes.width, amount))
+        assert check(view.render(spec)) == clean, amount
+
+
+def test_lentils_in_the_bin_do_not_count(view, check):
+    from icub_drake.dirt.partial import bin_positions
+
+    binned = bin_positions(np.full(20, 0.12), np.random.default_rng(0))
+    spec = DirtSpec("sweep", lentils=np.array([[-0.22, 0.1]]), binned=binned)
+    lone = check.dirt_pixels(view.render(DirtSpec("sweep", lentils=np.array([[-0.22, 0.1]]))))
+    assert check.dirt_pixels(view.render(spec)) == lone
+
+
+def test_an_image_of_the_wrong_shape_is_refused(check):
+    with pytest.raises(ValueError, match=r"image has shape \(10, 10, 3\)"):
+        check(np.zeros((10, 10, 3), np.uint8))
