@@ -49,11 +49,12 @@ def stats(records: list[dict]) -> str:
              row("max tracking error (accepted ≤ 4 mm)", lambda rs: f"{1e3 * max(r['tracking_error_m'] for r in rs):.2f} mm"),
              row("demos needing a retry", count(lambda r: r["attempts"] > 1)),
              row("failed attempts (rejected plans/recordings)", lambda rs: str(sum(len(r["failures"]) for r in rs)))]
-    slid = [r["teacher"].get("slide_m", 0.0) for r in by["sweep"]]
-    if slid:
-        moved = np.array(slid) > 0
-        lines += ["", f"Sweeps that slid along the edge: {moved.sum()} of {len(slid)}"
-                      + (f", by {100 * np.mean(np.array(slid)[moved]):.1f} cm on average." if moved.any() else ".")]
+    heading = np.array([r["teacher"]["heading"] for r in by["sweep"] if "heading" in r["teacher"]])
+    if len(heading):
+        drop = np.array([r["teacher"]["drop_y"] for r in by["sweep"] if "heading" in r["teacher"]])
+        lines += ["", f"Sweep strokes: heading {np.degrees(heading).mean():.0f} ± {np.degrees(heading).std():.0f}° from "
+                      f"straight towards the robot (range {np.degrees(heading).min():.0f}–{np.degrees(heading).max():.0f}°), "
+                      f"ending at the edge at y {drop.mean():.3f} ± {drop.std():.3f} m."]
     specs = [load_dirt_spec(Path(r["folder"]) / "dirt.json") for r in by["sweep"] if r["partly_cleaned"]]
     if specs:
         n = np.array([len(s.lentils) for s in specs])

@@ -66,8 +66,9 @@ def test_interrupting_an_episode_leaves_a_valid_partial_run(tmp_path, scenario, 
             return self.inner(rgb, dirt)
 
     out = tmp_path / "run"
+    # The first pass may leave the small scribble clean; the second look must still ask the estimator.
     metrics = simulate_episode(scenario, small_scribble(), Interrupt(), True, models, passes=2, out=out, timing=SHORT,
-                               progress=False, video=False, replay=False)
+                               progress=False, video=False, replay=False, skip_clean=False)
     assert metrics["status"] == "interrupted"
     written = json.loads((out / "metrics.json").read_text())
     assert written["status"] == "interrupted" and len(written["passes"]) == 1

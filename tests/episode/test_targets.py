@@ -63,5 +63,6 @@ def test_three_passes_with_ground_truth_frames_meet_the_targets(scenario, task, 
 @pytest.mark.parametrize("task, seeds", [("wipe", (103,)), pytest.param("sweep", (104,), marks=CNN_SWEEP_SHORT)])
 def test_three_passes_with_the_shipped_cnn_meet_the_targets(scenario, task, seeds):
     runs = episodes(scenario, "cnn", task, seeds)
-    assert all(m["task_predicted"] == [task] * 3 for m in runs)
+    # Every look reads the task, except one that sees the table clean and skips its pass ("none").
+    assert all(m["task_predicted"][0] == task and set(m["task_predicted"]) <= {task, "none"} for m in runs)
     check(runs, task)
