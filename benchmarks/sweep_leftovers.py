@@ -5,8 +5,8 @@
 
 For each seed: the sweep dirt `sample_dirt(default_rng(seed), "sweep")`, the teacher's frames (`truth`),
 the shipped TP-GMMs (or `--tpgmm`), one pass (`sweep_diagnosis.first_pass`). A lentil is "left" when it
-moved ≥ 5 mm and is still on the table, and "piled" when it is left within 4 cm of the edge (x > −0.19). Prints, per seed, the teacher's lane, slide
-and stroke end, the fraction in the bin and the left lentils; then, over all seeds, where the piled ones
+moved ≥ 5 mm and is still on the table, and "piled" when it is left within 4 cm of the edge (x > −0.19). Prints, per seed, the teacher's stroke heading
+and end, the fraction in the bin and the left lentils; then, over all seeds, where the piled ones
 lie in x and past the stroke's end in y (percentiles). ~40 s a seed.
 """
 
@@ -37,7 +37,7 @@ def leftovers(seed: int, tpgmm: str | None) -> dict:
     left = r["on_table"] & (np.linalg.norm(after[:, :2] - before[:, :2], axis=1) >= 0.005)
     end = [s for s in plan.segments if s.kind == "stroke"][-1].end[:2]
     return {"seed": seed, "n": len(before), "in_bin": lentil_fractions(r["episode"], r["context"])[0],
-            "lane_y": plan.params["lane_y"], "slide": plan.params.get("slide_m", 0.0), "end": end,
+            "heading": plan.params["heading"], "drop_y": plan.params["drop_y"], "end": end,
             "left_xy": after[left, :2]}
 
 
@@ -50,7 +50,7 @@ def main() -> None:
     warnings.simplefilter("ignore")
     tp = f" --tpgmm {args.tpgmm}" if args.tpgmm else ""
     print(f"`.venv/bin/python benchmarks/sweep_leftovers.py --seeds {args.seeds}{tp}` ({platform.machine()})\n")
-    print("| seed | lentils | in the bin | lane y | slide | stroke end (x, y) | left | piled |\n|---|---|---|---|---|---|---|---|")
+    print("| seed | lentils | in the bin | heading | stroke end (x, y) | left | piled |\n|---|---|---|---|---|---|---|")
     piled = []
     total_left = 0
     for seed in seeds:
@@ -59,7 +59,7 @@ def main() -> None:
         p = xy[xy[:, 0] > PILED_X]
         total_left += len(xy)
         piled += [(x, y - r["end"][1]) for x, y in p]
-        print(f"| {seed} | {r['n']} | {100 * r['in_bin']:.0f} % | {r['lane_y']:.3f} | {100 * r['slide']:.1f} cm | "
+        print(f"| {seed} | {r['n']} | {100 * r['in_bin']:.0f} % | {np.degrees(r['heading']):.0f}° | "
               f"({r['end'][0]:.3f}, {r['end'][1]:.3f}) | {len(xy)} | {len(p)} |", flush=True)
     piled = np.array(piled).reshape(-1, 2)
     print(f"\n{len(piled)} of {total_left} left lentils piled (x > {PILED_X})")
