@@ -4,8 +4,10 @@ The table is white and the dirt is not: marker ink is red, lentils are brown. A 
 chroma (the largest minus the smallest of R, G, B) exceeds `CHROMA`, counted only on the table's top
 within the arm's reach (`REGION`, projected through the eye's model, so the bin and what lies in it, the
 table's far part and the background never count). The table is `clean` when fewer than `MIN_PIXELS`
-such pixels remain: a lentil 5 mm across covers about 6 pixels at home gaze, and a pen line faded to
-`systems.remaining_dirt.INK_VISIBLE` of its ink still shows (measured: tests/test_clean_table.py).
+such pixels remain: a lentil 5 mm across covers 5–9 pixels at home gaze, and a pen line faded to 0.08
+of its ink still shows (measured: tests/test_clean_table.py). That is fainter than the teacher's
+`systems.remaining_dirt.INK_VISIBLE` (0.2): a wipe campaign that stopped at 0.2 left a median 1 % of
+the ink in faint traces (99.0 % removed against 99.8 % with every pass made).
 """
 
 from __future__ import annotations
@@ -18,7 +20,9 @@ from icub_drake.dirt.spec import Workspace
 # The table's top the arm can clean: the passes' reach (systems.desired_pose.REACH, widened by a
 # centimetre on each side), stopped 3 mm short of the table's front edge at x = −0.15.
 REGION = Workspace(x=(-0.29, -0.153), y=(0.02, 0.27))
-CHROMA = 25  # grey levels: the white table and its shading stay below 5; a pen line at 0.2 of its ink reaches 32, at 0.15 24
+# Grey levels: the white table and its shading stay below 5; a pen line at 0.08 of its ink reaches 15, at
+# 0.05 11. Below what the teacher counts as dirty (0.2), so the wipes go on over faint traces.
+CHROMA = 12
 MIN_PIXELS = 3
 
 
