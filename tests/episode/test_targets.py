@@ -14,15 +14,11 @@ from icub_drake.simulate import DEFAULT_CHECKPOINT, DEFAULT_TPGMM, load_models, 
 
 pytestmark = [pytest.mark.slow, pytest.mark.skipif(not DEFAULT_TPGMM.is_file(), reason=f"{DEFAULT_TPGMM} not shipped")]
 
-# Sweeping with the CNN's frames meets the 90 % target in the median since the DAgger network (README,
-# "Closed loop": 92.3 % over 50 seeds), but seed 104 stays short: 54 / 54 / 60 % (truth frames 56 / 90 /
-# 96 %), every look read "sweep", the second and third strokes miss the lentils the teacher's would
-# sweep (v5's network failed it too). Kept as a known failure that reports when it starts to pass.
 # The ground-truth seeds below are those the first default's softer arm failed on (models/scenarios/
-# soft_arm.yaml: wipe tracking 4.6 / 5.2 / 5.4 mm on 101-103, sweep 102 short of 90 %).
+# soft_arm.yaml: wipe tracking 4.6 / 5.2 / 5.4 mm on 101-103, sweep 102 short of 90 %); the CNN's sweep
+# seed 104 ended at 60 % with the sliding teacher's networks and passes since the sweeps go over the edge.
 # A sweep episode is one draw: its last digits, and with them its lentils, differ between CPUs (SD ~6
-# points after pass 3, benchmarks/sweep_chaos.md); seed 102 passed on both machines it ran on so far.
-CNN_SWEEP_SHORT = pytest.mark.xfail(reason="sweeping with the CNN on seed 104: lentils in the bin below 90 %", strict=False)
+# points after pass 3, benchmarks/sweep_chaos.md); on one machine it repeats exactly.
 _RUNS: dict = {}
 
 
@@ -60,7 +56,7 @@ def test_three_passes_with_ground_truth_frames_meet_the_targets(scenario, task, 
 
 
 @pytest.mark.skipif(not DEFAULT_CHECKPOINT.is_file(), reason=f"{DEFAULT_CHECKPOINT} not shipped")
-@pytest.mark.parametrize("task, seeds", [("wipe", (103,)), pytest.param("sweep", (104,), marks=CNN_SWEEP_SHORT)])
+@pytest.mark.parametrize("task, seeds", [("wipe", (103,)), ("sweep", (104,))])
 def test_three_passes_with_the_shipped_cnn_meet_the_targets(scenario, task, seeds):
     runs = episodes(scenario, "cnn", task, seeds)
     # Every look reads the task, except one that sees the table clean and skips its pass ("none").
