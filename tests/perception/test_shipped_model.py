@@ -1,7 +1,7 @@
 """The shipped estimator (models/estimator/) on images these tests render: EyeView + sampled dirt, labelled
 by the scripted teacher's plan (`devdata`). Tolerances (stated in models/estimator/README.md): every task
 right; every sweep frame within 3 cm; every frame within 10 cm; mean position error over the set ≤ 3 cm
-(1.9 cm when shipped; the test split's mean is 1.91 cm, see models/estimator/README.md). A wipe's frames
+(1.4 cm when shipped; the test split's mean is 1.86 cm, see models/estimator/README.md). A wipe's frames
 get the looser bound: the intermediate frame lies where the middle stroke is at mid-time, which the
 demonstrator's speed changes move by a centimetre or two, and a wipe along x may be read from either
 end."""
