@@ -35,8 +35,9 @@ def parse_seeds(text: str) -> list[int]:
 
 def first_pass(seed: int, tpgmm=None, watch=None, scenario: str = "default") -> dict:
     """One pass of the sweep dirt of `seed` with the teacher's frames and the TP-GMMs `tpgmm` (default: the
-    shipped ones), in `scenario` (a name or a YAML path). Returns the episode, its context, the scenario,
-    the lentil positions (n, 3) before and after, and `on_table` (n,) bool. `watch(episode, context)`, if
+    shipped ones; a path, or the models themselves as {"wipe": ..., "sweep": ...}), in `scenario` (a name
+    or a YAML path). Returns the episode, its context, the scenario, the lentil positions (n, 3) before
+    and after, `on_table` (n,) bool and the pass's `metrics` (`run_pass`). `watch(episode, context)`, if
     given, returns the `on_sample(t)` that `run_pass` calls as the pass runs. A pass whose physics blows
     up raises RuntimeError (`episode.watch_for_divergence`) instead of aborting the process."""
     from pydrake.systems.analysis import Simulator
@@ -48,7 +49,7 @@ def first_pass(seed: int, tpgmm=None, watch=None, scenario: str = "default") -> 
 
     scenario = load_scenario(scenario)
     estimator, uses_dirt = make_estimator("truth", "sweep", scenario, seed)
-    models = load_models() if tpgmm is None else load_models(tpgmm)
+    models = tpgmm if isinstance(tpgmm, dict) else (load_models() if tpgmm is None else load_models(tpgmm))
     episode = build_episode(scenario, sample_dirt(np.random.default_rng(seed), "sweep"), estimator, models,
                             uses_dirt=uses_dirt)
     simulator = Simulator(episode.diagram, episode.context)
@@ -61,11 +62,11 @@ def first_pass(seed: int, tpgmm=None, watch=None, scenario: str = "default") -> 
         return np.array([poses[int(b.index())].translation() for b in episode.station.lentils])
 
     before = lentils()
-    run_pass(episode, simulator, 0, on_sample=watch(episode, context) if watch else None)
+    metrics = run_pass(episode, simulator, 0, on_sample=watch(episode, context) if watch else None)
     after = lentils()
     on_table = (after[:, 2] > scenario.table.xyz[2] - 0.005) & (after[:, 0] < scenario.table.xyz[0])
     return {"episode": episode, "context": context, "scenario": scenario, "before": before, "after": after,
-            "on_table": on_table}
+            "on_table": on_table, "metrics": metrics}
 
 
 def diagnose(seed: int) -> dict:

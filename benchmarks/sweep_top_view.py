@@ -4,7 +4,8 @@ pushes them.
 
     .venv/bin/python benchmarks/sweep_top_view.py --seed 0 --out docs/figures/sweep_top_view_seed0.png [--tpgmm teacher]
 
-The sweep dirt `sample_dirt(default_rng(seed), "sweep")`, the teacher's frames (`--frames truth`), one pass.
+The sweep dirt `sample_dirt(default_rng(seed), "sweep")`, the teacher's frames, one pass
+(`sweep_diagnosis.first_pass`).
 `--tpgmm teacher` fits the TP-GMMs on 80 teacher plans per task (`truth_frames.teacher_tp_gmms`, seed 0;
 seconds, and follows the teacher as the code has it) instead of loading the shipped ones.
 """
@@ -28,47 +29,35 @@ def main(argv=None) -> int:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from pydrake.systems.analysis import Simulator
-
     from icub_drake.config import load_scenario
     from icub_drake.demonstrations.teacher import SPONGE_HALF, TABLE_EDGE_X
-    from icub_drake.dirt.sampling import sample_dirt
-    from icub_drake.episode import build_episode, run_pass, watch_for_divergence
     from icub_drake.io import write_atomic
-    from icub_drake.simulate import load_models
     from icub_drake.station import sponge_face_frame
-    from icub_drake.truth_frames import TruthEstimator, teacher_tp_gmms
+    from icub_drake.truth_frames import teacher_tp_gmms
+    from sweep_diagnosis import first_pass  # benchmarks/ is the script's directory, first on sys.path
 
-    scenario = load_scenario("default")
-    z = scenario.table.xyz[2]
-    models = teacher_tp_gmms(80, z, seed=0) if args.tpgmm == "teacher" else (load_models(args.tpgmm) if args.tpgmm else load_models())
-    spec = sample_dirt(np.random.default_rng(args.seed), "sweep")
-    episode = build_episode(scenario, spec, TruthEstimator("sweep", z, args.seed), models, uses_dirt=True)
-    simulator = Simulator(episode.diagram, episode.context)
-    watch_for_divergence(episode, simulator)
-    simulator.Initialize()
-    context = simulator.get_mutable_context()
-    plant, face = episode.station.plant, sponge_face_frame(episode.station)
+    z = load_scenario("default").table.xyz[2]
+    tpgmm = teacher_tp_gmms(80, z, seed=0) if args.tpgmm == "teacher" else args.tpgmm
+    track = []
 
-    def lentils():
-        poses = episode.diagram.GetOutputPort("plant.body_poses").Eval(context)
-        return np.array([poses[int(b.index())].translation() for b in episode.station.lentils])
+    def watch(episode, context):
+        plant, face = episode.station.plant, sponge_face_frame(episode.station)
 
-    before, track = lentils(), []
+        def on_sample(t):
+            X = face.CalcPoseInWorld(plant.GetMyContextFromRoot(context))
+            track.append((X.translation(), X.rotation().matrix()))
 
-    def on_sample(t):
-        X = face.CalcPoseInWorld(plant.GetMyContextFromRoot(context))
-        track.append((X.translation(), X.rotation().matrix()))
+        return on_sample
 
-    metrics = run_pass(episode, simulator, 0, on_sample=on_sample)
-    after = lentils()
+    r = first_pass(args.seed, tpgmm, watch)
+    episode, context, metrics, before, after = r["episode"], r["context"], r["metrics"], r["before"], r["after"]
     path = episode.diagram.GetOutputPort("trajectory_source.planned_path").Eval(context).reshape(-1, 3)
     frames = np.array(metrics["frames_predicted"])
     fig, ax = plt.subplots(figsize=(7, 4.6))
     ax.axhline(TABLE_EDGE_X, color="k", lw=1)
     ax.text(-0.045, TABLE_EDGE_X + 0.003, "table's edge (the bin beyond)", fontsize=8)
     ax.scatter(before[:, 1], before[:, 0], s=10, c="tab:orange", label="lentils before")
-    on = after[:, 2] > z - 0.003
+    on = r["on_table"]
     ax.scatter(after[on, 1], after[on, 0], s=14, c="tab:brown", marker="x", label="left on the table after")
     ax.plot(path[:, 1], path[:, 0], "b--", lw=1, label="planned path")
     contact = [(p, R) for p, R in track if p[2] < z + 0.004]

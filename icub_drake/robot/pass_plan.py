@@ -136,22 +136,16 @@ class PassPlan:
 class RestPlan:
     """A pass with nothing to clean: the arm stays at home throughout (the look found the table clean).
 
-    Same interface as `PassPlan`; `path_W` (n_path, 3) is NaN (no path), `p_rest` the Cartesian set-point
-    reported while the arm follows its joint set-point (unused by the controller)."""
+    What the trajectory source and the runner read of a `PassPlan`: `at`, `in_contact`, `clipped`, and
+    `path_W` (n_path, 3), NaN here (no path); `p_rest` is the Cartesian set-point reported while the arm
+    follows its joint set-point (unused by the controller)."""
 
     clipped = False
-    press_N = 0.0
 
-    def __init__(self, q_home: np.ndarray, p_rest: np.ndarray, timing: PassTiming = PassTiming(), n_path: int = 200):
-        self.timing = timing
+    def __init__(self, q_home: np.ndarray, p_rest: np.ndarray, n_path: int = 200):
         self.q_home = np.asarray(q_home, dtype=float)
         self.p_rest = np.asarray(p_rest, dtype=float)
         self.path_W = np.full((n_path, 3), np.nan)
-        self.path_duration = 0.0
-
-    @property
-    def duration(self) -> float:
-        return 0.0
 
     def in_contact(self, t: float) -> bool:
         return False

@@ -26,9 +26,10 @@ from icub_drake.robot.pass_plan import PassPlan, PassTiming, RestPlan
 from icub_drake.systems.task_frames import NOTHING, TASK_FRAMES_SIZE, unpack_task_frames
 
 # Where the sponge centre can follow a path with the face flat (differential IK tracks 20 cm lines
-# in it, tests/systems/test_position_command.py); x up to −0.175 puts the sponge's robot-side edge on
-# the table's front edge, where swept lentils drop into the bin. Its far right corner is cut off by
-# the flat sponge's reach (`clip_to_reach`).
+# in it, tests/systems/test_position_command.py). Towards the robot it is bounded by the flat sponge's
+# reach at the table's edge (`teacher.edge_reach_x`: −0.175 in front of the robot, up to −0.135 on the
+# right, past the edge, where swept lentils drop into the bin); its far right corner is cut off by the
+# flat sponge's reach too (`clip_to_reach`).
 REACH = Workspace(x=(-0.28, -0.135), y=(0.03, 0.26))
 N_PATH = 200
 REST_XY = (-0.23, 0.14)  # the Cartesian set-point reported (not tracked) while a skipped pass rests at home
@@ -116,7 +117,7 @@ class TpGmrTrajectorySource(LeafSystem):
             raise ValueError(f"task_frames holds non-finite values {vector}; the estimator must latch real frames")
         task, frames = unpack_task_frames(vector)
         if task == NOTHING:  # the look saw a clean table: stay at home
-            value.set_value(RestPlan(self._q_home, [*REST_XY, self._table_z + self._timing.hover], self._timing, N_PATH))
+            value.set_value(RestPlan(self._q_home, [*REST_XY, self._table_z + self._timing.hover], N_PATH))
             return
         clipped_frames, moved_frames = clip_to_reach(frames)
         path = self.path_for(task, clipped_frames)
