@@ -1,4 +1,4 @@
-"""The learning package imports neither pydrake nor torch (DESIGN.md §3)."""
+"""The learning package imports neither pydrake nor torch (docs/reference.md, "Package layers")."""
 
 import pkgutil
 import subprocess

@@ -1,4 +1,4 @@
-"""The parsed right arm against the iKin v1.0 DH table of kinematics.md (own FK, written here)."""
+"""The parsed right arm against iKin's v1.0 DH table of the iCub's right arm (written out here, with our own FK)."""
 
 import numpy as np
 import pytest
