@@ -59,7 +59,9 @@ def measure(approximation: str, time_step: float) -> dict:
             friction.append(np.hypot(f[0], f[1]))
             area.append(a / SPONGE_FACE_AREA)
     wall = time.perf_counter() - wall
-    mu = scenario.contact.sponge_friction
+    # Drake's combination of the two surfaces' coefficients.
+    m1, m2 = scenario.contact.sponge_friction, scenario.contact.table_friction
+    mu = 2 * m1 * m2 / (m1 + m2)
     return {
         "approximation": approximation,
         "time_step": time_step,

@@ -61,8 +61,8 @@ class ContactConfig:
     discrete_contact_approximation: str = "lagged"
     sponge_hydroelastic_modulus: float = 1.0e4
     sponge_hunt_crossley_dissipation: float = 5.0
-    sponge_friction: float = 0.5
-    table_friction: float = 0.5
+    sponge_friction: float = 1.0
+    table_friction: float = 0.3
 
 
 @dataclass

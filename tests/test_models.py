@@ -121,3 +121,60 @@ def test_a_spinning_lentil_in_flight_keeps_its_spin(fresh_scenario):
     w = plant.EvalBodySpatialVelocityInWorld(plant_context, lentil).rotational()
     assert np.linalg.norm(w) == pytest.approx(400.0, rel=1e-3)
     assert np.isfinite(plant.GetPositions(plant_context)).all()
+
+
+def _lentil_under_a_pressed_sponge(scenario, travel_s: float = 0.4, speed: float = 0.1) -> float:
+    """The sponge tool, face down and pressed on the table by 2.5 N (the press of a sweep), slid along +x
+    at `speed` over a lentil that lies under its face; returns how far the lentil moved along x (m).
+    Table, lentil and sponge are the project's models with the scenario's contact settings."""
+    from pydrake.math import RollPitchYaw
+    from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
+    from pydrake.multibody.tree import PrismaticJoint, SpatialInertia, UnitInertia
+    from pydrake.systems.analysis import Simulator
+
+    from icub_drake.station import _set_proximity
+
+    c = scenario.contact
+    builder = DiagramBuilder()
+    plant, scene_graph = AddMultibodyPlant(MultibodyPlantConfig(
+        time_step=c.time_step, discrete_contact_approximation=c.discrete_contact_approximation,
+        contact_model="hydroelastic_with_fallback"), builder)
+    urdf = REPO_ROOT / "models" / "urdf"
+    (table,) = Parser(plant, "table").AddModels(str(urdf / "table.urdf"))
+    table_top = plant.get_body(plant.GetBodyIndices(table)[0])
+    plant.WeldFrames(plant.world_frame(), table_top.body_frame())
+    Parser(plant, "lentil").AddModels(str(urdf / "lentil.urdf"))
+    (tool,) = Parser(plant, "tool").AddModels(str(urdf / "sponge_tool.urdf"))
+    # A heavy carriage keeps the speed; a 0.18 kg slider on it presses the tool down by its weight.
+    carriage = plant.AddRigidBody("carriage", tool, SpatialInertia(50.0, np.zeros(3), UnitInertia(1, 1, 1)))
+    slider = plant.AddRigidBody("slider", tool, SpatialInertia(0.18, np.zeros(3), UnitInertia(1e-3, 1e-3, 1e-3)))
+    plant.AddJoint(PrismaticJoint("x", plant.world_frame(), carriage.body_frame(), [1, 0, 0]))
+    plant.AddJoint(PrismaticJoint("z", carriage.body_frame(), slider.body_frame(), [0, 0, 1]))
+    # Face down: the tool's +z (the palm normal, the face's outward normal) along −z of the world.
+    plant.WeldFrames(slider.body_frame(), plant.GetFrameByName("tool_base", tool), RigidTransform(RollPitchYaw(np.pi, 0, 0), np.zeros(3)))
+    plant.Finalize()
+    _set_proximity(scene_graph, plant, table_top, c.table_friction)
+    _set_proximity(scene_graph, plant, plant.GetBodyByName("sponge", tool), c.sponge_friction,
+                   c.sponge_hydroelastic_modulus, c.sponge_hunt_crossley_dissipation)
+    diagram = builder.Build()
+    context = diagram.CreateDefaultContext()
+    pc = plant.GetMyMutableContextFromRoot(context)
+    x0, face_depth = -0.30, 0.072  # the face lies 7.2 cm out of the palm (sponge_face)
+    plant.GetJointByName("x").set_translation(pc, x0 + 0.03)  # the face centre is 3 cm behind the palm origin
+    plant.GetJointByName("x").set_translation_rate(pc, speed)
+    plant.GetJointByName("z").set_translation(pc, face_depth + 0.0025)  # the face on the 2 mm lentil
+    lentil = plant.GetBodyByName("lentil")
+    start = np.array([x0 + 0.012, 0.02, 0.001])  # under the face, 1.3 cm behind its leading side
+    plant.SetFreeBodyPose(pc, lentil, RigidTransform(start))
+    Simulator(diagram, context).AdvanceTo(travel_s)
+    return float(plant.EvalBodyPoseInWorld(pc, lentil).translation()[0] - start[0])
+
+
+def test_a_lentil_under_the_pressed_sponge_goes_with_it(scenario):
+    """A sponge's face grips a lentil (μ = 1) that slides on a laminate top (μ = 0.3), so a lentil the sponge
+    lands on is carried (as on a real table), not left behind: a stroke that cannot start behind the
+    farthest lentils (the arm's reach ends 1-2 cm past the dirt) still takes them. With one friction for
+    both (0.5) the lentil, held by the table with its own weight on top of the press, kept half the speed."""
+    travel = 0.1 * 0.4
+    moved = _lentil_under_a_pressed_sponge(scenario, 0.4, 0.1)
+    assert moved >= 0.75 * travel, f"the lentil moved {moved * 1e3:.1f} mm of the sponge's {travel * 1e3:.0f} mm"

@@ -68,9 +68,13 @@ contact:
   # Hunt-Crossley dissipation (s/m): foam is lossy; 5 s/m damps the press in a few tens of ms without
   # making the contact sticky (dissipation force = 5 s/m * v * F, negligible at wiping speeds).
   sponge_hunt_crossley_dissipation: 5.0
-  # Felt on laminate: a kinetic friction coefficient of about 0.5.
-  sponge_friction: 0.5
-  table_friction: 0.5
+  # Friction per surface; Drake combines a pair's as 2 m1 m2 / (m1 + m2). The sponge's face grips
+  # (foam, 1.0) and the laminate top is slippery (0.3): sponge on table 0.46, lentil (0.4) on sponge 0.57
+  # and on table 0.34. A lentil the pressed sponge lands on is then carried with it, as on a real table;
+  # with 0.5 for both it was held back by the table and left behind at half the sponge's speed
+  # (tests/test_models.py).
+  sponge_friction: 1.0
+  table_friction: 0.3
 
 table:
   model: models/urdf/table.urdf

@@ -22,7 +22,7 @@
     </visual>
   </link>
   <link name="sponge">
-    <!-- Foam with a felt face, about 30 g (390 cm^3 at ~75 kg/m^3). -->
+    <!-- Foam, about 30 g (390 cm^3 at ~75 kg/m^3). -->
     <inertial>
       <mass value="0.03"/>
       <inertia ixx="5.13e-5" iyy="1.53e-5" izz="4.85e-5" ixy="0" ixz="0" iyz="0"/>
@@ -37,8 +37,8 @@
         <drake:compliant_hydroelastic/>
         <drake:hydroelastic_modulus value="1.0e4"/>
         <drake:hunt_crossley_dissipation value="5.0"/>
-        <drake:mu_dynamic value="0.5"/>
-        <drake:mu_static value="0.5"/>
+        <drake:mu_dynamic value="1.0"/>
+        <drake:mu_static value="1.0"/>
       </drake:proximity_properties>
     </collision>
   </link>

@@ -17,8 +17,8 @@
       <geometry><box size="0.70 1.20 0.03"/></geometry>
       <drake:proximity_properties>
         <drake:rigid_hydroelastic/>
-        <drake:mu_dynamic value="0.5"/>
-        <drake:mu_static value="0.5"/>
+        <drake:mu_dynamic value="0.3"/>
+        <drake:mu_static value="0.3"/>
       </drake:proximity_properties>
     </collision>
     <!-- Legs: visual only, so the overview camera sees a table. -->
