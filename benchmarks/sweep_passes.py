@@ -6,7 +6,7 @@ table after it, the pass's planned path and frames — where the lentils that ne
 The sweep dirt `sample_dirt(default_rng(seed), "sweep")` (as `icub-drake simulate --task sweep --seed S`),
 the shipped TP-GMMs, `--frames` truth (the teacher's) or cnn (the shipped estimator), `--passes` passes
 (default 3), in `--scenario` (default: the default one). Prints, per pass, the fraction in the bin and the lentils left on the table (x, y, and whether
-the pass moved them). ~30 s a pass.
+the pass moved them) and those knocked off it. ~30 s a pass.
 """
 
 from __future__ import annotations
@@ -35,7 +35,7 @@ def main(argv=None) -> int:
     from icub_drake.config import load_scenario
     from icub_drake.demonstrations.teacher import TABLE_EDGE_X
     from icub_drake.dirt.sampling import sample_dirt
-    from icub_drake.episode import build_episode, lentil_fractions, run_pass, watch_for_divergence
+    from icub_drake.episode import build_episode, lentil_fractions, lentil_places, run_pass, watch_for_divergence
     from icub_drake.io import write_atomic
     from icub_drake.simulate import load_models, make_estimator
 
@@ -54,7 +54,10 @@ def main(argv=None) -> int:
         return np.array([poses[int(b.index())].translation() for b in episode.station.lentils])
 
     def on_table(p):
-        return (p[:, 2] > z - 0.005) & (p[:, 0] < scenario.table.xyz[0])
+        return lentil_places(p, scenario)[1]
+
+    def in_bin_mask(p):
+        return lentil_places(p, scenario)[0]
 
     fig, axes = plt.subplots(1, args.passes, figsize=(4.2 * args.passes, 3.6), squeeze=False)
     before = lentils()
@@ -63,13 +66,15 @@ def main(argv=None) -> int:
         after = lentils()
         path = episode.diagram.GetOutputPort("trajectory_source.planned_path").Eval(context).reshape(-1, 3)
         frames = np.array(metrics["frames_predicted"])
-        in_bin, _ = lentil_fractions(episode, context)
+        in_bin, off_table = lentil_fractions(episode, context)
         was, left = on_table(before), on_table(after)
         moved = np.linalg.norm(after[:, :2] - before[:, :2], axis=1) >= 0.005
         print(f"pass {k + 1}: {metrics['task_predicted']}, frames {np.round(frames[:, :2], 3).tolist()}, "
-              f"{in_bin:.0%} in the bin, {left.sum()} left on the table")
+              f"{in_bin:.0%} in the bin, {off_table:.0%} off the table elsewhere, {left.sum()} left on the table")
         for i in np.flatnonzero(left):
             print(f"    lentil {i:2d} at ({after[i, 0]:+.3f}, {after[i, 1]:+.3f}){'  moved' if moved[i] else ''}")
+        for i in np.flatnonzero(was & ~left & ~in_bin_mask(after)):
+            print(f"    lentil {i:2d} off the table, at ({after[i, 0]:+.3f}, {after[i, 1]:+.3f}, {after[i, 2]:+.3f})")
         ax.axhline(TABLE_EDGE_X, color="k", lw=1)
         ax.scatter(before[was, 1], before[was, 0], s=10, c="tab:orange", label="before the pass")
         ax.scatter(after[left, 1], after[left, 0], s=14, c="tab:brown", marker="x", label="left after it")

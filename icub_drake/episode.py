@@ -131,13 +131,17 @@ def lentil_fractions(episode: Episode, context) -> tuple[float, float]:
     if not station.lentils:
         return 0.0, 0.0
     poses = episode.diagram.GetOutputPort("plant.body_poses").Eval(context)
-    p = np.array([poses[int(b.index())].translation() for b in station.lentils])
-    scenario = station.scenario
+    in_bin, on_table = lentil_places(np.array([poses[int(b.index())].translation() for b in station.lentils]),
+                                     station.scenario)
+    return float(in_bin.mean()), float((~in_bin & ~on_table).mean())
+
+
+def lentil_places(p: np.ndarray, scenario: Scenario) -> tuple[np.ndarray, np.ndarray]:
+    """(in the bin, on the table) (n,) bool for lentil positions p (n, 3) in the root frame."""
     bx, by, bz = scenario.bin.xyz
     # The bin's inside: 6 cm × 36 cm, from its bottom up to its rim (see models/urdf/bin.urdf).
     in_bin = (np.abs(p[:, 0] - bx) < 0.03) & (np.abs(p[:, 1] - by) < 0.18) & (p[:, 2] < bz + 0.005) & (p[:, 2] > bz - 0.16)
-    on_table = lentils_on_table(p, scenario.table.xyz[2], scenario.table.xyz[0])
-    return float(in_bin.mean()), float((~in_bin & ~on_table).mean())
+    return in_bin, lentils_on_table(p, scenario.table.xyz[2], scenario.table.xyz[0])
 
 
 @dataclass
