@@ -1,13 +1,17 @@
 """The typed scenario: everything a station is built from, loaded strictly from YAML.
 
-Strict means: an unknown key, a value of the wrong type or a model file that does not exist fails with a
-`ScenarioError` naming the key path (``table.model``) and what was expected. Model paths are relative
+Strict means: an unknown or repeated key, a value of the wrong type, a number that is not finite or out
+of its physical range, an empty file or a model file that does not exist fails with a `ScenarioError`
+naming the key path (``table.model``), the value and what was expected. Joint angles are checked against
+the robot model's limits when the station is built. A key a file leaves out takes the value of
+`models/scenarios/default.yaml` (the dataclass defaults below are that file's). Model paths are relative
 to the repository root (where `models/` lies) unless absolute.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import math
 import typing
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -69,14 +73,14 @@ class ContactConfig:
 class ArmConfig:
     """PD gains of the 7 right-arm actuators (iCub position-control mode) and the home pose, in degrees."""
 
-    kp: list[float] = field(default_factory=lambda: [120.0, 120.0, 90.0, 90.0, 18.0, 18.0, 18.0])
-    kd: list[float] = field(default_factory=lambda: [3.5, 3.5, 2.6, 2.6, 0.17, 0.17, 0.17])
+    kp: list[float] = field(default_factory=lambda: [240.0, 240.0, 180.0, 180.0, 36.0, 36.0, 36.0])
+    kd: list[float] = field(default_factory=lambda: [4.95, 4.95, 3.68, 3.68, 1.23, 1.23, 1.23])
     home_deg: list[float] = field(default_factory=lambda: [-95.0, 110.0, 0.0, 20.0, 0.0, 0.0, 0.0])
     gravity_compensation: bool = True
     # Viscous damping of the 7 joints, N·m·s/rad; empty: the URDF's (icub-models gives every joint 1, with a
     # velocity limit of 100 rad/s: placeholders). The motor must overcome it, so at the wrist (0.45–0.65 N·m)
     # it caps the speed near 0.5 rad/s (benchmarks/sweep_tracking.md).
-    joint_damping: list[float] = field(default_factory=list)
+    joint_damping: list[float] = field(default_factory=lambda: [1.0, 1.0, 1.0, 1.0, 0.3, 0.3, 0.3])
 
 
 @dataclass
@@ -95,7 +99,8 @@ class Scenario:
     robot: str = "iCubLisboa01"
     # Every joint except the right arm is welded at this pose (degrees); unnamed joints at zero.
     fixed_joints_deg: dict[str, float] = field(
-        default_factory=lambda: {"neck_pitch": -35.0, "neck_roll": 0.0, "neck_yaw": -10.0}
+        default_factory=lambda: {"torso_pitch": 0.0, "torso_roll": 0.0, "torso_yaw": 0.0,
+                                 "neck_pitch": -35.0, "neck_roll": 0.0, "neck_yaw": -10.0}
     )
     arm: ArmConfig = field(default_factory=ArmConfig)
     camera: CameraConfig = field(default_factory=CameraConfig)
@@ -135,6 +140,8 @@ def _convert(value, tp, where: str):
     if tp is float:
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise ScenarioError(f"{where}: expected a number, got {type(value).__name__} {value!r}")
+        if not math.isfinite(value):
+            raise ScenarioError(f"{where}: expected a finite number, got {value!r}")
         return float(value)
     if tp in (int, str, bool):
         if type(value) is not tp:
@@ -154,13 +161,54 @@ def _build(cls, data: dict, where: str):
     return cls(**kwargs)
 
 
+# The ranges a value must lie in, (low, high, what it is): beyond them the model is not what it
+# describes (a time step past 10 ms loses the sponge's contact, one under 0.1 ms only costs time; foams
+# and rubbers span 1 kPa to 100 MPa; friction coefficients of real surfaces lie below 2).
+_RANGES = {
+    "contact.time_step": (1e-4, 0.01, "a step in seconds"),
+    "contact.sponge_hydroelastic_modulus": (1e3, 1e8, "a modulus in Pa"),
+    "contact.sponge_hunt_crossley_dissipation": (0.0, 100.0, "a dissipation in s/m"),
+    "contact.sponge_friction": (0.01, 2.0, "a friction coefficient"),
+    "contact.table_friction": (0.01, 2.0, "a friction coefficient"),
+    "camera.fx": (1.0, 1e5, "a focal length in pixels"),
+    "camera.fy": (1.0, 1e5, "a focal length in pixels"),
+    "camera.near": (1e-4, 1.0, "a clipping distance in m"),
+    "camera.forward_offset": (0.0, 0.2, "an offset in m"),
+}
+
+
+def _lookup(scenario: Scenario, key: str):
+    value = scenario
+    for part in key.split("."):
+        value = getattr(value, part)
+    return value
+
+
 def validate(scenario: Scenario) -> Scenario:
     """Semantic checks that types alone cannot express; returns the scenario."""
+    for key, (low, high, what) in _RANGES.items():
+        value = _lookup(scenario, key)
+        if not low <= value <= high:
+            raise ScenarioError(f"{key}: {value!r} is out of range; expected {what} in [{low:g}, {high:g}]")
+    cam = scenario.camera
+    for key, size in (("width", cam.width), ("height", cam.height)):
+        if not 16 <= size <= 4096:
+            raise ScenarioError(f"camera.{key}: {size!r} is out of range; expected an image size in pixels in [16, 4096]")
+    for key, c, size in (("cx", cam.cx, cam.width), ("cy", cam.cy, cam.height)):
+        if not 0 < c < size:
+            raise ScenarioError(f"camera.{key}: {c!r} is outside the image; expected a principal point in (0, {size})")
+    if not cam.far > cam.near:
+        raise ScenarioError(f"camera.far: {cam.far!r}; expected a clipping distance beyond camera.near ({cam.near!r})")
     n = len(RIGHT_ARM_JOINTS)
     for key in ("kp", "kd", "home_deg"):
         values = getattr(scenario.arm, key)
         if len(values) != n:
             raise ScenarioError(f"arm.{key}: expected {n} values (one per right-arm joint), got {len(values)}")
+    for i, (kp, kd) in enumerate(zip(scenario.arm.kp, scenario.arm.kd)):
+        if not kp > 0:
+            raise ScenarioError(f"arm.kp[{i}] ({RIGHT_ARM_JOINTS[i]}): {kp!r}; expected a stiffness > 0 N·m/rad")
+        if not kd >= 0:
+            raise ScenarioError(f"arm.kd[{i}] ({RIGHT_ARM_JOINTS[i]}): {kd!r}; expected a damping >= 0 N·m·s/rad")
     damping = scenario.arm.joint_damping
     if damping and (len(damping) != n or min(damping) < 0):
         raise ScenarioError(f"arm.joint_damping: expected {n} values >= 0 N·m·s/rad (or none: the URDF's), got {damping}")
@@ -170,8 +218,6 @@ def validate(scenario: Scenario) -> Scenario:
     approx = scenario.contact.discrete_contact_approximation
     if approx not in ("sap", "lagged", "similar", "tamsi"):
         raise ScenarioError(f"contact.discrete_contact_approximation: expected sap, lagged, similar or tamsi, got {approx!r}")
-    if not scenario.contact.time_step > 0:
-        raise ScenarioError(f"contact.time_step: expected a positive step in seconds, got {scenario.contact.time_step}")
     for key in ("table", "bin"):
         placement = getattr(scenario, key)
         if len(placement.xyz) != 3:
@@ -189,6 +235,24 @@ def scenario_from_dict(data: dict) -> Scenario:
     return validate(_build(Scenario, data, ""))
 
 
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """yaml's safe loader, refusing a key that a mapping repeats (yaml keeps the last one silently)."""
+
+    def construct_mapping(self, node, deep=False):
+        seen = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            if key in seen:
+                raise ScenarioError(f"line {key_node.start_mark.line + 1}: key {key!r} appears twice in one mapping")
+            seen.add(key)
+        return super().construct_mapping(node, deep=deep)
+
+
+def scenario_to_dict(scenario: Scenario) -> dict:
+    """The resolved scenario as plain data, to write next to a run's outputs."""
+    return dataclasses.asdict(scenario)
+
+
 def load_scenario(name_or_path: str | Path = "default") -> Scenario:
     """Load a scenario by name (``models/scenarios/<name>.yaml``) or by path."""
     path = Path(name_or_path)
@@ -198,15 +262,16 @@ def load_scenario(name_or_path: str | Path = "default") -> Scenario:
         known = sorted(p.stem for p in SCENARIO_DIR.glob("*.yaml"))
         raise ScenarioError(f"scenario {str(name_or_path)!r} not found (looked for {path}); known scenarios: {known}")
     try:
-        data = yaml.safe_load(path.read_text()) or {}
+        data = yaml.load(path.read_text(), Loader=_UniqueKeyLoader)
+    except ScenarioError as exc:
+        raise ScenarioError(f"{path}: {exc}") from None
     except yaml.YAMLError as exc:
         raise ScenarioError(f"{path}: not valid YAML: {exc}") from exc
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ScenarioError(f"{path}: cannot be read: {exc}") from None
+    if data is None or data == {}:
+        raise ScenarioError(f"{path}: the file is empty; expected a scenario mapping (models/scenarios/default.yaml is one)")
     try:
         return scenario_from_dict(data)
     except ScenarioError as exc:
         raise ScenarioError(f"{path.name}: {exc}") from None
-
-
-def scenario_to_dict(scenario: Scenario) -> dict:
-    """The resolved scenario as plain data, to write next to a run's outputs."""
-    return dataclasses.asdict(scenario)

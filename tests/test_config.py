@@ -124,3 +124,67 @@ def test_missing_scenario_and_bad_yaml_are_named(tmp_path):
     bad.write_text("contact: [unclosed")
     with pytest.raises(ScenarioError, match="not valid YAML"):
         load_scenario(bad)
+
+
+def test_the_dataclass_defaults_are_default_yaml():
+    """A key a file leaves out takes default.yaml's value, never an older arm's."""
+    from icub_drake.config import Scenario
+
+    assert scenario_to_dict(Scenario()) == default_dict()
+    partial = scenario_from_dict({"contact": {"time_step": 0.001}})
+    assert partial.arm == load_scenario("default").arm
+
+
+@pytest.mark.parametrize(
+    "path, value, message",
+    [
+        (("contact", "time_step"), 10.0, r"contact\.time_step: 10\.0 is out of range; expected a step in seconds in \[0\.0001, 0\.01\]"),
+        (("contact", "time_step"), float("inf"), r"contact\.time_step: expected a finite number, got inf"),
+        (("contact", "time_step"), 0.0, r"contact\.time_step: 0\.0 is out of range"),
+        (("contact", "sponge_hydroelastic_modulus"), -1e4, r"contact\.sponge_hydroelastic_modulus: -10000\.0 is out of range; expected a modulus in Pa"),
+        (("contact", "sponge_friction"), -0.5, r"contact\.sponge_friction: -0\.5 is out of range; expected a friction coefficient"),
+        (("contact", "table_friction"), float("nan"), r"contact\.table_friction: expected a finite number, got nan"),
+        (("contact", "sponge_hunt_crossley_dissipation"), -5.0, r"contact\.sponge_hunt_crossley_dissipation: -5\.0 is out of range"),
+        (("camera", "fx"), -219.88, r"camera\.fx: -219\.88 is out of range; expected a focal length in pixels"),
+        (("camera", "width"), 0, r"camera\.width: 0 is out of range; expected an image size in pixels"),
+        (("camera", "cx"), 400.0, r"camera\.cx: 400\.0 is outside the image; expected a principal point in \(0, 320\)"),
+        (("camera", "far"), 0.01, r"camera\.far: 0\.01; expected a clipping distance beyond camera\.near \(0\.02\)"),
+        (("camera", "near"), 0.0, r"camera\.near: 0\.0 is out of range"),
+        (("arm", "kp"), [240.0, 240.0, 180.0, -1.0, 36.0, 36.0, 36.0], r"arm\.kp\[3\] \(r_elbow\): -1\.0; expected a stiffness > 0"),
+        (("arm", "kd"), [4.95, 4.95, 3.68, 3.68, 1.23, 1.23, -1.0], r"arm\.kd\[6\] \(r_wrist_yaw\): -1\.0; expected a damping >= 0"),
+        (("arm", "home_deg"), [-95.0, 110.0, 0.0, float("nan"), 0.0, 0.0, 0.0], r"arm\.home_deg\[3\]: expected a finite number, got nan"),
+        (("table", "xyz"), [-0.15, float("inf"), -0.03], r"table\.xyz\[1\]: expected a finite number, got inf"),
+    ],
+)
+def test_values_out_of_their_physical_range_are_named(tmp_path, path, value, message):
+    data = default_dict()
+    node = data
+    for key in path[:-1]:
+        node = node[key]
+    node[path[-1]] = value
+    with pytest.raises(ScenarioError, match=message):
+        load_scenario(write(tmp_path, data))
+
+
+def test_an_empty_file_and_a_repeated_key_are_refused(tmp_path):
+    empty = tmp_path / "empty.yaml"
+    empty.write_text("# nothing here\n")
+    with pytest.raises(ScenarioError, match=r"empty\.yaml: the file is empty; expected a scenario mapping"):
+        load_scenario(empty)
+    twice = tmp_path / "twice.yaml"
+    twice.write_text("contact:\n  time_step: 0.002\n  time_step: 0.004\n")
+    with pytest.raises(ScenarioError, match=r"twice\.yaml: line 3: key 'time_step' appears twice in one mapping"):
+        load_scenario(twice)
+    folder = tmp_path / "folder.yaml"
+    folder.mkdir()
+    with pytest.raises(ScenarioError, match=r"not found"):
+        load_scenario(folder)
+
+
+def test_a_home_angle_outside_the_joints_limits_is_named_when_building():
+    from icub_drake.station import build_station
+
+    scenario = load_scenario("default")
+    scenario.arm.home_deg[3] = 500.0
+    with pytest.raises(ScenarioError, match=r"arm\.home_deg\[3\] \(r_elbow\): 500\.00° is outside the joint's limits \[[-\d.]+, [-\d.]+\]°"):
+        build_station(scenario, camera=False)

@@ -78,6 +78,14 @@ def add_icub(plant: MultibodyPlant, parser: Parser, scenario: Scenario) -> Robot
         _weld_joint_at(plant, joint, angle)
 
     arm = [plant.GetJointByName(name, instance) for name in RIGHT_ARM_JOINTS]
+    for i, (joint, home) in enumerate(zip(arm, scenario.arm.home_deg)):
+        lower, upper = joint.position_lower_limit(), joint.position_upper_limit()
+        # 1e-4 rad: icub-models rounds its limits (-95° is -1.65806 rad there, 1e-6 rad short).
+        if not lower - 1e-4 <= np.deg2rad(home) <= upper + 1e-4:
+            raise ScenarioError(
+                f"arm.home_deg[{i}] ({joint.name()}): {home:.2f}° is outside the joint's limits "
+                f"[{np.rad2deg(lower):.2f}, {np.rad2deg(upper):.2f}]°"
+            )
     for joint, damping in zip(arm, scenario.arm.joint_damping):
         joint.set_default_damping(damping)
     efforts = _effort_limits(model.urdf)

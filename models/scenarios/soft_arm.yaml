@@ -26,7 +26,8 @@ arm:
   # of these gains tracked the path with 7.4 mm RMS error in contact, these with 3.4 mm (target 5 mm).
   kp: [120.0, 120.0, 90.0, 90.0, 18.0, 18.0, 18.0]
   kd: [3.5, 3.5, 2.6, 2.6, 0.17, 0.17, 0.17]
-  # Every joint keeps icub-models' damping of 1 N·m·s/rad (arm.joint_damping left empty).
+  # Every joint keeps icub-models' damping of 1 N·m·s/rad (an empty list: the URDF's).
+  joint_damping: []
   # Raised to the side, out of the camera's view (shoulder roll near 30° would hang in front of the eye).
   home_deg: [-95.0, 110.0, 0.0, 20.0, 0.0, 0.0, 0.0]
   gravity_compensation: true
