@@ -44,3 +44,32 @@ def test_bad_scenario_is_one_clear_line(tmp_path, capsys):
     err = capsys.readouterr().err
     assert err.startswith("icub-drake demo: error: scenario 'nowhere' not found")
     assert not (tmp_path / "r").exists()
+
+
+@pytest.mark.parametrize(
+    "make_input, option, message",
+    [
+        (lambda d: d, "--dirt", "dirt spec {} is a directory; expected a JSON file"),
+        (lambda d: _write(d / "deep.json", "[" * 100000 + "]" * 100000), "--dirt", "deep.json: nested too deeply"),
+        (lambda d: _write(d / "heap.json", json.dumps({"task": "sweep", "lentils": [[-0.2, 0.1]] * 5})), "--dirt",
+         "heap.json: lentils[0] and lentils[1] are 0.0 mm apart"),
+        (lambda d: _write(d / "s.yaml", "contact:\n  time_step: 10\n"), "--scenario",
+         "s.yaml: contact.time_step: 10.0 is out of range"),
+        (lambda d: _write(d / "s.yaml", ""), "--scenario", "s.yaml: the file is empty"),
+        (lambda d: _write(d / "s.yaml", "arm:\n  home_deg: [-95, 110, 0, 500, 0, 0, 0]\n"), "--scenario",
+         "arm.home_deg[3] (r_elbow): 500.00° is outside the joint's limits"),
+    ],
+)
+def test_bad_simulate_inputs_are_one_line_before_any_work(tmp_path, capsys, make_input, option, message):
+    bad = make_input(tmp_path)
+    out = tmp_path / "run"
+    assert main(["simulate", "--task", "sweep", option, str(bad), "--no-video", "--no-replay", "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("icub-drake simulate: error: ") and message.format(bad) in err
+    assert err.count("\n") == 1 and "Traceback" not in err
+    assert not out.exists()
+
+
+def _write(path, text):
+    path.write_text(text)
+    return path

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from icub_drake.dirt.spec import WORKSPACE, DirtSpec, Scribble, Workspace
+from icub_drake.dirt.spec import LENTIL_DIAMETER, WORKSPACE, DirtSpec, Scribble, Workspace
 
-LENTIL_DIAMETER = 0.005
+__all__ = ["LENTIL_DIAMETER", "has_room", "sample_dirt", "sample_lentils", "sample_scribble"]
 _STEP = 0.002  # m between stroke vertices
 
 

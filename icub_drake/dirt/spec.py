@@ -26,6 +26,15 @@ from pathlib import Path
 import numpy as np
 
 TASKS = ("wipe", "sweep")
+LENTIL_DIAMETER = 0.005  # m (models/urdf/lentil.urdf)
+# Each lentil is a free body of the simulation, which slows with their number (40 run at about a third of
+# real time on a 2-core machine; the sampler draws 20-60), and a sponge pushes a layer, not a heap.
+MAX_LENTILS = 150
+# Vertices over all strokes: the scribble is rasterised segment by segment (the sampler's have < 300).
+MAX_STROKE_POINTS = 20000
+# Below this the ink is not there: fainter than the fade the eye's clean-table check ignores, and
+# `ink_removed_fraction` divides by it.
+MIN_INK_AMOUNT = 0.01
 
 
 class DirtSpecError(ValueError):
@@ -114,6 +123,19 @@ def _points(value, where: str) -> np.ndarray:
     return array
 
 
+def _check_apart(points: np.ndarray, where: str) -> None:
+    """Lentils are bodies: two whose discs overlap would start the simulation deep in contact."""
+    if len(points) < 2:
+        return
+    d = np.linalg.norm(points[:, None, :] - points[None, :, :], axis=2)
+    d[np.diag_indices(len(points))] = np.inf
+    i, j = np.unravel_index(np.argmin(d), d.shape)
+    if d[i, j] < LENTIL_DIAMETER - 1e-9:
+        i, j = sorted((int(i), int(j)))
+        raise DirtSpecError(f"{where}[{i}] and {where}[{j}] are {d[i, j] * 1e3:.1f} mm apart; lentils are "
+                            f"{LENTIL_DIAMETER * 1e3:.0f} mm discs, so their centres must be at least that far apart")
+
+
 def dirt_from_dict(data, workspace: Workspace = WORKSPACE) -> DirtSpec:
     """Validate and build a DirtSpec; errors name the key and what was expected."""
     if not isinstance(data, dict):
@@ -145,9 +167,13 @@ def dirt_from_dict(data, workspace: Workspace = WORKSPACE) -> DirtSpec:
         width = scribble.get("width", 0.006)
         if isinstance(width, bool) or not isinstance(width, (int, float)) or not 0.001 <= width <= 0.03:
             raise DirtSpecError(f"scribble.width: expected a pen width between 0.001 and 0.03 m, got {width!r}")
+        n_points = sum(len(s) for s in strokes)
+        if n_points > MAX_STROKE_POINTS:
+            raise DirtSpecError(f"scribble.strokes: {n_points} points; expected at most {MAX_STROKE_POINTS} over all strokes")
         amount = scribble.get("amount", 1.0)
-        if isinstance(amount, bool) or not isinstance(amount, (int, float)) or not 0.0 < amount <= 1.0:
-            raise DirtSpecError(f"scribble.amount: expected the ink left as a fraction in (0, 1], got {amount!r}")
+        if isinstance(amount, bool) or not isinstance(amount, (int, float)) or not MIN_INK_AMOUNT <= amount <= 1.0:
+            raise DirtSpecError(f"scribble.amount: expected the ink left as a fraction in [{MIN_INK_AMOUNT}, 1] "
+                                f"(a pen line is 1; fainter is a clean table), got {amount!r}")
         spec = DirtSpec("wipe", scribble=Scribble(strokes, float(width), float(amount)), meta=meta)
     else:
         if "lentils" not in data:
@@ -156,6 +182,13 @@ def dirt_from_dict(data, workspace: Workspace = WORKSPACE) -> DirtSpec:
         if len(lentils) == 0:
             raise DirtSpecError("lentils: expected at least one lentil, got none")
         binned = _points(data["binned"], "binned") if data.get("binned") else None
+        total = len(lentils) + (0 if binned is None else len(binned))
+        if total > MAX_LENTILS:
+            raise DirtSpecError(f"lentils: {total} lentils (binned included); expected at most {MAX_LENTILS}: each is a "
+                                f"body of the simulation, which slows with their number")
+        _check_apart(lentils, "lentils")
+        if binned is not None:
+            _check_apart(binned, "binned")
         spec = DirtSpec("sweep", lentils=lentils, meta=meta, binned=binned)
         if meta.get("partly_cleaned") is True:
             workspace = Workspace((workspace.x[0], max(workspace.x[1], PUSHED_X_MAX)),
@@ -182,8 +215,14 @@ def load_dirt_spec(path: str | Path, workspace: Workspace = WORKSPACE) -> DirtSp
         data = json.loads(path.read_text())
     except FileNotFoundError:
         raise DirtSpecError(f"dirt spec {path} not found") from None
+    except IsADirectoryError:
+        raise DirtSpecError(f"dirt spec {path} is a directory; expected a JSON file") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise DirtSpecError(f"dirt spec {path} cannot be read: {exc}") from None
     except json.JSONDecodeError as exc:
         raise DirtSpecError(f"{path}: not valid JSON ({exc})") from None
+    except RecursionError:
+        raise DirtSpecError(f"{path}: nested too deeply to be a dirt spec") from None
     try:
         return dirt_from_dict(data, workspace)
     except DirtSpecError as exc:

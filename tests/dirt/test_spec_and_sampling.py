@@ -41,7 +41,13 @@ def test_the_design_doc_examples_load():
         ({"task": "wipe", "scribble": {"strokes": [[[-0.2, 0.1], [-0.21, 0.1]]], "colour": "red"}}, r"unknown key scribble.'colour'"),
         ({"task": "sweep", "lentils": [[-0.2, 0.1], [-0.40, 0.1]]}, r"dirt point \(-0.400, 0.100\) m is outside the workspace the robot can clean"),
         ({"task": "sweep", "lentils": [[float("nan"), 0.1]]}, "points must be finite"),
-        ({"task": "wipe", "scribble": {"strokes": [[[-0.2, 0.1], [-0.21, 0.1]]], "amount": 0}}, r"scribble.amount: expected the ink left as a fraction in \(0, 1\], got 0"),
+        ({"task": "wipe", "scribble": {"strokes": [[[-0.2, 0.1], [-0.21, 0.1]]], "amount": 0}}, r"scribble.amount: expected the ink left as a fraction in \[0.01, 1\] \(a pen line is 1; fainter is a clean table\), got 0"),
+        ({"task": "wipe", "scribble": {"strokes": [[[-0.2, 0.1], [-0.21, 0.1]]], "amount": 1e-300}}, r"scribble.amount: .* got 1e-300"),
+        ({"task": "wipe", "scribble": {"strokes": [[[-0.2, 0.1 + 1e-6 * i] for i in range(20001)]]}}, r"scribble.strokes: 20001 points; expected at most 20000"),
+        ({"task": "sweep", "lentils": [[-0.2, 0.1]] * 5}, r"lentils\[0\] and lentils\[1\] are 0.0 mm apart; lentils are 5 mm discs"),
+        ({"task": "sweep", "lentils": [[-0.2, 0.1], [-0.22, 0.1], [-0.222, 0.1]]}, r"lentils\[1\] and lentils\[2\] are 2.0 mm apart"),
+        ({"task": "sweep", "lentils": [[-0.2, 0.1]], "binned": [[-0.12, 0.1], [-0.12, 0.101]]}, r"binned\[0\] and binned\[1\] are 1.0 mm apart"),
+        ({"task": "sweep", "lentils": [[-0.265 + 0.006 * (i % 13), 0.035 + 0.006 * (i // 13)] for i in range(151)]}, r"lentils: 151 lentils \(binned included\); expected at most 150"),
     ],
 )
 def test_bad_specs_are_named(data, message):
@@ -52,6 +58,16 @@ def test_bad_specs_are_named(data, message):
 def test_bad_files_are_named(tmp_path):
     with pytest.raises(DirtSpecError, match="not found"):
         load_dirt_spec(tmp_path / "none.json")
+    with pytest.raises(DirtSpecError, match=r"is a directory; expected a JSON file"):
+        load_dirt_spec(tmp_path)
+    deep = tmp_path / "deep.json"
+    deep.write_text("[" * 100000 + "]" * 100000)
+    with pytest.raises(DirtSpecError, match=r"deep.json: nested too deeply to be a dirt spec"):
+        load_dirt_spec(deep)
+    binary = tmp_path / "binary.json"
+    binary.write_bytes(b"\xff\xfe\x00")
+    with pytest.raises(DirtSpecError, match=r"binary.json"):
+        load_dirt_spec(binary)
     bad = tmp_path / "bad.json"
     bad.write_text("{")
     with pytest.raises(DirtSpecError, match="bad.json: not valid JSON"):
