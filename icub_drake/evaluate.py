@@ -105,6 +105,12 @@ def validate(config: CampaignConfig) -> None:
                             "(written by `icub-drake train --arch paper`)")
     if not Path(config.tpgmm).is_file():
         raise CampaignError(f"--tpgmm {config.tpgmm}: TP-GMM file not found")
+    from icub_drake.learning.model_io import load_tp_gmms
+
+    try:  # here, not in every episode: a bad file would otherwise turn each into a failed row
+        load_tp_gmms(config.tpgmm)
+    except ValueError as exc:
+        raise CampaignError(f"--tpgmm: {exc}") from None
     if "cnn" in config.conditions:
         _check_checkpoint("--ckpt", config.checkpoint, None)
     if "paper" in config.conditions:

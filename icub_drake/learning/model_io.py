@@ -15,6 +15,8 @@ import numpy as np
 from .tp_gmm import TaskParameterizedGMM
 
 TASKS = ("wipe", "sweep")
+N_FRAMES = 4  # the root and the three task frames
+N_DIMS = 4  # t, x, y, z
 
 
 def load_tp_gmms(path, tasks=TASKS) -> tuple[dict, float | None]:
@@ -34,15 +36,42 @@ def load_tp_gmms(path, tasks=TASKS) -> tuple[dict, float | None]:
         if missing:
             raise ValueError(f"TP-GMM file {path} lacks {missing[0]!r}; expected {keys} for task {task!r}")
         priors, means, covs = (np.asarray(arrays[k], float) for k in keys)
-        n_frames, n_components, n_dims = means.shape
-        if priors.shape != (n_components,) or covs.shape != (n_frames, n_components, n_dims, n_dims):
-            raise ValueError(f"TP-GMM file {path}: {task} arrays have inconsistent shapes "
-                             f"{priors.shape}, {means.shape}, {covs.shape}")
-        if not (np.all(np.isfinite(priors)) and np.all(np.isfinite(means)) and np.all(np.isfinite(covs))):
-            raise ValueError(f"TP-GMM file {path}: {task} holds non-finite values")
-        model = TaskParameterizedGMM(n_components=n_components)
-        model.priors_, model.means_, model.covariances_ = priors, means, covs
-        model.n_iter_, model.log_likelihoods_ = 0, np.zeros(0)
-        models[task] = model
-    frame_z = float(arrays["frame_z"]) if "frame_z" in arrays else None
+        models[task] = _model(path, task, priors, means, covs)
+    frame_z = None
+    if "frame_z" in arrays:
+        z = np.asarray(arrays["frame_z"], float)
+        if z.shape != () or not np.isfinite(z):
+            raise ValueError(f"TP-GMM file {path}: frame_z is {z.ravel()[:4]} (shape {z.shape}); expected one finite "
+                             f"height in metres")
+        frame_z = float(z)
     return models, frame_z
+
+
+def _model(path: Path, task: str, priors, means, covs) -> TaskParameterizedGMM:
+    """The task's model, after the checks that make GMR well defined: priors a distribution, every
+    covariance symmetric positive definite, the shapes of a model over [t, x, y, z] in N_FRAMES frames."""
+    where = f"TP-GMM file {path}: {task}"
+    if means.ndim != 3 or means.shape[0] != N_FRAMES or means.shape[2] != N_DIMS:
+        raise ValueError(f"{where}_means has shape {means.shape}; expected ({N_FRAMES} frames, components, {N_DIMS} dims)")
+    n_frames, n_components, n_dims = means.shape
+    if priors.shape != (n_components,) or covs.shape != (n_frames, n_components, n_dims, n_dims):
+        raise ValueError(f"{where} arrays have inconsistent shapes {priors.shape}, {means.shape}, {covs.shape}; "
+                         f"expected ({n_components},), {means.shape}, {(n_frames, n_components, n_dims, n_dims)}")
+    if not (np.all(np.isfinite(priors)) and np.all(np.isfinite(means)) and np.all(np.isfinite(covs))):
+        raise ValueError(f"{where} holds non-finite values")
+    if np.any(priors <= 0) or abs(priors.sum() - 1.0) > 1e-6:
+        raise ValueError(f"{where}_priors are {np.round(priors, 6).tolist()}; expected positive weights summing to 1")
+    for f in range(n_frames):
+        for k in range(n_components):
+            c = covs[f, k]
+            if not np.allclose(c, c.T, rtol=1e-9, atol=1e-12):
+                raise ValueError(f"{where}_covariances[{f}, {k}] is not symmetric")
+            try:
+                np.linalg.cholesky(c)
+            except np.linalg.LinAlgError:
+                raise ValueError(f"{where}_covariances[{f}, {k}] is not positive definite "
+                                 f"(eigenvalues {np.round(np.linalg.eigvalsh(c), 9).tolist()})") from None
+    model = TaskParameterizedGMM(n_components=n_components)
+    model.priors_, model.means_, model.covariances_ = priors, means, covs
+    model.n_iter_, model.log_likelihoods_ = 0, np.zeros(0)
+    return model

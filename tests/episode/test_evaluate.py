@@ -378,6 +378,20 @@ def test_bad_arguments_are_one_clean_line(tmp_path, capsys, extra, message):
     assert not (tmp_path / "c").exists()
 
 
+def test_a_tp_gmm_file_gmr_cannot_use_is_refused_before_any_episode(tmp_path, capsys):
+    from icub_drake.simulate import DEFAULT_TPGMM
+
+    with np.load(DEFAULT_TPGMM) as data:
+        arrays = {k: data[k].copy() for k in data.files}
+    arrays["sweep_priors"][0] = 0.0
+    bad = tmp_path / "bad.npz"
+    np.savez(bad, **arrays)
+    assert evaluate(tmp_path, "--conditions", "truth", "--tpgmm", str(bad)) == 2
+    err = capsys.readouterr().err
+    assert f"--tpgmm: TP-GMM file {bad}: sweep_priors are [0.0," in err and err.count("\n") == 1
+    assert not (tmp_path / "c").exists()
+
+
 @pytest.mark.skipif(not DEFAULT_CHECKPOINT.is_file(), reason="the shipped estimator is not here")
 def test_paper_refuses_a_checkpoint_of_another_architecture(tmp_path, capsys):
     assert evaluate(tmp_path, "--conditions", "paper", "--paper-ckpt", str(DEFAULT_CHECKPOINT)) == 2

@@ -1,0 +1,71 @@
+"""The TP-GMM file loader refuses a model GMR cannot use, naming the file, the array and what was expected."""
+
+import numpy as np
+import pytest
+
+from icub_drake.config import REPO_ROOT
+from icub_drake.learning.model_io import load_tp_gmms
+
+SHIPPED = REPO_ROOT / "models" / "estimator" / "tpgmm.npz"
+
+
+def shipped_arrays() -> dict:
+    with np.load(SHIPPED) as data:
+        return {k: data[k].copy() for k in data.files}
+
+
+def test_the_shipped_file_loads():
+    models, frame_z = load_tp_gmms(SHIPPED)
+    assert sorted(models) == ["sweep", "wipe"] and frame_z == pytest.approx(-0.03, abs=1e-3)
+
+
+def _negative_prior(a):
+    a["sweep_priors"][0] = -a["sweep_priors"][0]
+
+
+def _unnormalised(a):
+    a["wipe_priors"] = a["wipe_priors"] * 2
+
+
+def _indefinite(a):
+    a["sweep_covariances"][1, 2] = -np.eye(4)
+
+
+def _asymmetric(a):
+    a["sweep_covariances"][0, 0, 0, 1] += 1.0
+
+
+def _three_dims(a):
+    a["wipe_means"] = a["wipe_means"][..., :3]
+
+
+def _vector_frame_z(a):
+    a["frame_z"] = np.array([-0.03, -0.03])
+
+
+def _nan_mean(a):
+    a["wipe_means"][0, 0, 1] = np.nan
+
+
+def _missing(a):
+    del a["sweep_covariances"]
+
+
+@pytest.mark.parametrize("corrupt, message", [
+    (_negative_prior, r"sweep_priors are \[-.*\]; expected positive weights summing to 1"),
+    (_unnormalised, r"wipe_priors are .*; expected positive weights summing to 1"),
+    (_indefinite, r"sweep_covariances\[1, 2\] is not positive definite \(eigenvalues \[-1\.0"),
+    (_asymmetric, r"sweep_covariances\[0, 0\] is not symmetric"),
+    (_three_dims, r"wipe_means has shape \(4, 5, 3\); expected \(4 frames, components, 4 dims\)"),
+    (_vector_frame_z, r"frame_z is \[-0\.03 -0\.03\] \(shape \(2,\)\); expected one finite height in metres"),
+    (_nan_mean, r"wipe holds non-finite values"),
+    (_missing, r"lacks 'sweep_covariances'"),
+])
+def test_a_model_gmr_cannot_use_is_refused_naming_the_array(tmp_path, corrupt, message):
+    arrays = shipped_arrays()
+    corrupt(arrays)
+    path = tmp_path / "bad.npz"
+    np.savez(path, **arrays)
+    with pytest.raises(ValueError, match=message) as error:
+        load_tp_gmms(path)
+    assert str(error.value).startswith(f"TP-GMM file {path}")
