@@ -106,7 +106,7 @@ class Scenario:
     camera: CameraConfig = field(default_factory=CameraConfig)
     contact: ContactConfig = field(default_factory=ContactConfig)
     table: PlacementConfig = field(default_factory=lambda: PlacementConfig("models/urdf/table.urdf", [-0.15, 0.0, -0.03]))
-    bin: PlacementConfig = field(default_factory=lambda: PlacementConfig("models/urdf/bin.urdf", [-0.12, 0.13, -0.04]))
+    bin: PlacementConfig = field(default_factory=lambda: PlacementConfig("models/urdf/bin.urdf", [-0.12, 0.18, -0.04]))
     # The tool is welded to r_hand_dh_frame as its URDF frame says, so it has a model and no placement.
     tool_model: str = "models/urdf/sponge_tool.urdf"
     lentil_model: str = "models/urdf/lentil.urdf"

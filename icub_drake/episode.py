@@ -18,7 +18,7 @@ from icub_drake.dirt.ink import InkGrid
 from icub_drake.dirt.spec import DirtSpec, DirtSpecError
 from icub_drake.robot.ik import sponge_ik
 from icub_drake.robot.pass_plan import PassTiming
-from icub_drake.station import Station, build_station, set_dirt, sponge_face_frame
+from icub_drake.station import BIN_HALF_INSIDE, Station, build_station, set_dirt, sponge_face_frame
 from icub_drake.systems.desired_pose import TpGmrTrajectorySource
 from icub_drake.systems.position_command import DiffIkController
 from icub_drake.systems.press_torque import PressFeedforward
@@ -139,8 +139,9 @@ def lentil_fractions(episode: Episode, context) -> tuple[float, float]:
 def lentil_places(p: np.ndarray, scenario: Scenario) -> tuple[np.ndarray, np.ndarray]:
     """(in the bin, on the table) (n,) bool for lentil positions p (n, 3) in the root frame."""
     bx, by, bz = scenario.bin.xyz
-    # The bin's inside: 6 cm × 36 cm, from its bottom up to its rim (see models/urdf/bin.urdf).
-    in_bin = (np.abs(p[:, 0] - bx) < 0.03) & (np.abs(p[:, 1] - by) < 0.18) & (p[:, 2] < bz + 0.005) & (p[:, 2] > bz - 0.16)
+    hx, hy = BIN_HALF_INSIDE
+    # The bin's inside, from its bottom up to its rim (see models/urdf/bin.urdf).
+    in_bin = (np.abs(p[:, 0] - bx) < hx) & (np.abs(p[:, 1] - by) < hy) & (p[:, 2] < bz + 0.005) & (p[:, 2] > bz - 0.16)
     return in_bin, lentils_on_table(p, scenario.table.xyz[2], scenario.table.xyz[0])
 
 

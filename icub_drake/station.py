@@ -312,9 +312,9 @@ def build_station(scenario: Scenario, *, camera: bool = True, feedforward_input:
     return Station(diagram, plant, scene_graph, robot, scenario, X_WC, dirt, lentil_bodies)
 
 
-# The bin's inside around its model frame, m (models/urdf/bin.urdf): 6 cm in x, 36 cm in y, its bottom 15 cm
+# The bin's inside around its model frame, m (models/urdf/bin.urdf): 6 cm in x, 46 cm in y, its bottom 15 cm
 # below the rim.
-BIN_HALF_INSIDE = (0.03, 0.18)
+BIN_HALF_INSIDE = (0.03, 0.23)
 BIN_DEPTH = 0.15
 
 

@@ -81,6 +81,6 @@ table:
   xyz: [-0.15, 0.0, -0.03]
 bin:
   model: models/urdf/bin.urdf
-  xyz: [-0.12, 0.13, -0.04]
+  xyz: [-0.12, 0.18, -0.04]
 tool_model: models/urdf/sponge_tool.urdf
 lentil_model: models/urdf/lentil.urdf
