@@ -73,3 +73,47 @@ def test_bad_simulate_inputs_are_one_line_before_any_work(tmp_path, capsys, make
 def _write(path, text):
     path.write_text(text)
     return path
+
+
+def test_simulate_refuses_an_out_that_is_a_file_or_holds_an_earlier_run(tmp_path, capsys):
+    args = ["simulate", "--task", "wipe", "--frames", "truth", "--passes", "1", "--no-video", "--no-replay"]
+    afile = _write(tmp_path / "afile", "keep me")
+    assert main([*args, "--out", str(afile)]) == 2
+    assert "--out " + str(afile) + " is a file; expected a run folder" in capsys.readouterr().err
+    assert afile.read_text() == "keep me"
+    run = tmp_path / "run"
+    run.mkdir()
+    earlier = {"metrics.json": "{}", "pass_3.png": "x", "notes.txt": "mine"}
+    for name, text in earlier.items():
+        _write(run / name, text)
+    assert main([*args, "--out", str(run)]) == 2
+    assert "holds an earlier run (metrics.json); give --overwrite" in capsys.readouterr().err
+    assert all((run / name).read_text() == text for name, text in earlier.items())
+    # A bad input after --overwrite still loses nothing: the earlier run goes only once everything is checked.
+    assert main([*args, "--overwrite", "--scenario", str(_write(tmp_path / "s.yaml", "")), "--out", str(run)]) == 2
+    assert all((run / name).read_text() == text for name, text in earlier.items())
+    assert main([*args, "--overwrite", "--out", str(run)]) == 0
+    assert not (run / "pass_3.png").exists() and (run / "pass_1.png").exists()  # never two runs mixed
+    assert (run / "notes.txt").read_text() == "mine"  # what the run did not write stays
+    assert json.loads((run / "metrics.json").read_text())["passes_requested"] == 1
+
+
+@pytest.mark.parametrize("extra, message", [
+    (["--device", "tpu"], "--device tpu: expected auto, cpu, mps, cuda or cuda:N"),
+    (["--threads", "0"], "--threads 0: expected at least 1"),
+])
+def test_train_refuses_bad_options_before_loading_anything(tmp_path, capsys, extra, message):
+    assert main(["train", "--dataset", str(tmp_path / "nowhere"), "--out", str(tmp_path / "m.safetensors"), *extra]) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1
+
+
+def test_train_never_replaces_a_checkpoint_that_is_not_its_own(tmp_path, capsys):
+    folder = tmp_path / "dir.safetensors"
+    folder.mkdir()
+    assert main(["train", "--dataset", str(tmp_path), "--out", str(folder)]) == 2
+    assert "is a directory; expected a checkpoint path" in capsys.readouterr().err
+    theirs = _write(tmp_path / "theirs.safetensors", "weights")
+    assert main(["train", "--dataset", str(tmp_path / "nowhere"), "--out", str(theirs)]) == 2
+    assert "exists and no theirs.resume.pt is beside it (it is not this run's); give --overwrite" in capsys.readouterr().err
+    assert theirs.read_text() == "weights"

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -21,6 +22,24 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-video", action="store_true", help="skip the overview video")
     parser.add_argument("--no-replay", action="store_true", help="skip the Meshcat replay")
     parser.add_argument("--out", required=True, help="run folder")
+    parser.add_argument("--overwrite", action="store_true",
+                        help="reuse a run folder that holds an earlier run (its files are removed first)")
+
+
+# What a run writes into its folder: a reused folder is emptied of these, never mixed with a new run.
+RUN_FILES = ("metrics.json", "scenario.yaml", "dirt.json", "episode.mp4", "replay.html", "look_*.png", "pass_*.png")
+
+
+def check_out(out: Path, overwrite: bool) -> list[Path]:
+    """Refuse an --out that is a file, or a folder holding an earlier run unless `overwrite`; returns that
+    run's files (only those), which the caller removes once every other input has been checked."""
+    if out.exists() and not out.is_dir():
+        raise ValueError(f"--out {out} is a file; expected a run folder")
+    if not (out / "metrics.json").exists():
+        return []
+    if not overwrite:
+        raise ValueError(f"--out {out} holds an earlier run (metrics.json); give --overwrite to replace it, or another --out")
+    return [path for pattern in RUN_FILES for path in sorted(out.glob(pattern))]
 
 
 def run(args) -> int:
@@ -31,6 +50,7 @@ def run(args) -> int:
     from icub_drake.dirt.spec import load_dirt_spec
     from icub_drake.simulate import DEFAULT_CHECKPOINT, DEFAULT_TPGMM, load_models, make_estimator, simulate_episode
 
+    earlier_run = check_out(Path(args.out), args.overwrite)
     scenario = load_scenario(args.scenario)
     if args.dirt:
         spec = load_dirt_spec(args.dirt)
@@ -40,6 +60,8 @@ def run(args) -> int:
         spec = sample_dirt(np.random.default_rng(args.seed), args.task)
     models = load_models(args.tpgmm or DEFAULT_TPGMM)
     estimator, uses_dirt = make_estimator(args.frames, args.task, scenario, args.seed, args.checkpoint or DEFAULT_CHECKPOINT)
+    for path in earlier_run:
+        path.unlink()
     metrics = simulate_episode(scenario, spec, estimator, uses_dirt, models, passes=args.passes, out=args.out,
                                seed=args.seed, video=not args.no_video, replay=not args.no_replay,
                                command=" ".join(["icub-drake", *sys.argv[1:]]))

@@ -25,11 +25,20 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--train-split", default="fit", help="split to fit on (default fit: the paper's 500)")
     parser.add_argument("--val-split", default="val", help="split for the validation curve (default val: 200)")
     parser.add_argument("--no-progress", action="store_true", help="no progress bars")
+    parser.add_argument("--overwrite", action="store_true",
+                        help="replace an existing checkpoint at --out that is not this run's (no resume file beside it)")
+
+
+DEVICE_PATTERN = r"auto|cpu|mps|cuda(:\d+)?"
 
 
 def resolve_device(name: str) -> str:
+    import re
+
     import torch
 
+    if not re.fullmatch(DEVICE_PATTERN, name):
+        raise ValueError(f"--device {name}: expected auto, cpu, mps, cuda or cuda:N")
     if name == "auto":
         return "cuda" if torch.cuda.is_available() else "cpu"
     if name.startswith("cuda") and not torch.cuda.is_available():
@@ -48,6 +57,15 @@ def run(args: argparse.Namespace) -> int:
         raise ValueError(f"--out {args.out}: expected a path ending in .safetensors")
     if args.epochs is not None and args.epochs < 1:
         raise ValueError(f"--epochs {args.epochs}: expected at least 1")
+    if args.threads is not None and args.threads < 1:
+        raise ValueError(f"--threads {args.threads}: expected at least 1")
+    if args.out.is_dir():
+        raise ValueError(f"--out {args.out} is a directory; expected a checkpoint path ending in .safetensors")
+    resume = sidecar(args.out, ".resume.pt")
+    if args.out.exists() and not resume.exists() and not args.overwrite:
+        # With its resume file beside it the checkpoint is this command's (a rerun resumes or rewrites it).
+        raise ValueError(f"--out {args.out} exists and no {resume.name} is beside it (it is not this run's); "
+                         f"give --overwrite to replace it, or another --out")
     if args.threads is not None:
         torch.set_num_threads(args.threads)
     device = resolve_device(args.device)
