@@ -117,3 +117,52 @@ def test_train_never_replaces_a_checkpoint_that_is_not_its_own(tmp_path, capsys)
     assert main(["train", "--dataset", str(tmp_path / "nowhere"), "--out", str(theirs)]) == 2
     assert "exists and no theirs.resume.pt is beside it (it is not this run's); give --overwrite" in capsys.readouterr().err
     assert theirs.read_text() == "weights"
+
+
+def test_sigterm_stops_simulate_like_ctrl_c_with_a_valid_folder(tmp_path):
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    out = tmp_path / "run"
+    proc = subprocess.Popen([sys.executable, "-m", "icub_drake.cli", "simulate", "--task", "wipe", "--frames", "truth",
+                             "--no-video", "--no-replay", "--out", str(out)], stderr=subprocess.PIPE, text=True,
+                            env=os.environ | {"PYTHONWARNINGS": "ignore"})
+    seen = ""
+    deadline = time.monotonic() + 120
+    while "sim s" not in seen and time.monotonic() < deadline:  # the progress bar: the episode is running
+        seen += proc.stderr.read(1)
+    proc.send_signal(signal.SIGTERM)
+    rest = proc.communicate(timeout=120)[1]
+    assert proc.returncode == 130, seen + rest
+    metrics = json.loads((out / "metrics.json").read_text())
+    assert metrics["status"] == "interrupted"
+
+
+def test_sigterm_stops_demos_with_the_manifest_up_to_date(tmp_path):
+    import os
+    import re
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    from icub_drake.demonstrations.dataset import is_done
+
+    out = tmp_path / "ds"
+    proc = subprocess.Popen([sys.executable, "-m", "icub_drake.cli", "demos", "--count", "40", "--seed", "0",
+                             "--out", str(out), "--workers", "1"], stderr=subprocess.PIPE, text=True,
+                            env=os.environ | {"PYTHONWARNINGS": "ignore"})
+    seen = ""
+    deadline = time.monotonic() + 180
+    while not re.search(r"demos:\s+\d+%\|[^|]*\|\s+[3-9]/40", seen) and time.monotonic() < deadline:
+        seen += proc.stderr.read(1)
+    proc.send_signal(signal.SIGTERM)
+    rest = proc.communicate(timeout=120)[1]
+    assert proc.returncode == 130, seen + rest
+    manifest = json.loads((out / "manifest.json").read_text())
+    marked = {d["id"] for d in manifest["demos"] if d["done"]}
+    on_disk = {d["id"] for d in manifest["demos"] if (out / "demos" / d["id"]).exists() and is_done(out / "demos" / d["id"])}
+    assert len(marked) >= 3 and marked == on_disk and not manifest["complete"]
