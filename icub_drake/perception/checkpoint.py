@@ -2,14 +2,16 @@
 
 One file holds everything inference needs: the tensors of the model's state dict and, as safetensors
 string metadata, ``format`` (`FORMAT`), ``arch`` (a key of `networks.ARCHS`), ``normaliser`` (JSON of
-`data.Normaliser`) and ``training`` (JSON: seed, command, epochs, dataset, ...). safetensors holds no
-code, so loading a file from elsewhere executes nothing. `load_checkpoint` checks the file and names
-what is wrong: missing, truncated / not safetensors, another format, unknown architecture, or tensors
-that do not match the architecture.
+`data.Normaliser`), ``training`` (JSON: seed, command, epochs, dataset, ...) and ``tensors_sha256`` (the
+digest of the tensors, `tensors_digest`). safetensors holds no code, so loading a file from elsewhere
+executes nothing. `load_checkpoint` checks the file and names what is wrong: missing, truncated / not
+safetensors, another format, unknown architecture, an incomplete normaliser, tensors that do not match
+the architecture, are not finite or do not match their digest (a file changed after it was written).
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
 from pathlib import Path
 
@@ -34,8 +36,31 @@ def save_checkpoint(path, model: nn.Module, arch: Arch, normaliser: Normaliser, 
 
     tensors = {k: v.detach().to("cpu").contiguous() for k, v in model.state_dict().items()}
     meta = {"format": FORMAT, "arch": arch.name, "normaliser": json.dumps(normaliser.to_dict()),
-            "training": json.dumps(training)}
+            "training": json.dumps(training), "tensors_sha256": tensors_digest(tensors)}
     return write_atomic(path, save(tensors, metadata=meta))
+
+
+def tensors_digest(tensors: dict) -> str:
+    """sha256 over the tensors' names, dtypes, shapes and bytes, in name order."""
+    h = hashlib.sha256()
+    for name in sorted(tensors):
+        t = tensors[name].detach().to("cpu").contiguous()
+        h.update(f"{name}|{t.dtype}|{tuple(t.shape)}|".encode())
+        h.update(t.reshape(-1).view(torch.uint8).numpy().tobytes() if t.numel() else b"")
+    return h.hexdigest()
+
+
+def add_digest(path) -> Path:
+    """Rewrite a checkpoint written before digests with its `tensors_sha256` added (tensors unchanged)."""
+    from safetensors.torch import save
+
+    weights, _ = _read(path, tensors=True)
+    from safetensors import safe_open
+
+    with safe_open(str(path), framework="pt") as f:
+        meta = dict(f.metadata() or {})
+    meta["tensors_sha256"] = tensors_digest(weights)
+    return write_atomic(path, save(weights, metadata=meta))
 
 
 def read_metadata(path) -> dict:
@@ -68,9 +93,17 @@ def _read(path, tensors: bool):
         parsed = {"format": meta["format"], "arch": meta["arch"], "normaliser": json.loads(meta["normaliser"]),
                   "training": json.loads(meta.get("training", "{}"))}
         Normaliser.from_dict(parsed["normaliser"])
-    except (KeyError, TypeError, json.JSONDecodeError) as exc:
-        raise CheckpointError(f"checkpoint {path} has unreadable metadata ({exc!r}); expected JSON normaliser "
-                              f"with {list(Normaliser.__dataclass_fields__)}") from exc
+    except (KeyError, TypeError, ValueError) as exc:
+        raise CheckpointError(f"checkpoint {path} has unreadable metadata ({exc}); expected a JSON normaliser "
+                              f"with {list(Normaliser.__dataclass_fields__)}") from None
+    if weights is not None:
+        bad = [k for k, v in weights.items() if v.is_floating_point() and not torch.isfinite(v).all()]
+        if bad:
+            raise CheckpointError(f"checkpoint {path}: tensor {bad[0]!r} holds values that are not finite")
+        digest = meta.get("tensors_sha256")
+        if digest is not None and digest != tensors_digest(weights):
+            raise CheckpointError(f"checkpoint {path}: its tensors do not match the tensors_sha256 in its metadata "
+                                  f"(the file was changed after it was written)")
     return weights, parsed
 
 

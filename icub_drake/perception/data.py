@@ -158,7 +158,18 @@ class Normaliser:
 
     @classmethod
     def from_dict(cls, d: dict) -> "Normaliser":
-        return cls(**{k: np.asarray(d[k], dtype=np.float64) for k in cls.__dataclass_fields__})
+        """ValueError naming the field when one is missing, of the wrong length, not finite or a std ≤ 0."""
+        out = {}
+        for k in cls.__dataclass_fields__:
+            if not isinstance(d, dict) or d.get(k) is None:
+                raise ValueError(f"normaliser.{k} is missing")
+            v = np.asarray(d[k], dtype=np.float64)
+            n = 3 if k == "rgb_mean" else 6
+            if v.shape != (n,) or not np.all(np.isfinite(v)) or (k.endswith("_std") and np.any(v <= 0)):
+                raise ValueError(f"normaliser.{k} is {np.ravel(v)[:6].tolist()}; expected {n} finite values"
+                                 f"{' > 0' if k.endswith('_std') else ''}")
+            out[k] = v
+        return cls(**out)
 
     def targets(self, frames: np.ndarray) -> tuple[torch.Tensor, torch.Tensor]:
         """frames (N, 3, 3) -> normalised positions (N, 6), angles (N, 6), float32."""

@@ -50,3 +50,64 @@ def test_mismatched_weights_and_metadata_are_named(tiny_ckpt, tmp_path):
     with pytest.raises(CheckpointError, match=r"has arch 'resnet'; expected one of \['default', 'paper'\]"):
         load_checkpoint(wrong)
     assert set(ARCHS) == {"default", "paper"}
+
+
+def _rewrite(src, dst, change_weights=None, change_meta=None):
+    from safetensors import safe_open
+    from safetensors.torch import load, save_file
+
+    weights = load(src.read_bytes())
+    with safe_open(str(src), framework="pt") as f:
+        meta = dict(f.metadata())
+    if change_weights:
+        change_weights(weights)
+    if change_meta:
+        change_meta(meta)
+    save_file(weights, str(dst), metadata=meta)
+    return dst
+
+
+def test_a_checkpoint_changed_after_it_was_written_is_refused(tiny_ckpt, tmp_path):
+    key = "features.0.0.weight"
+
+    def flip(w):  # one bit of one weight: a finite, plausible value, caught only by the digest
+        w[key].view(-1)[7] = w[key].view(-1)[7] * 1.0001
+
+    bad = _rewrite(tiny_ckpt, tmp_path / "flipped.safetensors", change_weights=flip)
+    with pytest.raises(CheckpointError, match=r"flipped.safetensors: its tensors do not match the tensors_sha256"):
+        load_checkpoint(bad)
+
+    def nan(w):
+        w[key].view(-1)[0] = float("nan")
+
+    bad = _rewrite(tiny_ckpt, tmp_path / "nan.safetensors", change_weights=nan)
+    with pytest.raises(CheckpointError, match=rf"nan.safetensors: tensor '{key}' holds values that are not finite"):
+        load_checkpoint(bad)
+
+
+@pytest.mark.parametrize("field, value, message", [
+    ("pos_std", None, r"normaliser.pos_std is missing"),
+    ("pos_std", [0.0] * 6, r"normaliser.pos_std is \[0.0, .*\]; expected 6 finite values > 0"),
+    ("rgb_mean", [128.0, 128.0], r"normaliser.rgb_mean is \[128.0, 128.0\]; expected 3 finite values"),
+])
+def test_an_incomplete_normaliser_is_refused(tiny_ckpt, tmp_path, field, value, message):
+    def change(meta):
+        norm = json.loads(meta["normaliser"])
+        norm[field] = value
+        meta["normaliser"] = json.dumps(norm)
+
+    bad = _rewrite(tiny_ckpt, tmp_path / "norm.safetensors", change_meta=change)
+    with pytest.raises(CheckpointError, match=message):
+        load_checkpoint(bad)
+    with pytest.raises(CheckpointError, match=message):
+        read_metadata(bad)
+
+
+def test_the_shipped_checkpoint_carries_its_digest():
+    from safetensors import safe_open
+
+    from icub_drake.simulate import DEFAULT_CHECKPOINT
+
+    with safe_open(str(DEFAULT_CHECKPOINT), framework="pt") as f:
+        assert len(f.metadata()["tensors_sha256"]) == 64
+    load_checkpoint(DEFAULT_CHECKPOINT)
