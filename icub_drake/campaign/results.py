@@ -134,7 +134,8 @@ def _parse(name: str, text: str):
 
 def read_episodes(path: str | Path, cols: tuple[str, ...]) -> list[dict]:
     """The typed rows of the CSV at `path` ([] if it does not exist); a trailing partial line (no final
-    newline: a write cut short) is ignored. Raises ResultsError for another header or a malformed row."""
+    newline: a write cut short) is ignored. Raises ResultsError for another header, a malformed row or an
+    episode that two rows give."""
     path = Path(path)
     if not path.is_file():
         return []
@@ -146,7 +147,7 @@ def read_episodes(path: str | Path, cols: tuple[str, ...]) -> list[dict]:
     if header != cols:
         raise ResultsError(f"{path} has columns {list(header)}; expected {list(cols)} (another campaign's "
                            f"results, or a campaign with a different number of passes)")
-    rows = []
+    rows, first_line = [], {}
     for number, line in enumerate(lines[1:], start=2):
         cells = next(csv.reader([line]), [])
         if len(cells) != len(cols):
@@ -157,6 +158,11 @@ def read_episodes(path: str | Path, cols: tuple[str, ...]) -> list[dict]:
             raise ResultsError(f"{path} line {number}: {exc}") from None
         if row["status"] not in STATUSES:
             raise ResultsError(f"{path} line {number} has status {row['status']!r}; expected one of {STATUSES}")
+        k = key(row)
+        if k in first_line:  # a summary would count the episode twice
+            raise ResultsError(f"{path} line {number} repeats the episode {k} of line {first_line[k]}; "
+                               f"expected one row per task, condition and seed (remove one)")
+        first_line[k] = number
         rows.append(row)
     return rows
 

@@ -108,6 +108,12 @@ def test_reading_names_another_header_and_a_broken_row(tmp_path):
     path.write_text(",".join(results.columns(3)) + "\nwipe,cnn,0\n")
     with pytest.raises(results.ResultsError, match="line 2 has 3 fields; expected 16"):
         results.read_episodes(path, results.columns(3))
+    path.unlink()
+    cols = results.columns(3)
+    for seed in (0, 1, 0):  # a row pasted twice: a summary would count 3 episodes of a 2-episode campaign
+        results.append_row(path, results.row_from_metrics("wipe", "cnn", seed, fake_metrics("wipe", [0.5, 0.8, 0.97])), cols)
+    with pytest.raises(results.ResultsError, match=r"line 4 repeats the episode \('wipe', 'cnn', 0\) of line 2"):
+        results.read_episodes(path, cols)
 
 
 def synthetic_rows():
