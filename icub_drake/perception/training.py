@@ -201,7 +201,13 @@ def train(data: FrameData, arch_name: str, out, *, epochs: int | None = None, se
                 "command": command}
     resume = sidecar(out, ".resume.pt")
     if resume.exists():
-        state = torch.load(resume, map_location=dev, weights_only=True)
+        try:
+            state = torch.load(resume, map_location=dev, weights_only=True)
+            state["run_info"], state["model"]  # noqa: B018 (a readable file of another kind)
+        except Exception as exc:  # torch raises a different error for each way a file is broken
+            reason = (str(exc).splitlines() or [""])[0][:120]
+            raise ValueError(f"{resume} cannot be read as a resume file ({type(exc).__name__}: {reason}); "
+                             f"delete it to start the run over, or choose another --out") from None
         if json.loads(state["run_info"]) | {"command": ""} != run_info | {"command": ""}:
             raise ValueError(f"{resume} belongs to another run ({state['run_info']}); expected {json.dumps(run_info)}: "
                              f"delete it or choose another --out")

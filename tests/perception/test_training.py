@@ -42,6 +42,15 @@ def test_resume_file_of_another_run_is_refused(tiny_data, tmp_path):
         train(other, "default", out, epochs=2, seed=0, progress=False)
 
 
+@pytest.mark.parametrize("content", [b"", b"not a torch file", b"PK\x03\x04" + b"\x00" * 100])
+def test_a_corrupt_resume_file_is_one_line_naming_it(tiny_data, tmp_path, content):
+    out = tmp_path / "c.safetensors"
+    (tmp_path / "c.resume.pt").write_bytes(content)
+    with pytest.raises(ValueError, match=r"c.resume.pt cannot be read as a resume file \(.*\); delete it to start the run over"):
+        train(tiny_data, "default", out, epochs=1, seed=0, progress=False)
+    assert not out.exists()
+
+
 def test_augmentation_is_photometric_only():
     x = torch.zeros(4, 3, 8, 8)
     x[:, :, 2, 5] = 200.0  # one bright pixel: it must stay the brightest, where it was
