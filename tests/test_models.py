@@ -178,3 +178,34 @@ def test_a_lentil_under_the_pressed_sponge_goes_with_it(scenario):
     travel = 0.1 * 0.4
     moved = _lentil_under_a_pressed_sponge(scenario, 0.4, 0.1)
     assert moved >= 0.75 * travel, f"the lentil moved {moved * 1e3:.1f} mm of the sponge's {travel * 1e3:.0f} mm"
+
+
+def test_a_lentil_swept_over_the_edge_falls_into_the_bin_and_rests_on_its_floor(fresh_scenario):
+    """Pushed past the table's edge at 0.2 m/s, a lentil falls 15 cm into the bin, comes to rest on its floor
+    (no bounce out, no chatter) and stays there; at the bin's far right too."""
+    from pydrake.multibody.math import SpatialVelocity
+    from pydrake.systems.analysis import Simulator
+
+    from icub_drake.station import BIN_DEPTH, bin_inside, build_station
+
+    station = build_station(fresh_scenario, camera=False, lentils=2)
+    diagram, plant = station.diagram, station.plant
+    context = diagram.CreateDefaultContext()
+    diagram.GetInputPort("right_arm.position_commanded").FixValue(context, station.home_positions)
+    diagram.GetInputPort("right_arm.torque_feedforward").FixValue(context, np.zeros(7))
+    pc = plant.GetMyMutableContextFromRoot(context)
+    table_x, _, table_z = fresh_scenario.table.xyz
+    (x0, x1), (y0, y1) = bin_inside(fresh_scenario)
+    for body, y in zip(station.lentils, (0.22, y1 - 0.02)):
+        plant.SetFreeBodyPose(pc, body, RigidTransform([table_x + 0.0005, y, table_z + 0.001]))  # past the edge
+        plant.SetFreeBodySpatialVelocity(pc, body, SpatialVelocity(np.zeros(3), [0.2, 0.0, 0.0]))
+    simulator = Simulator(diagram, context)
+    floor_z = fresh_scenario.bin.xyz[2] - BIN_DEPTH
+    for t in (1.5, 3.0):
+        simulator.AdvanceTo(t)
+        for body in station.lentils:
+            p = plant.EvalBodyPoseInWorld(pc, body).translation()
+            v = plant.EvalBodySpatialVelocityInWorld(pc, body)
+            assert x0 < p[0] < x1 and y0 < p[1] < y1, p
+            assert p[2] == pytest.approx(floor_z + 0.001, abs=5e-4)
+            assert np.linalg.norm(v.translational()) < 1e-3 and np.linalg.norm(v.rotational()) < 0.1
