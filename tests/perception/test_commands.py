@@ -34,7 +34,8 @@ def test_train_then_evaluate(tiny_npz, tmp_path, capsys):
 
 def test_bad_arguments_are_one_line_errors(tiny_npz, tmp_path, capsys):
     assert main(["train", "--dataset", str(tiny_npz), "--out", str(tmp_path / "m.pt")]) == 2
-    assert "--out" in capsys.readouterr().err and "expected a path ending in .safetensors"
+    err = capsys.readouterr().err
+    assert "--out" in err and "expected a path ending in .safetensors" in err
     assert main(["evaluate-estimator", "--dataset", str(tiny_npz), "--ckpt", str(tmp_path / "none.safetensors")]) == 2
     assert "does not exist" in capsys.readouterr().err
     assert main(["train", "--dataset", str(tmp_path / "nothing"), "--out", str(tmp_path / "m.safetensors")]) == 2

@@ -17,7 +17,8 @@ def test_normaliser_round_trip_and_isotropic_scale(tiny_data):
     x = prepare_images(tiny_data.images, (160, 96), (96, 104, 104, 176))
     norm = Normaliser.fit(x, tiny_data.frames, isotropic=True, normalise_angles=False)
     assert np.all(norm.pos_std == norm.pos_std[0])  # one scale: a normalised distance is a distance in metres
-    np.testing.assert_allclose(norm.ang_mean, 0) and np.testing.assert_allclose(norm.ang_std, 1)
+    np.testing.assert_allclose(norm.ang_mean, 0)
+    np.testing.assert_allclose(norm.ang_std, 1)
     pos, ang = norm.targets(tiny_data.frames)
     np.testing.assert_allclose(norm.frames(pos.double().numpy(), ang.double().numpy()), tiny_data.frames, atol=1e-6)
     assert Normaliser.from_dict(norm.to_dict()).to_dict() == norm.to_dict()
