@@ -68,3 +68,19 @@ def test_paper_arch_trains_one_epoch_and_fits_its_task_head(tiny_data, tmp_path)
     model = load_checkpoint(out)[0]
     assert r["finished"] and np.isfinite(r["final_val"]["position_ame_m"])
     assert float(model.task_head.weight.abs().sum()) > 0  # fitted after training, not left at zero
+
+
+def test_training_lowers_the_position_error_on_the_set_it_fits(tmp_path):
+    """The frame error, measured by the evaluation (not by the loss the optimiser sees), falls over 20
+    epochs on 48 synthetic images: a sign error in the loss or a detached gradient would not."""
+    import csv
+
+    from conftest import synthetic_data
+
+    from icub_drake.perception.training import sidecar
+
+    out = tmp_path / "fit.safetensors"
+    train(synthetic_data(48, seed=1), "default", out, epochs=20, seed=0, progress=False, train_split="train",
+          val_split="train")
+    ame = [float(r["val_position_ame_m"]) for r in csv.DictReader(sidecar(out, ".curve.csv").open())]
+    assert ame[-1] < 0.8 * ame[0], ame
