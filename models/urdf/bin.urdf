@@ -2,10 +2,10 @@
 <!-- The garbage bin standing in the gap between the robot and the table, where swept lentils fall.
      Model frame: centre of the rim's top, axes as the robot root. Inside 6 cm (x) by 46 cm (y) by
      15 cm deep, 5 mm walls; the rim sits 1 cm below the table top so lentils drop in over the edge.
-     The default scenario puts it at y = 0.18, so it reaches 16 cm past the arm's reach on the right
-     (y = 0.25): a sweep pushes lentils along the edge to its right and they must fall in there too. -->
+     The default scenario puts it at y = 0.18, so its inside runs to y = 0.41, 15 cm past the arm's reach
+     on the right (y = 0.26): a sweep pushes lentils along the edge past the reach, and they fall in there. -->
 <robot name="bin" xmlns:drake="http://drake.mit.edu">
-  <material name="grey"><color rgba="0.35 0.47 0.40 1"/></material>
+  <material name="grey"><color rgba="0.35 0.37 0.40 1"/></material>
   <link name="bin">
     <!-- The bottom is 3 cm thick below the inside, so a falling lentil (1.7 m/s after 15 cm, 3.4 mm a
          2 ms step) cannot pass through it between two steps. -->
