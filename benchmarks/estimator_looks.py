@@ -52,7 +52,7 @@ def main() -> None:
         metrics = json.loads(metrics_path.read_text())
         images = looks(run)
         if not images:
-            raise SystemExit(f"{run}: no look_<k>.png (written by icub-drake simulate since session 6)")
+            raise SystemExit(f"{run}: no look_<k>.png (written by icub-drake simulate)")
         for k, image in images:
             p = [float(e.predict(image[None])["task_prob"][0, sweep]) for e in estimators]
             truth = metrics["task_true"]

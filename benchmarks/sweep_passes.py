@@ -59,7 +59,7 @@ def main(argv=None) -> int:
     def in_bin_mask(p):
         return lentil_places(p, scenario)[0]
 
-    fig, axes = plt.subplots(1, args.passes, figsize=(4.2 * args.passes, 3.6), squeeze=False)
+    fig, axes = plt.subplots(1, args.passes, figsize=(5.0 * args.passes, 3.4), squeeze=False)
     before = lentils()
     for k, ax in enumerate(axes[0]):
         metrics = run_pass(episode, simulator, k)
@@ -82,7 +82,7 @@ def main(argv=None) -> int:
             ax.plot(path[:, 1], path[:, 0], "b--", lw=1, label="planned path")
             ax.scatter(frames[:, 1], frames[:, 0], c=["r", "g", "b"], s=30, zorder=5, label="frames")
         ax.set_aspect("equal")
-        ax.set_xlim(-0.02, 0.32)
+        ax.set_xlim(-0.02, 0.42)
         ax.set_ylim(-0.31, -0.12)
         ax.set_xlabel("y (m)")
         ax.set_title(f"pass {k + 1}: {in_bin:.0%} in the bin", fontsize=9)

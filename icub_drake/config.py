@@ -242,6 +242,8 @@ class _UniqueKeyLoader(yaml.SafeLoader):
         seen = set()
         for key_node, _ in node.value:
             key = self.construct_object(key_node, deep=deep)
+            if not isinstance(key, (str, int, float, bool)) and key is not None:
+                raise ScenarioError(f"line {key_node.start_mark.line + 1}: key {key!r} is not a name")
             if key in seen:
                 raise ScenarioError(f"line {key_node.start_mark.line + 1}: key {key!r} appears twice in one mapping")
             seen.add(key)

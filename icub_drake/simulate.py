@@ -37,6 +37,8 @@ from icub_drake.systems.press_torque import SimulationDiverged
 DEFAULT_TPGMM = REPO_ROOT / "models" / "estimator" / "tpgmm.npz"
 DEFAULT_CHECKPOINT = REPO_ROOT / "models" / "estimator" / "default.safetensors"
 VIDEO_FPS = 10.0
+# What `_write_run` writes into a run folder: a reused folder is emptied of these, never mixed with a new run.
+RUN_FILES = ("metrics.json", "scenario.yaml", "dirt.json", "episode.mp4", "replay.html", "look_*.png", "pass_*.png")
 MAX_AUTO_PASSES = 6  # passes="auto" looks again until the table is clean or this many passes were made
 
 
@@ -109,14 +111,16 @@ def _pass_images(episode: Episode, context, scenario: Scenario) -> tuple[np.ndar
 
 def simulate_episode(scenario: Scenario, spec: DirtSpec, estimator, uses_dirt: bool, models: dict, *, passes=3,
                      out=None, seed: int = 0, video: bool = True, replay: bool = True, progress: bool = True,
-                     command: str = "", timing=None, skip_clean: bool = True, max_passes: int = MAX_AUTO_PASSES) -> dict:
+                     command: str = "", timing=None, skip_clean: bool = True, max_passes: int = MAX_AUTO_PASSES,
+                     replace=()) -> dict:
     """Simulate the dirt `spec`; write the run folder `out` (if given); return the metrics.
 
     passes: a number, or "auto": look again after each pass until the eye sees a clean table or
     `max_passes` passes were made. With a number, a look that sees a clean table skips its pass and the
     ones after it (recorded with ``skipped``: the arm rests and nothing moves); `skip_clean` False looks
     and cleans every pass whatever the image shows (the blind baseline). ``passes_used`` in the metrics
-    counts the passes the arm made."""
+    counts the passes the arm made. `replace`: an earlier run's files in `out`, removed just before this
+    run is written (so that a failure before then leaves them as they were)."""
     from pydrake.systems.analysis import Simulator
 
     auto = passes == "auto"
@@ -181,6 +185,8 @@ def simulate_episode(scenario: Scenario, spec: DirtSpec, estimator, uses_dirt: b
     metrics = _metrics(episode, records, status, sim_time, wall, seed, scenario, command)
     metrics["passes_requested"] = f"auto (at most {passes})" if auto else passes
     if out is not None:
+        for path in replace:
+            path.unlink(missing_ok=True)
         _write_run(out, metrics, images, clip, meshcat, episode, scenario, spec)
     return metrics
 

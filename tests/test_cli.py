@@ -87,10 +87,13 @@ def test_simulate_refuses_an_out_that_is_a_file_or_holds_an_earlier_run(tmp_path
     for name, text in earlier.items():
         _write(run / name, text)
     assert main([*args, "--out", str(run)]) == 2
-    assert "holds an earlier run (metrics.json); give --overwrite" in capsys.readouterr().err
+    assert "holds an earlier run (metrics.json, ...); give --overwrite" in capsys.readouterr().err
     assert all((run / name).read_text() == text for name, text in earlier.items())
-    # A bad input after --overwrite still loses nothing: the earlier run goes only once everything is checked.
+    # A bad input after --overwrite still loses nothing: the earlier run goes only when the new one is written.
     assert main([*args, "--overwrite", "--scenario", str(_write(tmp_path / "s.yaml", "")), "--out", str(run)]) == 2
+    assert all((run / name).read_text() == text for name, text in earlier.items())
+    elbow = _write(tmp_path / "elbow.yaml", "arm:\n  home_deg: [-95, 110, 0, 500, 0, 0, 0]\n")  # found at build
+    assert main([*args, "--overwrite", "--scenario", str(elbow), "--out", str(run)]) == 2
     assert all((run / name).read_text() == text for name, text in earlier.items())
     assert main([*args, "--overwrite", "--out", str(run)]) == 0
     assert not (run / "pass_3.png").exists() and (run / "pass_1.png").exists()  # never two runs mixed
@@ -133,7 +136,10 @@ def test_sigterm_stops_simulate_like_ctrl_c_with_a_valid_folder(tmp_path):
     seen = ""
     deadline = time.monotonic() + 120
     while "sim s" not in seen and time.monotonic() < deadline:  # the progress bar: the episode is running
-        seen += proc.stderr.read(1)
+        char = proc.stderr.read(1)
+        if not char:  # the command ended before it ran
+            break
+        seen += char
     proc.send_signal(signal.SIGTERM)
     rest = proc.communicate(timeout=120)[1]
     assert proc.returncode == 130, seen + rest
@@ -158,7 +164,10 @@ def test_sigterm_stops_demos_with_the_manifest_up_to_date(tmp_path):
     seen = ""
     deadline = time.monotonic() + 180
     while not re.search(r"demos:\s+\d+%\|[^|]*\|\s+[3-9]/40", seen) and time.monotonic() < deadline:
-        seen += proc.stderr.read(1)
+        char = proc.stderr.read(1)
+        if not char:
+            break
+        seen += char
     proc.send_signal(signal.SIGTERM)
     rest = proc.communicate(timeout=120)[1]
     assert proc.returncode == 130, seen + rest

@@ -145,7 +145,8 @@ def test_binned_lentils_lie_on_the_bins_bottom_in_the_eyes_view(scenario):
 
     # The data set's bin positions lie inside the default bin.
     (x0, x1), (y0, y1) = bin_inside(scenario)
-    assert x0 < BIN_INSIDE.x[0] < BIN_INSIDE.x[1] < x1 and y0 < BIN_INSIDE.y[0] < BIN_INSIDE.y[1] < y1
+    half = 0.0025  # a lentil's radius
+    assert [*BIN_INSIDE.x, *BIN_INSIDE.y] == pytest.approx([x0 + half, x1 - half, y0 + half, y1 - half], abs=1e-9)
     view = EyeView(scenario, lentil_pool=12)
     table = np.array([[-0.22, 0.12]])
     empty = view.render(DirtSpec("sweep", lentils=table)).astype(int)

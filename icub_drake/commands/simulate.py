@@ -26,20 +26,18 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="reuse a run folder that holds an earlier run (its files are removed first)")
 
 
-# What a run writes into its folder: a reused folder is emptied of these, never mixed with a new run.
-RUN_FILES = ("metrics.json", "scenario.yaml", "dirt.json", "episode.mp4", "replay.html", "look_*.png", "pass_*.png")
-
-
 def check_out(out: Path, overwrite: bool) -> list[Path]:
-    """Refuse an --out that is a file, or a folder holding an earlier run unless `overwrite`; returns that
-    run's files (only those), which the caller removes once every other input has been checked."""
+    """Refuse an --out that is a file, or a folder holding an earlier run's files unless `overwrite`;
+    returns those files (only those), which `simulate_episode` removes just before it writes the new run."""
+    from icub_drake.simulate import RUN_FILES
+
     if out.exists() and not out.is_dir():
         raise ValueError(f"--out {out} is a file; expected a run folder")
-    if not (out / "metrics.json").exists():
-        return []
-    if not overwrite:
-        raise ValueError(f"--out {out} holds an earlier run (metrics.json); give --overwrite to replace it, or another --out")
-    return [path for pattern in RUN_FILES for path in sorted(out.glob(pattern))]
+    earlier = [path for pattern in RUN_FILES for path in sorted(out.glob(pattern))]
+    if earlier and not overwrite:
+        raise ValueError(f"--out {out} holds an earlier run ({earlier[0].name}, ...); give --overwrite to replace it, "
+                         f"or another --out")
+    return earlier
 
 
 def run(args) -> int:
@@ -60,11 +58,9 @@ def run(args) -> int:
         spec = sample_dirt(np.random.default_rng(args.seed), args.task)
     models = load_models(args.tpgmm or DEFAULT_TPGMM)
     estimator, uses_dirt = make_estimator(args.frames, args.task, scenario, args.seed, args.checkpoint or DEFAULT_CHECKPOINT)
-    for path in earlier_run:
-        path.unlink()
     metrics = simulate_episode(scenario, spec, estimator, uses_dirt, models, passes=args.passes, out=args.out,
                                seed=args.seed, video=not args.no_video, replay=not args.no_replay,
-                               command=" ".join(["icub-drake", *sys.argv[1:]]))
+                               command=" ".join(["icub-drake", *sys.argv[1:]]), replace=earlier_run)
     print(summary_line(args.task, metrics))
     print(f"wrote {args.out}/metrics.json and the run folder")
     return 130 if metrics["status"] == "interrupted" else 0

@@ -61,13 +61,13 @@ UNCARRIED_DY = (0.012, 0.012)
 THINNED = 0.4
 THINNED_LEFT = (1, 8)  # lentils, inclusive
 # The lentils a pass takes off the table lie in the bin, and the eye sees part of its bottom below the
-# table's edge; the data set's images show an empty bin. Tried (session 6, not kept): the partly swept
+# table's edge; the data set's images show an empty bin. Tried and not kept: the partly swept
 # tables' lost lentils drawn in the bin (`bin_positions`): the network trained on it read the real looks of
 # 8 sweep episodes exactly as v5's did (15 of 24 right, `benchmarks/estimator_looks.py`), and the probes
 # with 15 lentils in the bin as without (`estimator_edge_piles.py --binned 15`: 88 and 90 of 96). Also
 # tried: half the sweep tables partly swept and 1–2 lentils on half the thinned ones: test task accuracy
 # 97.7 % (partly wiped tables read "sweep"), 19 of 30 real looks right (v5's network 21).
-BIN_INSIDE = Workspace(x=(-0.147, -0.093), y=(-0.047, 0.307))  # m: the default bin's inside less a lentil's half-width (tested)
+BIN_INSIDE = Workspace(x=(-0.1475, -0.0925), y=(-0.0475, 0.4075))  # m: the default bin's inside less a lentil's half-width (tested)
 BIN_DY = (0.01, 0.04)  # m, mean and sd of a binned lentil's y past the y it left the table at
 
 

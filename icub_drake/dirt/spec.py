@@ -32,8 +32,8 @@ LENTIL_DIAMETER = 0.005  # m (models/urdf/lentil.urdf)
 MAX_LENTILS = 150
 # Vertices over all strokes: the scribble is rasterised segment by segment (the sampler's have < 300).
 MAX_STROKE_POINTS = 20000
-# Below this the ink is not there: fainter than the fade the eye's clean-table check ignores, and
-# `ink_removed_fraction` divides by it.
+# Below this a scribble is not dirt: a hundredth of a pen line, far fainter than the eye's clean-table
+# check sees (it sees 0.08 of a line, not 0.05), so an episode on it would start "clean".
 MIN_INK_AMOUNT = 0.01
 
 

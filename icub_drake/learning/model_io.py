@@ -35,11 +35,18 @@ def load_tp_gmms(path, tasks=TASKS) -> tuple[dict, float | None]:
         missing = [k for k in keys if k not in arrays]
         if missing:
             raise ValueError(f"TP-GMM file {path} lacks {missing[0]!r}; expected {keys} for task {task!r}")
-        priors, means, covs = (np.asarray(arrays[k], float) for k in keys)
+        try:
+            priors, means, covs = (np.asarray(arrays[k], float) for k in keys)
+        except (TypeError, ValueError):
+            raise ValueError(f"TP-GMM file {path}: {task} arrays are not numbers (dtypes "
+                             f"{[str(arrays[k].dtype) for k in keys]})") from None
         models[task] = _model(path, task, priors, means, covs)
     frame_z = None
     if "frame_z" in arrays:
-        z = np.asarray(arrays["frame_z"], float)
+        try:
+            z = np.asarray(arrays["frame_z"], float)
+        except (TypeError, ValueError):
+            z = np.full(1, np.nan)
         if z.shape != () or not np.isfinite(z):
             raise ValueError(f"TP-GMM file {path}: frame_z is {z.ravel()[:4]} (shape {z.shape}); expected one finite "
                              f"height in metres")

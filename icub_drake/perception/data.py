@@ -163,7 +163,10 @@ class Normaliser:
         for k in cls.__dataclass_fields__:
             if not isinstance(d, dict) or d.get(k) is None:
                 raise ValueError(f"normaliser.{k} is missing")
-            v = np.asarray(d[k], dtype=np.float64)
+            try:
+                v = np.asarray(d[k], dtype=np.float64)
+            except (TypeError, ValueError):
+                raise ValueError(f"normaliser.{k} is {str(d[k])[:60]}; expected a list of numbers") from None
             n = 3 if k == "rgb_mean" else 6
             if v.shape != (n,) or not np.all(np.isfinite(v)) or (k.endswith("_std") and np.any(v <= 0)):
                 raise ValueError(f"normaliser.{k} is {np.ravel(v)[:6].tolist()}; expected {n} finite values"

@@ -70,7 +70,7 @@ def _rewrite(src, dst, change_weights=None, change_meta=None):
 def test_a_checkpoint_changed_after_it_was_written_is_refused(tiny_ckpt, tmp_path):
     key = "features.0.0.weight"
 
-    def flip(w):  # one bit of one weight: a finite, plausible value, caught only by the digest
+    def flip(w):  # one weight changed by 0.01 %: finite and plausible, caught only by the digest
         w[key].view(-1)[7] = w[key].view(-1)[7] * 1.0001
 
     bad = _rewrite(tiny_ckpt, tmp_path / "flipped.safetensors", change_weights=flip)

@@ -33,6 +33,7 @@ arm:
   - 0.0
   - 0.0
   gravity_compensation: true
+  joint_damping: []
 camera:
   width: 320
   height: 240
