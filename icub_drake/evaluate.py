@@ -293,6 +293,8 @@ def run_campaign(config: CampaignConfig, out, *, command: str = "", progress: bo
 
     validate(config)
     out = Path(out)
+    if out.exists() and not out.is_dir():
+        raise CampaignError(f"--out {out} is a file; expected a campaign folder")
     csv_path, json_path = out / "episodes.csv", out / "campaign.json"
     scenario = load_scenario(config.scenario)
     scenario_yaml = yaml.safe_dump(scenario_to_dict(scenario), sort_keys=False)

@@ -384,6 +384,13 @@ def test_bad_arguments_are_one_clean_line(tmp_path, capsys, extra, message):
     assert not (tmp_path / "c").exists()
 
 
+def test_an_out_that_is_a_file_is_refused(tmp_path, capsys):
+    (tmp_path / "c").write_text("mine")
+    assert evaluate(tmp_path, "--conditions", "truth") == 2
+    assert f"--out {tmp_path / 'c'} is a file; expected a campaign folder" in capsys.readouterr().err
+    assert (tmp_path / "c").read_text() == "mine"
+
+
 def test_a_tp_gmm_file_gmr_cannot_use_is_refused_before_any_episode(tmp_path, capsys):
     from icub_drake.simulate import DEFAULT_TPGMM
 
