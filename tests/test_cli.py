@@ -124,6 +124,7 @@ def test_train_never_replaces_a_checkpoint_that_is_not_its_own(tmp_path, capsys)
 
 def test_sigterm_stops_simulate_like_ctrl_c_with_a_valid_folder(tmp_path):
     import os
+    import re
     import signal
     import subprocess
     import sys
@@ -135,7 +136,8 @@ def test_sigterm_stops_simulate_like_ctrl_c_with_a_valid_folder(tmp_path):
                             env=os.environ | {"PYTHONWARNINGS": "ignore"})
     seen = ""
     deadline = time.monotonic() + 120
-    while "sim s" not in seen and time.monotonic() < deadline:  # the progress bar: the episode is running
+    # The progress bar past 0 simulated seconds: the episode is running (not still being built).
+    while not re.search(r"\b0\.[1-9]/[\d.]+ sim s|\b[1-9][\d.]*/[\d.]+ sim s", seen) and time.monotonic() < deadline:
         char = proc.stderr.read(1)
         if not char:  # the command ended before it ran
             break

@@ -288,8 +288,10 @@ def test_a_killed_campaign_resumes_with_only_the_remaining_episodes(tmp_path, ti
     cmd = [sys.executable, "-m", "icub_drake.cli", "evaluate", "--task", "wipe", "--episodes", "2", "--conditions",
            "truth,blind", "--passes", "1", "--timing", "short", "--tpgmm", tiny.tpgmm, "--workers", "1",
            "--out", str(out)]
-    # Its own session, signalled as a terminal's Ctrl-C signals the whole foreground group.
-    proc = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # Its own session, signalled as a terminal's Ctrl-C signals the whole foreground group. SIGINT as a
+    # terminal has it: a shell's background job (a CI runner's, say) starts with SIGINT ignored.
+    proc = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.monotonic() + 240
     while not ((out / "episodes.csv").is_file() and (out / "episodes.csv").read_text().count("\n") >= 2):
         assert proc.poll() is None and time.monotonic() < deadline, proc.stderr.read() if proc.poll() else "no row"
