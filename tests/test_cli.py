@@ -134,14 +134,8 @@ def test_sigterm_stops_simulate_like_ctrl_c_with_a_valid_folder(tmp_path):
     proc = subprocess.Popen([sys.executable, "-m", "icub_drake.cli", "simulate", "--task", "wipe", "--frames", "truth",
                              "--no-video", "--no-replay", "--out", str(out)], stderr=subprocess.PIPE, text=True,
                             env=os.environ | {"PYTHONWARNINGS": "ignore"})
-    seen = ""
-    deadline = time.monotonic() + 120
     # The progress bar past 0 simulated seconds: the episode is running (not still being built).
-    while not re.search(r"\b0\.[1-9]/[\d.]+ sim s|\b[1-9][\d.]*/[\d.]+ sim s", seen) and time.monotonic() < deadline:
-        char = proc.stderr.read(1)
-        if not char:  # the command ended before it ran
-            break
-        seen += char
+    seen = _stderr_until(proc, r"\b0\.[1-9]/[\d.]+ sim s|\b[1-9][\d.]*/[\d.]+ sim s", 120)
     proc.send_signal(signal.SIGTERM)
     rest = proc.communicate(timeout=120)[1]
     assert proc.returncode == 130, seen + rest
@@ -163,13 +157,7 @@ def test_sigterm_stops_demos_with_the_manifest_up_to_date(tmp_path):
     proc = subprocess.Popen([sys.executable, "-m", "icub_drake.cli", "demos", "--count", "40", "--seed", "0",
                              "--out", str(out), "--workers", "1"], stderr=subprocess.PIPE, text=True,
                             env=os.environ | {"PYTHONWARNINGS": "ignore"})
-    seen = ""
-    deadline = time.monotonic() + 180
-    while not re.search(r"demos:\s+\d+%\|[^|]*\|\s+[3-9]/40", seen) and time.monotonic() < deadline:
-        char = proc.stderr.read(1)
-        if not char:
-            break
-        seen += char
+    seen = _stderr_until(proc, r"demos:\s+\d+%\|[^|]*\|\s+[3-9]/40", 180)
     proc.send_signal(signal.SIGTERM)
     rest = proc.communicate(timeout=120)[1]
     assert proc.returncode == 130, seen + rest
@@ -177,3 +165,17 @@ def test_sigterm_stops_demos_with_the_manifest_up_to_date(tmp_path):
     marked = {d["id"] for d in manifest["demos"] if d["done"]}
     on_disk = {d["id"] for d in manifest["demos"] if (out / "demos" / d["id"]).exists() and is_done(out / "demos" / d["id"])}
     assert len(marked) >= 3 and marked == on_disk and not manifest["complete"]
+
+
+def _stderr_until(proc, pattern: str, timeout_s: float) -> str:
+    """What `proc` wrote to stderr until `pattern` appears in it, it ends, or `timeout_s` passes."""
+    import re
+    import time
+
+    seen, deadline = "", time.monotonic() + timeout_s
+    while not re.search(pattern, seen) and time.monotonic() < deadline:
+        char = proc.stderr.read(1)
+        if not char:  # the command ended
+            break
+        seen += char
+    return seen

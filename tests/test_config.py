@@ -18,6 +18,16 @@ def default_dict():
     return scenario_to_dict(load_scenario("default"))
 
 
+def default_with(path, value):
+    """default.yaml's data with the key at `path` (a tuple of keys) set to `value`."""
+    data = default_dict()
+    node = data
+    for key in path[:-1]:
+        node = node[key]
+    node[path[-1]] = value
+    return data
+
+
 def test_every_shipped_scenario_loads_and_builds():
     from icub_drake.station import build_station
 
@@ -57,13 +67,8 @@ def test_unknown_top_level_key_is_named():
     ],
 )
 def test_wrong_type_is_named(tmp_path, path, value, message):
-    data = default_dict()
-    node = data
-    for key in path[:-1]:
-        node = node[key]
-    node[path[-1]] = value
     with pytest.raises(ScenarioError, match=message):
-        load_scenario(write(tmp_path, data))
+        load_scenario(write(tmp_path, default_with(path, value)))
 
 
 def test_missing_model_file_is_named(tmp_path):
@@ -157,13 +162,8 @@ def test_the_dataclass_defaults_are_default_yaml():
     ],
 )
 def test_values_out_of_their_physical_range_are_named(tmp_path, path, value, message):
-    data = default_dict()
-    node = data
-    for key in path[:-1]:
-        node = node[key]
-    node[path[-1]] = value
     with pytest.raises(ScenarioError, match=message):
-        load_scenario(write(tmp_path, data))
+        load_scenario(write(tmp_path, default_with(path, value)))
 
 
 def test_an_empty_file_and_a_repeated_key_are_refused(tmp_path):
