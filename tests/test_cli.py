@@ -124,7 +124,6 @@ def test_train_never_replaces_a_checkpoint_that_is_not_its_own(tmp_path, capsys)
 
 def test_sigterm_stops_simulate_like_ctrl_c_with_a_valid_folder(tmp_path):
     import os
-    import re
     import signal
     import subprocess
     import sys
@@ -145,7 +144,6 @@ def test_sigterm_stops_simulate_like_ctrl_c_with_a_valid_folder(tmp_path):
 
 def test_sigterm_stops_demos_with_the_manifest_up_to_date(tmp_path):
     import os
-    import re
     import signal
     import subprocess
     import sys
