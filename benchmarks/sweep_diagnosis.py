@@ -33,22 +33,20 @@ def parse_seeds(text: str) -> list[int]:
         raise SystemExit(f"--seeds: expected 'A-B' or 'A,B,…' with integers, got {text!r}") from None
 
 
-def first_pass(seed: int, tpgmm=None, watch=None, scenario: str = "default") -> dict:
-    """One pass of the sweep dirt of `seed` with the teacher's frames and the TP-GMMs `tpgmm` (default: the
-    shipped ones; a path, or the models themselves as {"wipe": ..., "sweep": ...}), in `scenario` (a name
-    or a YAML path). Returns the episode, its context, the scenario, the lentil positions (n, 3) before
-    and after, `on_table` (n,) bool and the pass's `metrics` (`run_pass`). `watch(episode, context)`, if
-    given, returns the `on_sample(t)` that `run_pass` calls as the pass runs. A pass whose physics blows
-    up raises RuntimeError (`episode.watch_for_divergence`) instead of aborting the process."""
+def sweep_episode(seed: int, frames: str = "truth", tpgmm=None, scenario: str = "default"):
+    """The initialised sweep episode of `seed` (its sampled dirt, `frames` "truth" or "cnn", the TP-GMMs
+    `tpgmm` as in `first_pass`, `scenario` a name or a YAML path): (episode, simulator, its context, the
+    scenario, lentils() → the lentil positions (n, 3) now). A pass whose physics blows up raises
+    RuntimeError (`episode.watch_for_divergence`)."""
     from pydrake.systems.analysis import Simulator
 
     from icub_drake.config import load_scenario
     from icub_drake.dirt.sampling import sample_dirt
-    from icub_drake.episode import build_episode, run_pass, watch_for_divergence
+    from icub_drake.episode import build_episode, watch_for_divergence
     from icub_drake.simulate import load_models, make_estimator
 
     scenario = load_scenario(scenario)
-    estimator, uses_dirt = make_estimator("truth", "sweep", scenario, seed)
+    estimator, uses_dirt = make_estimator(frames, "sweep", scenario, seed)
     models = tpgmm if isinstance(tpgmm, dict) else (load_models() if tpgmm is None else load_models(tpgmm))
     episode = build_episode(scenario, sample_dirt(np.random.default_rng(seed), "sweep"), estimator, models,
                             uses_dirt=uses_dirt)
@@ -61,6 +59,19 @@ def first_pass(seed: int, tpgmm=None, watch=None, scenario: str = "default") -> 
         poses = episode.diagram.GetOutputPort("plant.body_poses").Eval(context)
         return np.array([poses[int(b.index())].translation() for b in episode.station.lentils])
 
+    return episode, simulator, context, scenario, lentils
+
+
+def first_pass(seed: int, tpgmm=None, watch=None, scenario: str = "default") -> dict:
+    """One pass of the sweep dirt of `seed` with the teacher's frames and the TP-GMMs `tpgmm` (default: the
+    shipped ones; a path, or the models themselves as {"wipe": ..., "sweep": ...}), in `scenario` (a name
+    or a YAML path). Returns the episode, its context, the scenario, the lentil positions (n, 3) before
+    and after, `on_table` (n,) bool and the pass's `metrics` (`run_pass`). `watch(episode, context)`, if
+    given, returns the `on_sample(t)` that `run_pass` calls as the pass runs. A pass whose physics blows
+    up raises RuntimeError (`episode.watch_for_divergence`) instead of aborting the process."""
+    from icub_drake.episode import run_pass
+
+    episode, simulator, context, scenario, lentils = sweep_episode(seed, "truth", tpgmm, scenario)
     before = lentils()
     metrics = run_pass(episode, simulator, 0, on_sample=watch(episode, context) if watch else None)
     after = lentils()

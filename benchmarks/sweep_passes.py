@@ -30,28 +30,12 @@ def main(argv=None) -> int:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from pydrake.systems.analysis import Simulator
-
-    from icub_drake.config import load_scenario
     from icub_drake.demonstrations.teacher import TABLE_EDGE_X
-    from icub_drake.dirt.sampling import sample_dirt
-    from icub_drake.episode import build_episode, lentil_fractions, lentil_places, run_pass, watch_for_divergence
+    from icub_drake.episode import lentil_fractions, lentil_places, run_pass
     from icub_drake.io import write_atomic
-    from icub_drake.simulate import load_models, make_estimator
+    from sweep_diagnosis import sweep_episode  # benchmarks/ is the script's directory, first on sys.path
 
-    scenario = load_scenario(args.scenario)
-    z = scenario.table.xyz[2]
-    estimator, uses_dirt = make_estimator(args.frames, "sweep", scenario, args.seed)
-    episode = build_episode(scenario, sample_dirt(np.random.default_rng(args.seed), "sweep"), estimator,
-                            load_models(), uses_dirt=uses_dirt)
-    simulator = Simulator(episode.diagram, episode.context)
-    watch_for_divergence(episode, simulator)
-    context = simulator.get_mutable_context()
-    simulator.Initialize()
-
-    def lentils():
-        poses = episode.diagram.GetOutputPort("plant.body_poses").Eval(context)
-        return np.array([poses[int(b.index())].translation() for b in episode.station.lentils])
+    episode, simulator, context, scenario, lentils = sweep_episode(args.seed, args.frames, scenario=args.scenario)
 
     def on_table(p):
         return lentil_places(p, scenario)[1]
