@@ -1,5 +1,12 @@
-"""TP-GMM against the figures pbdlib-matlab's demo_TPGMR01 produces on its Data02 (reference README)."""
+"""TP-GMM against the figures pbdlib-matlab's demo_TPGMR01 produces on its Data02 set.
 
+pbdlib-matlab (GPL-3) is not redistributed here: set ``PBDLIB_DATA02`` to an ``.npz`` made from its
+``demos/data/Data02.mat`` (arrays ``X`` (4, 200, 3), ``A`` (4, 2, 3, 3), ``b`` (4, 2, 3); docs/system.md
+says how) and these tests run; without it they skip. The expected figures are pbdlib-matlab's own,
+run under Octave 7.3.
+"""
+
+import os
 from pathlib import Path
 
 import numpy as np
@@ -8,7 +15,7 @@ import pytest
 from icub_drake.learning.metrics import trajectory_error
 from icub_drake.learning.tp_gmm import TaskParameterizedGMM
 
-REFERENCE = Path(__file__).resolve().parents[2].parent / "shared" / "reference" / "pbdlib_data02.npz"
+REFERENCE = Path(os.environ.get("PBDLIB_DATA02", "pbdlib_data02.npz"))
 # pbdlib scales time by 0.1 before anything else; our model takes time as given.
 TIME_SCALE = 0.1
 ATOL = 1e-5
@@ -16,8 +23,10 @@ ATOL = 1e-5
 
 @pytest.fixture(scope="module")
 def data02():
-    if not REFERENCE.exists():
-        pytest.skip(f"reference data {REFERENCE} absent (../shared is not checked out next to the repo)")
+    if "PBDLIB_DATA02" not in os.environ:
+        pytest.skip("PBDLIB_DATA02 is not set (the path of pbdlib-matlab's Data02 as .npz)")
+    if not REFERENCE.is_file():
+        pytest.fail(f"PBDLIB_DATA02={REFERENCE} is not a file")
     d = np.load(REFERENCE)
     X = d["X"].copy()
     X[..., 0] *= TIME_SCALE
