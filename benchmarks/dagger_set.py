@@ -2,6 +2,7 @@
 
     .venv/bin/python benchmarks/dagger_set.py --dataset datasets/icub1000 --looks runs/shadow \
         --hold-out 1030-1039 --repeat 3 --out runs/dagger/set.npz
+    .venv/bin/python benchmarks/dagger_set.py --dataset datasets/new --looks-from runs/dagger/set.npz ...
     .venv/bin/icub-drake train --dataset runs/dagger/set.npz --arch default --out runs/dagger/default.safetensors \
         --epochs 40 --seed 0 --threads 2
 
@@ -65,10 +66,25 @@ def later_looks(folder: Path, hold_out: set[int]) -> tuple[list[np.ndarray], lis
     return images, tasks, frames, held
 
 
+def looks_of_set(path: Path) -> tuple[list[np.ndarray], list[int], list[np.ndarray]]:
+    """(images, task indices, frames) of the later looks an earlier set of this script holds: the entries
+    past its data set's demonstrations (those in neither its train nor its test split)."""
+    from icub_drake.perception.data import load_npz
+
+    earlier = load_npz(path)
+    n = len(earlier.splits["train"]) + len(earlier.splits["test"])
+    if len(earlier) <= n:
+        raise SystemExit(f"--looks-from {path}: no later looks in it ({len(earlier)} entries, {n} demonstrations)")
+    idx = range(n, len(earlier))
+    return [earlier.images[i] for i in idx], [int(earlier.tasks[i]) for i in idx], [earlier.frames[i] for i in idx]
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--dataset", type=Path, required=True)
-    ap.add_argument("--looks", type=Path, action="append", required=True, help="estimator_shadow.py --out folder (repeatable)")
+    ap.add_argument("--looks", type=Path, action="append", default=[], help="estimator_shadow.py --out folder (repeatable)")
+    ap.add_argument("--looks-from", type=Path, action="append", default=[],
+                    help="an earlier set this script wrote: its later looks, as labelled then (repeatable)")
     ap.add_argument("--hold-out", default="", help="seeds whose looks stay out (to score the result on them)")
     ap.add_argument("--repeat", type=int, default=3, help="times each look enters the fit split")
     ap.add_argument("--out", type=Path, required=True)
@@ -88,8 +104,13 @@ def main(argv=None) -> int:
         tasks += t
         frames += f
         held += h
+    for path in args.looks_from:
+        i, t, f = looks_of_set(path)
+        images += i
+        tasks += t
+        frames += f
     if not images:
-        raise SystemExit(f"no labelled later looks in {[str(f) for f in args.looks]}")
+        raise SystemExit(f"no labelled later looks in {[str(f) for f in args.looks + args.looks_from]}")
     n = len(data)
     added = np.arange(n, n + len(images))
     splits = dict(data.splits)

@@ -33,23 +33,24 @@ def parse_seeds(text: str) -> list[int]:
         raise SystemExit(f"--seeds: expected 'A-B' or 'A,B,…' with integers, got {text!r}") from None
 
 
-def sweep_episode(seed: int, frames: str = "truth", tpgmm=None, scenario: str = "default"):
-    """The initialised sweep episode of `seed` (its sampled dirt, `frames` "truth" or "cnn", the TP-GMMs
-    `tpgmm` as in `first_pass`, `scenario` a name or a YAML path): (episode, simulator, its context, the
+def sweep_episode(seed: int, frames: str = "truth", tpgmm=None, scenario: str = "default", dirt=None):
+    """The initialised sweep episode of `seed` (its sampled dirt, or the dirt spec file `dirt`; `frames`
+    "truth" or "cnn", the TP-GMMs `tpgmm` as in `first_pass`, `scenario` a name or a YAML path): (episode, simulator, its context, the
     scenario, lentils() → the lentil positions (n, 3) now). A pass whose physics blows up raises
     RuntimeError (`episode.watch_for_divergence`)."""
     from pydrake.systems.analysis import Simulator
 
     from icub_drake.config import load_scenario
     from icub_drake.dirt.sampling import sample_dirt
+    from icub_drake.dirt.spec import load_dirt_spec
     from icub_drake.episode import build_episode, watch_for_divergence
     from icub_drake.simulate import load_models, make_estimator
 
     scenario = load_scenario(scenario)
     estimator, uses_dirt = make_estimator(frames, "sweep", scenario, seed)
     models = tpgmm if isinstance(tpgmm, dict) else (load_models() if tpgmm is None else load_models(tpgmm))
-    episode = build_episode(scenario, sample_dirt(np.random.default_rng(seed), "sweep"), estimator, models,
-                            uses_dirt=uses_dirt)
+    spec = sample_dirt(np.random.default_rng(seed), "sweep") if dirt is None else load_dirt_spec(dirt)
+    episode = build_episode(scenario, spec, estimator, models, uses_dirt=uses_dirt)
     simulator = Simulator(episode.diagram, episode.context)
     watch_for_divergence(episode, simulator)
     context = simulator.get_mutable_context()

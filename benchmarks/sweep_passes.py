@@ -3,8 +3,8 @@ table after it, the pass's planned path and frames — where the lentils that ne
 
     .venv/bin/python benchmarks/sweep_passes.py --seed 5003 --frames truth --out /tmp/sweep_5003.png
 
-The sweep dirt `sample_dirt(default_rng(seed), "sweep")` (as `icub-drake simulate --task sweep --seed S`),
-the shipped TP-GMMs, `--frames` truth (the teacher's) or cnn (the shipped estimator), `--passes` passes
+The sweep dirt `sample_dirt(default_rng(seed), "sweep")` (as `icub-drake simulate --task sweep --seed S`)
+or the dirt spec `--dirt FILE`, the shipped TP-GMMs, `--frames` truth (the teacher's) or cnn (the shipped estimator), `--passes` passes
 (default 3), in `--scenario` (default: the default one). Prints, per pass, the fraction in the bin and the lentils left on the table (x, y, and whether
 the pass moved them) and those knocked off it. ~30 s a pass.
 """
@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import warnings
+from pathlib import Path
 
 import numpy as np
 
@@ -23,6 +24,7 @@ def main(argv=None) -> int:
     ap.add_argument("--frames", choices=("truth", "cnn"), default="truth")
     ap.add_argument("--passes", type=int, default=3)
     ap.add_argument("--scenario", default="default", help="a scenario name or YAML path")
+    ap.add_argument("--dirt", default=None, help="a dirt spec file instead of the seed's sampled dirt")
     ap.add_argument("--out", required=True, help="PNG to write")
     args = ap.parse_args(argv)
     warnings.filterwarnings("ignore")
@@ -35,7 +37,7 @@ def main(argv=None) -> int:
     from icub_drake.io import write_atomic
     from sweep_diagnosis import sweep_episode  # benchmarks/ is the script's directory, first on sys.path
 
-    episode, simulator, context, scenario, lentils = sweep_episode(args.seed, args.frames, scenario=args.scenario)
+    episode, simulator, context, scenario, lentils = sweep_episode(args.seed, args.frames, scenario=args.scenario, dirt=args.dirt)
 
     def on_table(p):
         return lentil_places(p, scenario)[1]
@@ -73,7 +75,8 @@ def main(argv=None) -> int:
         before = after
     axes[0][0].set_ylabel("x (m), towards the robot")
     axes[0][0].legend(fontsize=6, loc="lower left")
-    fig.suptitle(f"sweep seed {args.seed}, {args.frames} frames", fontsize=10)
+    what = Path(args.dirt).stem if args.dirt else f"seed {args.seed}"
+    fig.suptitle(f"sweep {what}, {args.frames} frames", fontsize=10)
     fig.tight_layout()
     import io
 

@@ -27,7 +27,7 @@ import numpy as np
 
 from icub_drake.io import sha256_file, write_atomic, write_png
 
-FORMAT = "icub_drake demonstrations v6"
+FORMAT = "icub_drake demonstrations v7"
 ARRAYS = {"times": 1, "X_hand": 7, "p_face": 3, "q": 7, "p_desired": 3, "phase": 1, "yaw": 1}
 # Of the demos, this many start from a partly cleaned table (`dirt.partial`): the robot looks again before
 # passes 2 and 3 and must read what an earlier pass left.
@@ -122,6 +122,7 @@ class DemoMaker:
             "duration_s": round(float(rec.times[-1]), 6), "n_samples": len(rec.times),
             "tracking_error_m": round(rec.tracking_error, 7),
             "partly_cleaned": bool(spec.meta.get("partly_cleaned", False)),
+            "layout": spec.meta.get("layout"),  # a sweep's lentil layout (dirt.sampling.LENTIL_LAYOUTS)
             "attempts": len(failures) + 1, "failures": failures, "speed_scale": scale,
             "teacher": {k: (_r(v) if isinstance(v, (list, np.ndarray)) else (round(v, 6) if isinstance(v, float) else v))
                         for k, v in plan.params.items()},

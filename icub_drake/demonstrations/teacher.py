@@ -370,6 +370,9 @@ DROP_Y = (0.20, 0.25)
 # sponge's long side, turned by 30-45° at the edge, lies across the stroke (a straight stroke slides the
 # lentils along it and off its right end).
 HEADINGS = np.deg2rad(np.linspace(20.0, 65.0, 19))
+# A lentil near either end of the sponge's long side slides off that end instead of being pushed (the
+# side is inclined to the stroke): the swath a stroke counts on is the sponge's reach less this margin.
+SWATH_MARGIN = 0.02
 
 
 def sweep_line(lentils) -> tuple[np.ndarray, float, float, np.ndarray]:
@@ -387,7 +390,7 @@ def sweep_line(lentils) -> tuple[np.ndarray, float, float, np.ndarray]:
         counts, halves, masks = [], [], []
         for h in HEADINGS:
             u, w = np.array([np.cos(h), np.sin(h)]), np.array([-np.sin(h), np.cos(h)])
-            half = sponge_reach(w)
+            half = sponge_reach(w) - SWATH_MARGIN
             d = lentils - drop
             mask = (d @ u < 0) & (np.abs(d @ w) <= half)
             counts.append(int(mask.sum()))

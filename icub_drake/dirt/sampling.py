@@ -1,4 +1,4 @@
-"""Random dirt from a seed: marker scribbles and lentil clusters, always inside the cleanable workspace."""
+"""Random dirt from a seed: marker scribbles and lentil layouts, always inside the cleanable workspace."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import numpy as np
 
 from icub_drake.dirt.spec import LENTIL_DIAMETER, WORKSPACE, DirtSpec, Scribble, Workspace
 
-__all__ = ["LENTIL_DIAMETER", "has_room", "sample_dirt", "sample_lentils", "sample_scribble"]
+__all__ = ["LENTIL_DIAMETER", "LENTIL_LAYOUTS", "has_room", "sample_dirt", "sample_lentils", "sample_scribble"]
 _STEP = 0.002  # m between stroke vertices
 
 
@@ -56,12 +56,34 @@ def has_room(placed, p) -> bool:
     return not placed or float(np.min(np.linalg.norm(np.asarray(placed) - p, axis=1))) >= LENTIL_DIAMETER * 1.05
 
 
-def sample_lentils(rng: np.random.Generator, workspace: Workspace = WORKSPACE) -> DirtSpec:
-    """20–60 lentils in 1–3 clusters (Gaussian, 0.8–2.5 cm spread), never overlapping, inside the workspace."""
+# What people leave on a table, and what a pass leaves: the shares of the lentil layouts `sample_lentils`
+# draws. Compact clusters alone taught the network nothing else: it read four small groups in the
+# workspace's corners "wipe" and aimed between two clusters far apart (docs/2026-12-17-tables-unlike-the-sampler.md).
+LENTIL_LAYOUTS = {"clusters": 0.5, "apart": 0.15, "groups": 0.15, "strays": 0.1, "line": 0.1}
+
+
+def _place(rng: np.random.Generator, n: int, draw, workspace: Workspace, placed=None) -> list[np.ndarray]:
+    """Up to `n` lentils from `draw()` (2,) that fall inside `workspace` and clear each other; gives up
+    quietly after 50 tries per lentil (a layout pressed into a corner holds fewer)."""
+    placed = [] if placed is None else placed
+    for _ in range(50 * n):
+        if len(placed) >= n:
+            break
+        p = draw()
+        if workspace.contains(p)[0] and has_room(placed, p):
+            placed.append(p)
+    return placed
+
+
+def _uniform(rng, workspace: Workspace) -> np.ndarray:
+    return np.array([rng.uniform(*workspace.x), rng.uniform(*workspace.y)])
+
+
+def _clusters(rng, workspace: Workspace) -> list[np.ndarray]:
+    """20–60 lentils in 1–3 Gaussian clusters (0.8–2.5 cm spread) near each other, as a handful dropped."""
     n_lentils = int(rng.integers(20, 61))
     n_clusters = int(rng.integers(1, 4))
-    # Clusters near each other, as a handful dropped on the table.
-    main = np.array([rng.uniform(*workspace.x), rng.uniform(*workspace.y)])
+    main = _uniform(rng, workspace)
     centers = [main] + [main + rng.normal(0, 0.03, 2) for _ in range(n_clusters - 1)]
     spreads = rng.uniform(0.008, 0.025, n_clusters)
     placed: list[np.ndarray] = []
@@ -73,11 +95,92 @@ def sample_lentils(rng: np.random.Generator, workspace: Workspace = WORKSPACE) -
             attempts = 0
         k = rng.integers(n_clusters)
         p = centers[k] + rng.normal(0, spreads[k], 2)
-        if not workspace.contains(p)[0]:
-            continue
-        if has_room(placed, p):
+        if workspace.contains(p)[0] and has_room(placed, p):
             placed.append(p)
-    return DirtSpec("sweep", lentils=np.array(placed))
+    return placed
+
+
+def _apart(rng, workspace: Workspace) -> list[np.ndarray]:
+    """Two clusters of 8–25 lentils (0.5–1.5 cm spread) at least 10 cm apart."""
+    a = _uniform(rng, workspace)
+    for _ in range(100):
+        b = _uniform(rng, workspace)
+        if np.linalg.norm(b - a) >= 0.10:
+            break
+    placed: list[np.ndarray] = []
+    for c in (a, b):
+        spread = rng.uniform(0.005, 0.015)
+        _place(rng, len(placed) + int(rng.integers(8, 26)), lambda c=c, s=spread: c + rng.normal(0, s, 2), workspace, placed)
+    return placed
+
+
+def _groups(rng, workspace: Workspace) -> list[np.ndarray]:
+    """2–4 small groups of 3–8 lentils (0.3–1 cm spread), each near a corner of the workspace half the time."""
+    placed: list[np.ndarray] = []
+    corners = [np.array([x, y]) for x in workspace.x for y in workspace.y]
+    for _ in range(int(rng.integers(2, 5))):
+        if rng.random() < 0.5:
+            c = corners[rng.integers(4)] + rng.uniform(-0.015, 0.015, 2)
+            c = np.clip(c, [workspace.x[0] + 0.005, workspace.y[0] + 0.005], [workspace.x[1] - 0.005, workspace.y[1] - 0.005])
+        else:
+            c = _uniform(rng, workspace)
+        spread = rng.uniform(0.003, 0.01)
+        _place(rng, len(placed) + int(rng.integers(3, 9)), lambda c=c, s=spread: c + rng.normal(0, s, 2), workspace, placed)
+    return placed
+
+
+def _strays(rng, workspace: Workspace) -> list[np.ndarray]:
+    """8–25 lentils scattered singly, at least 1.5 cm apart, over 40–100 % of the workspace's extent."""
+    fx, fy = rng.uniform(0.4, 1.0, 2)
+    wx, wy = fx * (workspace.x[1] - workspace.x[0]), fy * (workspace.y[1] - workspace.y[0])
+    x0, y0 = rng.uniform(workspace.x[0], workspace.x[1] - wx), rng.uniform(workspace.y[0], workspace.y[1] - wy)
+    sub = Workspace(x=(x0, x0 + wx), y=(y0, y0 + wy))
+    placed: list[np.ndarray] = []
+    n = int(rng.integers(8, 26))
+    for _ in range(50 * n):
+        if len(placed) >= n:
+            break
+        p = _uniform(rng, sub)
+        if not placed or np.min(np.linalg.norm(np.asarray(placed) - p, axis=1)) >= 0.015:
+            placed.append(p)
+    return placed
+
+
+def _line(rng, workspace: Workspace) -> list[np.ndarray]:
+    """Up to 30 lentils along a segment in any direction, 8–22 cm long where the workspace holds it, 1 mm of
+    scatter."""
+    h = rng.uniform(0, np.pi)
+    u = np.array([np.cos(h), np.sin(h)])
+    m = 0.004  # the scatter keeps the line inside
+    size = np.array([workspace.x[1] - workspace.x[0], workspace.y[1] - workspace.y[0]]) - 2 * m
+    # As long as drawn, but no longer than the workspace holds in that direction.
+    length = min(rng.uniform(0.08, 0.22), float(np.min(size / np.maximum(np.abs(u), 1e-9))))
+    half = 0.5 * length * np.abs(u) + m
+    c = np.array([rng.uniform(workspace.x[0] + half[0], workspace.x[1] - half[0]),
+                  rng.uniform(workspace.y[0] + half[1], workspace.y[1] - half[1])])
+    n = min(int(rng.integers(10, 31)), int(length / (1.5 * LENTIL_DIAMETER)) + 1)  # a short line holds fewer
+    placed: list[np.ndarray] = []
+    for t in np.linspace(-0.5, 0.5, n):
+        p = c + t * length * u + rng.normal(0, 0.001, 2)
+        if workspace.contains(p)[0] and has_room(placed, p):
+            placed.append(p)
+    return placed
+
+
+_LAYOUT_MAKERS = {"clusters": _clusters, "apart": _apart, "groups": _groups, "strays": _strays, "line": _line}
+
+
+def sample_lentils(rng: np.random.Generator, workspace: Workspace = WORKSPACE, layout: str | None = None) -> DirtSpec:
+    """Lentils inside the workspace, never overlapping, in one of `LENTIL_LAYOUTS` (drawn with its share
+    unless `layout` names one): clusters, two clusters apart, small groups, strays or a line.
+    The layout's name is kept in ``spec.meta["layout"]``."""
+    if layout is None:
+        names = list(LENTIL_LAYOUTS)
+        layout = names[int(rng.choice(len(names), p=list(LENTIL_LAYOUTS.values())))]
+    if layout not in _LAYOUT_MAKERS:
+        raise ValueError(f"layout must be one of {sorted(_LAYOUT_MAKERS)}, got {layout!r}")
+    placed = _LAYOUT_MAKERS[layout](rng, workspace)
+    return DirtSpec("sweep", lentils=np.array(placed), meta={"layout": layout})
 
 
 def sample_dirt(rng: np.random.Generator, task: str, workspace: Workspace = WORKSPACE) -> DirtSpec:

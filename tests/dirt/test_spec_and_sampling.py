@@ -5,7 +5,7 @@ import pytest
 
 from icub_drake.dirt.ink import CELL, InkGrid, rasterize
 from icub_drake.dirt.partial import BIN_INSIDE, MIN_LEFT, PILE_X, THINNED_LEFT, bin_positions, partly_cleaned
-from icub_drake.dirt.sampling import LENTIL_DIAMETER, sample_dirt, sample_lentils, sample_scribble
+from icub_drake.dirt.sampling import LENTIL_DIAMETER, LENTIL_LAYOUTS, sample_dirt, sample_lentils, sample_scribble
 from icub_drake.dirt.spec import PUSHED_X_MAX, PUSHED_Y_MAX, WORKSPACE, DirtSpec, DirtSpecError, Scribble, dirt_from_dict, load_dirt_spec, save_dirt_spec
 
 
@@ -87,14 +87,52 @@ def test_scribbles_are_inside_the_workspace_and_pen_sized():
         assert all(0.025 <= length <= 0.205 for length in lengths)
 
 
-def test_lentils_are_inside_separate_and_counted():
+@pytest.mark.parametrize("layout", sorted(LENTIL_LAYOUTS))
+def test_lentils_are_inside_separate_and_counted(layout):
     rng = np.random.default_rng(1)
     for _ in range(30):
-        spec = sample_lentils(rng)
-        assert 20 <= len(spec.lentils) <= 60
+        spec = sample_lentils(rng, layout=layout)
+        assert spec.meta["layout"] == layout
+        assert 6 <= len(spec.lentils) <= 60
         assert WORKSPACE.contains(spec.lentils).all()
         gaps = np.linalg.norm(spec.lentils[:, None] - spec.lentils[None], axis=-1) + np.eye(len(spec.lentils))
         assert gaps.min() >= LENTIL_DIAMETER
+        dirt_from_dict(spec.to_dict())  # a valid spec
+
+
+def test_the_layouts_are_what_they_say():
+    rng = np.random.default_rng(2)
+    for _ in range(20):
+        apart = sample_lentils(rng, layout="apart").lentils
+        # Two groups: the widest gap between neighbours along the line joining the extremes is >= 5 cm.
+        assert np.ptp(apart, axis=0).max() >= 0.07
+        strays = sample_lentils(rng, layout="strays").lentils
+        gaps = np.linalg.norm(strays[:, None] - strays[None], axis=-1) + np.eye(len(strays))
+        assert gaps.min() >= 0.015
+        line = sample_lentils(rng, layout="line").lentils
+        centred = line - line.mean(0)
+        singular = np.linalg.svd(centred, compute_uv=False)
+        assert singular[1] / singular[0] < 0.1  # nearly one-dimensional
+        assert np.ptp(centred @ np.linalg.svd(centred)[2][0]) >= 0.06
+
+
+def test_layouts_are_drawn_in_their_shares():
+    rng = np.random.default_rng(3)
+    drawn = [sample_lentils(rng).meta["layout"] for _ in range(400)]
+    for name, share in LENTIL_LAYOUTS.items():
+        assert drawn.count(name) / len(drawn) == pytest.approx(share, abs=0.06), name
+    with pytest.raises(ValueError, match="'pile'"):
+        sample_lentils(rng, layout="pile")
+
+
+CLUSTERS_SEED1 = (39, [-0.1935309842931018, 0.07002326583412624])  # sample_dirt(default_rng(1), "sweep") before
+
+
+def test_clusters_are_the_earlier_sampler_s_draws():
+    # The campaigns before the layouts (and the sweeps that used to diverge) drew these lentils for seed 1.
+    spec = sample_lentils(np.random.default_rng(1), layout="clusters")
+    assert len(spec.lentils) == CLUSTERS_SEED1[0]
+    np.testing.assert_allclose(spec.lentils[0], CLUSTERS_SEED1[1], atol=1e-12)
 
 
 def test_sampling_is_repeatable_for_a_seed():

@@ -33,23 +33,27 @@ def dev_labels(spec, table_z: float, rng: np.random.Generator) -> tuple[np.ndarr
     return poses, X[:, 1:]
 
 
+def dev_draw(index: int, seed: int, table_z: float):
+    """(dirt spec, frames, trajectory) of demo `index` of a seeded dev set (see `dev_sample`)."""
+    rng = np.random.default_rng([seed, index])
+    task = index % 2
+    while True:  # the teacher refuses a few dirt layouts it cannot reach; draw again from the same stream
+        spec = sample_dirt(rng, TASKS[task])
+        try:
+            frames, trajectory = dev_labels(spec, table_z, rng)
+            return spec, frames, trajectory
+        except ValueError:
+            continue
+
+
 def dev_sample(view, index: int, seed: int) -> tuple[np.ndarray, int, np.ndarray, np.ndarray]:
     """Demo `index` of a seeded dev set: image (240, 320, 3) uint8, task 0 wipe / 1 sweep, frames, trajectory.
 
     Tasks alternate (even index wipe) so any prefix is balanced; each index has its own generator, so a
     sample does not depend on how many were drawn before it.
     """
-    rng = np.random.default_rng([seed, index])
-    task = index % 2
-    table_z = view.scenario.table.xyz[2]
-    while True:  # the teacher refuses a few dirt layouts it cannot reach; draw again from the same stream
-        spec = sample_dirt(rng, TASKS[task])
-        try:
-            frames, trajectory = dev_labels(spec, table_z, rng)
-            break
-        except ValueError:
-            continue
-    return view.render(spec), task, frames, trajectory
+    spec, frames, trajectory = dev_draw(index, seed, view.scenario.table.xyz[2])
+    return view.render(spec), index % 2, frames, trajectory
 
 
 def render_dev_set(count: int, seed: int, view=None, progress: bool = False) -> dict[str, np.ndarray]:
