@@ -2,6 +2,9 @@
 
 Each subcommand lives in its own module exposing ``add_arguments(parser)`` and ``run(args) -> int``;
 modules keep their heavy imports (pydrake, torch) inside ``run`` so that ``icub-drake --help`` is quick.
+
+Exit status: 0 done, 2 bad input (one line naming what and why), 130 interrupted (Ctrl-C or SIGTERM),
+1 an internal error (one line; ``--debug`` shows its traceback, and the traceback of bad input too).
 """
 
 from __future__ import annotations
@@ -32,11 +35,15 @@ class CommandError(Exception):
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="icub-drake", description=__doc__.splitlines()[0])
+    # --debug is accepted before and after the command name; SUPPRESS keeps the subparser from resetting it.
+    debug = argparse.ArgumentParser(add_help=False)
+    debug.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
+                       help="show the Python traceback of any error")
+    parser = argparse.ArgumentParser(prog="icub-drake", description=__doc__.splitlines()[0], parents=[debug])
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for name, (module_name, help_text) in COMMANDS.items():
         module = importlib.import_module(module_name)
-        p = sub.add_parser(name, help=help_text, description=help_text)
+        p = sub.add_parser(name, help=help_text, description=help_text, parents=[debug])
         module.add_arguments(p)
         p.set_defaults(_run=module.run)
     return parser
@@ -44,6 +51,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    debug = getattr(args, "debug", False)
     # `kill` (SIGTERM) stops a command as Ctrl-C does, so what it wrote is left valid and marked interrupted
     # (by default the process would end at once, mid-write). Handlers can only be set from the main thread.
     previous = signal.getsignal(signal.SIGTERM) if threading.current_thread() is threading.main_thread() else None
@@ -51,12 +59,20 @@ def main(argv: list[str] | None = None) -> int:
         signal.signal(signal.SIGTERM, _interrupt)
     try:
         return int(args._run(args) or 0)
-    except (CommandError, ValueError, FileNotFoundError) as exc:
-        print(f"icub-drake {args.command}: error: {exc}", file=sys.stderr)
-        return 2
     except KeyboardInterrupt:
         print(f"icub-drake {args.command}: interrupted", file=sys.stderr)
         return 130
+    except (CommandError, ValueError, OSError) as exc:  # OSError: a path that cannot be read or written
+        if debug:
+            raise
+        print(f"icub-drake {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except Exception as exc:
+        if debug:
+            raise
+        print(f"icub-drake {args.command}: internal error: {type(exc).__name__}: {exc} "
+              "(rerun with --debug for the traceback)", file=sys.stderr)
+        return 1
     finally:
         if previous is not None:
             signal.signal(signal.SIGTERM, previous)

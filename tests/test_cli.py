@@ -177,3 +177,27 @@ def _stderr_until(proc, pattern: str, timeout_s: float) -> str:
             break
         seen += char
     return seen
+
+
+def _failing_command(exc):
+    def run(args):
+        raise exc
+
+    return run
+
+
+@pytest.mark.parametrize("exc, status, words", [
+    (RuntimeError("the plant state is not finite"), 1, "internal error: RuntimeError: the plant state is not finite (rerun with --debug"),
+    (PermissionError(13, "Permission denied", "/root/x"), 2, "error: [Errno 13] Permission denied: '/root/x'"),
+    (ValueError("--count 3: expected an even number"), 2, "error: --count 3: expected an even number"),
+])
+def test_errors_are_one_line_and_debug_shows_the_traceback(monkeypatch, capsys, exc, status, words):
+    import icub_drake.commands.summarise as summarise
+
+    monkeypatch.setattr(summarise, "run", _failing_command(exc))
+    assert main(["summarise", "somewhere"]) == status
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and words in err and "Traceback" not in err
+    for argv in (["--debug", "summarise", "somewhere"], ["summarise", "somewhere", "--debug"]):
+        with pytest.raises(type(exc)):
+            main(argv)

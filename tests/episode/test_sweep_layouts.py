@@ -1,10 +1,13 @@
 """Sweeps that used to diverge, and hand-made layouts unlike the sampler's clusters (slow: full 3-pass
 episodes with the shipped estimator, about a minute each)."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
-from icub_drake.dirt.sampling import sample_dirt
+from icub_drake.dirt.sampling import sample_lentils
+from icub_drake.dirt.spec import load_dirt_spec
 from icub_drake.simulate import DEFAULT_CHECKPOINT, DEFAULT_TPGMM, load_models, make_estimator, simulate_episode
 
 pytestmark = [pytest.mark.slow, pytest.mark.skipif(not (DEFAULT_TPGMM.is_file() and DEFAULT_CHECKPOINT.is_file()),
@@ -16,7 +19,29 @@ def test_the_sweeps_that_diverged_complete(scenario, seed):
     # With the lentils' 100x disc inertia these three campaign episodes (CNN frames) ended in "the plant
     # state is not finite": a lentil's spin grew without bound (docs/2026-12-17-sweeping-over-the-edge.md).
     estimator, uses_dirt = make_estimator("cnn", "sweep", scenario, seed)
-    metrics = simulate_episode(scenario, sample_dirt(np.random.default_rng(seed), "sweep"), estimator, uses_dirt,
+    # The compact clusters these seeds drew before the sampler had other layouts.
+    spec = sample_lentils(np.random.default_rng(seed), layout="clusters")
+    metrics = simulate_episode(scenario, spec, estimator, uses_dirt,
                                load_models(), passes=3, seed=seed, progress=False, video=False, replay=False)
     assert metrics["status"] == "complete" and len(metrics["passes"]) == 3
     assert max(p["max_contact_force_N"] for p in metrics["passes"]) <= 20.0
+
+
+LAYOUTS = Path(__file__).resolve().parents[1] / "data" / "layouts"
+# In the bin after 3 passes with the shipped estimator, at least (one episode each, seed 1). The target is
+# 0.9 for every layout; these floors sit under what the shipped models gave when they were shipped
+# (benchmarks/sweep_layouts.md): corners 50 %, strays 88 %, two clusters apart 89 %, the others 100 %.
+FLOORS = {"corners": 0.4, "line_along_y": 0.9, "pile_at_front": 0.9, "strays": 0.8, "tight_cluster": 0.9,
+          "two_clusters_apart": 0.8}
+
+
+@pytest.mark.parametrize("layout", sorted(FLOORS))
+def test_hand_made_layouts_are_swept(scenario, layout):
+    spec = load_dirt_spec(LAYOUTS / f"{layout}.json")
+    estimator, uses_dirt = make_estimator("cnn", "sweep", scenario, 1)
+    metrics = simulate_episode(scenario, spec, estimator, uses_dirt, load_models(), passes=3, seed=1,
+                               progress=False, video=False, replay=False)
+    assert metrics["status"] == "complete"
+    in_bin = metrics["passes"][-1]["lentils_in_bin_fraction"]
+    assert in_bin >= FLOORS[layout], (layout, [p["lentils_in_bin_fraction"] for p in metrics["passes"]])
+    assert max(p["lentils_off_table_fraction"] for p in metrics["passes"]) <= 0.03
