@@ -201,3 +201,11 @@ def test_errors_are_one_line_and_debug_shows_the_traceback(monkeypatch, capsys, 
     for argv in (["--debug", "summarise", "somewhere"], ["summarise", "somewhere", "--debug"]):
         with pytest.raises(type(exc)):
             main(argv)
+
+
+def test_demos_refuses_an_out_that_is_a_file(tmp_path, capsys):
+    afile = tmp_path / "notes.txt"
+    afile.write_text("mine")
+    assert main(["demos", "--count", "2", "--workers", "1", "--no-progress", "--out", str(afile)]) == 2
+    assert "is a file; expected a dataset folder" in capsys.readouterr().err
+    assert afile.read_text() == "mine"

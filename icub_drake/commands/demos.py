@@ -41,6 +41,8 @@ def run(args) -> int:
         return 0
     if args.workers < 1:
         raise ValueError(f"--workers {args.workers}: expected at least 1")
+    if args.out.exists() and not args.out.is_dir():
+        raise ValueError(f"--out {args.out}: is a file; expected a dataset folder (new, or one to complete)")
     from icub_drake.demonstrations.dataset import generate
 
     start = time.perf_counter()
