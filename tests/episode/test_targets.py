@@ -1,4 +1,4 @@
-"""Full 3-pass episodes on fixed seeds against issue 6's targets (slow: about a minute per episode).
+"""Full 3-pass episodes on fixed seeds against the project's closed-loop targets (slow: about a minute per episode).
 
 The targets are medians over episodes: wipe ≥ 95 % ink removed after 3 passes (≥ 70 % after pass 1);
 sweep ≥ 90 % lentils in the bin, ≤ 5 % knocked off elsewhere; tracking RMS ≤ 5 mm in contact; and for
