@@ -11,9 +11,9 @@ from __future__ import annotations
 
 import argparse
 import importlib
-import signal
 import sys
-import threading
+
+from icub_drake.signals import sigterm_as_keyboard_interrupt
 
 # name -> (module, one-line help)
 COMMANDS: dict[str, tuple[str, str]] = {
@@ -52,13 +52,9 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     debug = getattr(args, "debug", False)
-    # `kill` (SIGTERM) stops a command as Ctrl-C does, so what it wrote is left valid and marked interrupted
-    # (by default the process would end at once, mid-write). Handlers can only be set from the main thread.
-    previous = signal.getsignal(signal.SIGTERM) if threading.current_thread() is threading.main_thread() else None
-    if previous is not None:
-        signal.signal(signal.SIGTERM, _interrupt)
     try:
-        return int(args._run(args) or 0)
+        with sigterm_as_keyboard_interrupt():
+            return int(args._run(args) or 0)
     except KeyboardInterrupt:
         print(f"icub-drake {args.command}: interrupted", file=sys.stderr)
         return 130
@@ -73,13 +69,6 @@ def main(argv: list[str] | None = None) -> int:
         print(f"icub-drake {args.command}: internal error: {type(exc).__name__}: {exc} "
               "(rerun with --debug for the traceback)", file=sys.stderr)
         return 1
-    finally:
-        if previous is not None:
-            signal.signal(signal.SIGTERM, previous)
-
-
-def _interrupt(signum, frame):
-    raise KeyboardInterrupt(f"signal {signum}")
 
 
 if __name__ == "__main__":

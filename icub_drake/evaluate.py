@@ -23,8 +23,6 @@ import hashlib
 import json
 import os
 import platform
-import signal
-import threading
 import warnings
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -34,6 +32,7 @@ from icub_drake.campaign import results, summary
 from icub_drake.campaign.episode import BLIND_PLANS, BLIND_SEED, CONDITIONS, TIMINGS, EpisodeJob, timing_dict
 from icub_drake.config import REPO_ROOT
 from icub_drake.io import sha256_file, write_atomic
+from icub_drake.signals import sigterm_as_keyboard_interrupt
 
 FORMAT = "icub_drake.evaluate/1"
 TASKS = ("wipe", "sweep")
@@ -329,30 +328,17 @@ def run_campaign(config: CampaignConfig, out, *, command: str = "", progress: bo
 
     # `kill` (SIGTERM) stops a campaign as Ctrl-C does: by default it would end this process at once and
     # leave its episode processes running, orphaned, to the end of their episodes.
-    previous_handler = signal.getsignal(signal.SIGTERM) if _main_thread() else None
-    if previous_handler is not None:
-        signal.signal(signal.SIGTERM, _interrupt)
     try:
-        if jobs:
-            if executor is None:
-                executor = _ray_tasks(config) if config.ray else LocalProcesses(config.workers)
-            run_jobs(jobs, executor, on_row, config.episode_timeout)
+        with sigterm_as_keyboard_interrupt():
+            if jobs:
+                if executor is None:
+                    executor = _ray_tasks(config) if config.ray else LocalProcesses(config.workers)
+                run_jobs(jobs, executor, on_row, config.episode_timeout)
     except KeyboardInterrupt:
         result.interrupted = True
     finally:
         bar.close()
-        if previous_handler is not None:
-            signal.signal(signal.SIGTERM, previous_handler)
     result.summaries = write_summary(out, results.read_episodes(csv_path, cols), column_passes(config.passes), command)
     runs[-1] |= {"ran": result.ran, "interrupted": result.interrupted, "finished": _now()}
     write_atomic(json_path, json.dumps({"format": FORMAT, **record, "runs": runs}, indent=1))
     return result
-
-
-def _interrupt(signum, frame):
-    raise KeyboardInterrupt(f"signal {signum}")
-
-
-def _main_thread() -> bool:
-    """Signal handlers can only be set from the main thread (a notebook or a test may call from another)."""
-    return threading.current_thread() is threading.main_thread()
