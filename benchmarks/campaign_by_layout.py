@@ -18,6 +18,24 @@ from pathlib import Path
 import numpy as np
 
 SUCCESS = 0.9
+LAYOUTS_COMMIT = "a97b491"  # the first commit whose sampler draws layouts: earlier campaigns' seeds drew clusters
+
+
+def drew_layouts(campaign: Path) -> bool:
+    """Whether the campaign's seeds drew their lentils from today's layouts: its settings name them, or
+    the commit it ran at descends from `LAYOUTS_COMMIT`."""
+    import json
+    import subprocess
+
+    record = json.loads((campaign / "campaign.json").read_text())
+    if "dirt" in record.get("settings", {}):
+        return True
+    commit = record.get("source", {}).get("git_commit")
+    if not commit:
+        return False
+    ancestry = subprocess.run(["git", "merge-base", "--is-ancestor", LAYOUTS_COMMIT, commit],
+                              cwd=Path(__file__).resolve().parent, capture_output=True)
+    return ancestry.returncode == 0
 
 
 def main(argv=None) -> int:
@@ -28,11 +46,16 @@ def main(argv=None) -> int:
     csv_path = args.campaign / "episodes.csv"
     if not csv_path.is_file():
         raise SystemExit(f"{csv_path}: not found; expected a campaign folder")
+    if not drew_layouts(args.campaign):
+        raise SystemExit(f"{args.campaign}: made before the sampler drew lentil layouts (commit {LAYOUTS_COMMIT}); "
+                         "its seeds' lentils were compact clusters")
     from icub_drake.dirt.sampling import sample_dirt
 
     with csv_path.open(newline="") as f:
         rows = [r for r in csv.DictReader(f) if r["task"] == "sweep"]
-    last = max((k for k in rows[0] if k.startswith("pass") and k[4:].isdigit()), key=lambda k: int(k[4:])) if rows else None
+    if not rows:
+        raise SystemExit(f"{csv_path}: no sweep episodes")
+    last = max((k for k in rows[0] if k.startswith("pass") and k[4:].isdigit()), key=lambda k: int(k[4:]))
     groups: dict[tuple[str, str], list[tuple[int, float]]] = defaultdict(list)
     for r in rows:
         layout = sample_dirt(np.random.default_rng(int(r["seed"])), "sweep").meta.get("layout", "?")

@@ -72,10 +72,13 @@ def looks_of_set(path: Path) -> tuple[list[np.ndarray], list[int], list[np.ndarr
     from icub_drake.perception.data import load_npz
 
     earlier = load_npz(path)
-    n = len(earlier.splits["train"]) + len(earlier.splits["test"])
-    if len(earlier) <= n:
-        raise SystemExit(f"--looks-from {path}: no later looks in it ({len(earlier)} entries, {n} demonstrations)")
-    idx = range(n, len(earlier))
+    missing = [k for k in ("train", "test") if k not in earlier.splits]
+    if missing:
+        raise SystemExit(f"--looks-from {path}: no split_{missing[0]}; expected a set this script wrote")
+    demos = set(earlier.splits["train"].tolist()) | set(earlier.splits["test"].tolist())
+    idx = [i for i in range(len(earlier)) if i not in demos]
+    if not idx:
+        raise SystemExit(f"--looks-from {path}: no later looks in it ({len(earlier)} entries, all demonstrations)")
     return [earlier.images[i] for i in idx], [int(earlier.tasks[i]) for i in idx], [earlier.frames[i] for i in idx]
 
 
@@ -84,7 +87,8 @@ def main(argv=None) -> int:
     ap.add_argument("--dataset", type=Path, required=True)
     ap.add_argument("--looks", type=Path, action="append", default=[], help="estimator_shadow.py --out folder (repeatable)")
     ap.add_argument("--looks-from", type=Path, action="append", default=[],
-                    help="an earlier set this script wrote: its later looks, as labelled then (repeatable)")
+                    help="an earlier set this script wrote: its later looks, as labelled then (repeatable; --hold-out "
+                         "does not apply to them: that set left its held-out looks out already)")
     ap.add_argument("--hold-out", default="", help="seeds whose looks stay out (to score the result on them)")
     ap.add_argument("--repeat", type=int, default=3, help="times each look enters the fit split")
     ap.add_argument("--out", type=Path, required=True)

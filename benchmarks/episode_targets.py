@@ -1,10 +1,10 @@
-"""Issue 6's targets over many seeded episodes: cleaned fraction per pass, forces, tracking, speed.
+"""The closed-loop targets over many seeded episodes: cleaned fraction per pass, forces, tracking, speed.
 
     .venv/bin/python benchmarks/episode_targets.py --task wipe --frames truth --seeds 0:20 --workers 2
 
 Each seed samples its dirt (``sample_dirt(default_rng(seed), task)``) and runs 3 passes without video or
 replay. Writes ``benchmarks/targets_<task>_<frames>.csv`` (one row per episode) and ``.md`` (the summary:
-medians and the fraction of episodes meeting each target). The campaign tool proper is issue 7's
+medians and the fraction of episodes meeting each target). The campaign tool proper is
 ``icub-drake evaluate`` (resumable, several conditions, Wilson intervals); this script, the measurement
 behind the README's table, runs the same episode function (`icub_drake.campaign.episode.run_episode`).
 """

@@ -30,6 +30,10 @@ COMMANDS: dict[str, tuple[str, str]] = {
 }
 
 
+# A path that is missing, is not what it should be, or may not be read or written: the user's to fix.
+_PATH_ERRORS = (FileNotFoundError, FileExistsError, PermissionError, IsADirectoryError, NotADirectoryError)
+
+
 class CommandError(Exception):
     """A user-facing failure: printed as one line, exit status 2, no traceback."""
 
@@ -58,7 +62,7 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print(f"icub-drake {args.command}: interrupted", file=sys.stderr)
         return 130
-    except (CommandError, ValueError, OSError) as exc:  # OSError: a path that cannot be read or written
+    except (CommandError, ValueError, *_PATH_ERRORS) as exc:
         if debug:
             raise
         print(f"icub-drake {args.command}: error: {exc}", file=sys.stderr)

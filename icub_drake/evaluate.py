@@ -151,9 +151,14 @@ def campaign_settings(config: CampaignConfig, table_z: float, scenario_yaml: str
                              "frames": {t: blind_frames(t, table_z).round(9).tolist() for t in config.tasks}}
         else:
             conditions[c] = {}
-    return {"passes": config.passes, "timing": {"name": config.timing, **timing_dict(config.timing)},
-            "scenario": {"name": config.scenario, "sha256": hashlib.sha256(scenario_yaml.encode()).hexdigest()},
-            "tpgmm": {"path": str(config.tpgmm), "sha256": sha256_file(config.tpgmm)}, "conditions": conditions}
+    settings = {"passes": config.passes, "timing": {"name": config.timing, **timing_dict(config.timing)},
+                "scenario": {"name": config.scenario, "sha256": hashlib.sha256(scenario_yaml.encode()).hexdigest()},
+                "tpgmm": {"path": str(config.tpgmm), "sha256": sha256_file(config.tpgmm)}, "conditions": conditions}
+    if "sweep" in config.tasks:  # a seed's lentils depend on the layouts the sampler draws from
+        from icub_drake.dirt.sampling import LENTIL_LAYOUTS
+
+        settings["dirt"] = {"lentil_layouts": dict(LENTIL_LAYOUTS)}
+    return settings
 
 
 def column_passes(passes) -> int:

@@ -19,7 +19,8 @@ def sigterm_as_keyboard_interrupt():
     try:
         yield
     finally:
-        signal.signal(signal.SIGTERM, previous)
+        # None: the old handler was not installed from Python; the default is what it did.
+        signal.signal(signal.SIGTERM, signal.SIG_DFL if previous is None else previous)
 
 
 def _interrupt(signum, frame):

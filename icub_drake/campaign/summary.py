@@ -18,7 +18,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-# The paper's and issue 6's targets for a cleaned table after the last pass.
+# The paper's and the project's targets for a cleaned table after the last pass.
 SUCCESS_THRESHOLD = {"wipe": 0.95, "sweep": 0.90}
 TASK_ORDER = ("wipe", "sweep")
 CONDITION_ORDER = ("cnn", "paper", "truth", "blind")

@@ -24,7 +24,7 @@ peaks of 13–26 cm/s) and per-stroke speed changes, lateral jitter of a few mm.
 what they see — where to start, how many strokes, which lane — follows fixed rules: the paper's CNN learns
 the frames from one image, and a choice the image cannot tell (a coin flip for the start end, or 2, 3 or 4
 strokes) puts a floor under its error (measured on the first data set: 0.042 m / 0.82 rad, against the
-issue's 0.02 m / 0.35 rad).
+targets of 0.02 m / 0.35 rad).
 
 The sponge's yaw is not planned: the arm takes what its wrist allows (diff IK leaves rotation about the
 vertical free). Measured with ``sponge_ik`` it lies in YAW_RANGE; the teacher plans lane spacing for the

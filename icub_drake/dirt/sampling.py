@@ -50,21 +50,23 @@ def sample_scribble(rng: np.random.Generator, workspace: Workspace = WORKSPACE) 
     return DirtSpec("wipe", scribble=Scribble(tuple(strokes), float(width)))
 
 
-def has_room(placed, p) -> bool:
-    """Whether a lentil centred at p (2,) keeps clear of the lentils `placed` (list of (2,)): lentils are
-    bodies, and two overlapping discs would start the simulation in deep contact."""
-    return not placed or float(np.min(np.linalg.norm(np.asarray(placed) - p, axis=1))) >= LENTIL_DIAMETER * 1.05
+def has_room(placed, p, gap: float = LENTIL_DIAMETER * 1.05) -> bool:
+    """Whether a lentil centred at p (2,) lies at least `gap` (m, centre to centre) from the lentils
+    `placed` (list of (2,)): lentils are bodies, and two overlapping discs would start the simulation in
+    deep contact."""
+    return not placed or float(np.min(np.linalg.norm(np.asarray(placed) - p, axis=1))) >= gap
 
 
 # What people leave on a table, and what a pass leaves: the shares of the lentil layouts `sample_lentils`
-# draws. Compact clusters alone taught the network nothing else: it read four small groups in the
-# workspace's corners "wipe" and aimed between two clusters far apart (docs/2026-12-17-tables-unlike-the-sampler.md).
+# draws. A network that has seen only compact clusters reads small groups as a scribble and aims between
+# two clusters (docs/2026-12-17-tables-unlike-the-sampler.md).
 LENTIL_LAYOUTS = {"clusters": 0.5, "apart": 0.15, "groups": 0.15, "strays": 0.1, "line": 0.1}
 
 
-def _place(rng: np.random.Generator, n: int, draw, workspace: Workspace, placed=None) -> list[np.ndarray]:
-    """Up to `n` lentils from `draw()` (2,) that fall inside `workspace` and clear each other; gives up
-    quietly after 50 tries per lentil (a layout pressed into a corner holds fewer)."""
+def _place(n: int, draw, workspace: Workspace, placed=None) -> list[np.ndarray]:
+    """`placed` (a new list if None) filled up to `n` lentils from `draw()` (2,) that fall inside
+    `workspace` and clear each other; gives up quietly after 50·n draws (a layout pressed into a corner
+    holds fewer)."""
     placed = [] if placed is None else placed
     for _ in range(50 * n):
         if len(placed) >= n:
@@ -103,14 +105,17 @@ def _clusters(rng, workspace: Workspace) -> list[np.ndarray]:
 def _apart(rng, workspace: Workspace) -> list[np.ndarray]:
     """Two clusters of 8–25 lentils (0.5–1.5 cm spread) at least 10 cm apart."""
     a = _uniform(rng, workspace)
-    for _ in range(100):
-        b = _uniform(rng, workspace)
+    b = a
+    for _ in range(100):  # in a workspace too small for 10 cm, the farthest of the draws
+        candidate = _uniform(rng, workspace)
+        if np.linalg.norm(candidate - a) > np.linalg.norm(b - a):
+            b = candidate
         if np.linalg.norm(b - a) >= 0.10:
             break
     placed: list[np.ndarray] = []
     for c in (a, b):
         spread = rng.uniform(0.005, 0.015)
-        _place(rng, len(placed) + int(rng.integers(8, 26)), lambda c=c, s=spread: c + rng.normal(0, s, 2), workspace, placed)
+        _place(len(placed) + int(rng.integers(8, 26)), lambda c=c, s=spread: c + rng.normal(0, s, 2), workspace, placed)
     return placed
 
 
@@ -125,7 +130,7 @@ def _groups(rng, workspace: Workspace) -> list[np.ndarray]:
         else:
             c = _uniform(rng, workspace)
         spread = rng.uniform(0.003, 0.01)
-        _place(rng, len(placed) + int(rng.integers(3, 9)), lambda c=c, s=spread: c + rng.normal(0, s, 2), workspace, placed)
+        _place(len(placed) + int(rng.integers(3, 9)), lambda c=c, s=spread: c + rng.normal(0, s, 2), workspace, placed)
     return placed
 
 
@@ -141,7 +146,7 @@ def _strays(rng, workspace: Workspace) -> list[np.ndarray]:
         if len(placed) >= n:
             break
         p = _uniform(rng, sub)
-        if not placed or np.min(np.linalg.norm(np.asarray(placed) - p, axis=1)) >= 0.015:
+        if has_room(placed, p, gap=0.015):
             placed.append(p)
     return placed
 
@@ -151,7 +156,7 @@ def _line(rng, workspace: Workspace) -> list[np.ndarray]:
     scatter."""
     h = rng.uniform(0, np.pi)
     u = np.array([np.cos(h), np.sin(h)])
-    m = 0.004  # the scatter keeps the line inside
+    m = 0.004  # m: the line's ends this far inside, so that the scatter keeps its lentils in the workspace
     size = np.array([workspace.x[1] - workspace.x[0], workspace.y[1] - workspace.y[0]]) - 2 * m
     # As long as drawn, but no longer than the workspace holds in that direction.
     length = min(rng.uniform(0.08, 0.22), float(np.min(size / np.maximum(np.abs(u), 1e-9))))

@@ -3,7 +3,7 @@
 # the robot and 3 cm below its root frame, a bin in the gap, a sponge on the right palm.
 # Angles in degrees, lengths in metres, root frame: x backward, y to the robot's right, z up.
 #
-# The default station with the first default's softer arm (until session 7): half the PD gains, the
+# The default station with the first default's softer arm (the default until 2026-12-15): half the PD gains, the
 # wrist's damping in the joint. The campaigns made before the default's arm changed (sweep_v5,
 # wipe_cnn_v5, wipe, ... in benchmarks/campaigns/) ran on this arm; kept to reproduce and compare them.
 name: soft_arm

@@ -104,8 +104,12 @@ def test_the_layouts_are_what_they_say():
     rng = np.random.default_rng(2)
     for _ in range(20):
         apart = sample_lentils(rng, layout="apart").lentils
-        # Two groups: the widest gap between neighbours along the line joining the extremes is >= 5 cm.
+        # Two clusters 10 cm apart with spreads of at most 1.5 cm span at least 7 cm; one cluster rarely does.
         assert np.ptp(apart, axis=0).max() >= 0.07
+        clusters = sample_lentils(rng, layout="clusters").lentils
+        assert 20 <= len(clusters) <= 60
+        groups = sample_lentils(rng, layout="groups").lentils
+        assert 6 <= len(groups) <= 32
         strays = sample_lentils(rng, layout="strays").lentils
         gaps = np.linalg.norm(strays[:, None] - strays[None], axis=-1) + np.eye(len(strays))
         assert gaps.min() >= 0.015
@@ -125,7 +129,8 @@ def test_layouts_are_drawn_in_their_shares():
         sample_lentils(rng, layout="pile")
 
 
-CLUSTERS_SEED1 = (39, [-0.1935309842931018, 0.07002326583412624])  # sample_dirt(default_rng(1), "sweep") before
+# The sweeps campaigns ran before the sampler drew layouts were these clusters: seed 1's, for instance.
+CLUSTERS_SEED1 = (39, [-0.1935309842931018, 0.07002326583412624])
 
 
 def test_clusters_are_the_earlier_sampler_s_draws():

@@ -19,7 +19,7 @@ def test_the_sweeps_that_diverged_complete(scenario, seed):
     # With the lentils' 100x disc inertia these three campaign episodes (CNN frames) ended in "the plant
     # state is not finite": a lentil's spin grew without bound (docs/2026-12-17-sweeping-over-the-edge.md).
     estimator, uses_dirt = make_estimator("cnn", "sweep", scenario, seed)
-    # The compact clusters these seeds drew before the sampler had other layouts.
+    # The compact clusters these seeds drew when they diverged (the sampler drew nothing else then).
     spec = sample_lentils(np.random.default_rng(seed), layout="clusters")
     metrics = simulate_episode(scenario, spec, estimator, uses_dirt,
                                load_models(), passes=3, seed=seed, progress=False, video=False, replay=False)

@@ -15,7 +15,7 @@ import pytest
 from icub_drake.learning.metrics import trajectory_error
 from icub_drake.learning.tp_gmm import TaskParameterizedGMM
 
-REFERENCE = Path(os.environ.get("PBDLIB_DATA02", "pbdlib_data02.npz"))
+REFERENCE = os.environ.get("PBDLIB_DATA02")
 # pbdlib scales time by 0.1 before anything else; our model takes time as given.
 TIME_SCALE = 0.1
 ATOL = 1e-5
@@ -23,9 +23,9 @@ ATOL = 1e-5
 
 @pytest.fixture(scope="module")
 def data02():
-    if "PBDLIB_DATA02" not in os.environ:
+    if REFERENCE is None:
         pytest.skip("PBDLIB_DATA02 is not set (the path of pbdlib-matlab's Data02 as .npz)")
-    if not REFERENCE.is_file():
+    if not Path(REFERENCE).is_file():
         pytest.fail(f"PBDLIB_DATA02={REFERENCE} is not a file")
     d = np.load(REFERENCE)
     X = d["X"].copy()
