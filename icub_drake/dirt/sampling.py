@@ -63,16 +63,16 @@ def has_room(placed, p, gap: float = LENTIL_DIAMETER * 1.05) -> bool:
 LENTIL_LAYOUTS = {"clusters": 0.5, "apart": 0.15, "groups": 0.15, "strays": 0.1, "line": 0.1}
 
 
-def _place(n: int, draw, workspace: Workspace, placed=None) -> list[np.ndarray]:
+def _place(n: int, draw, workspace: Workspace, placed=None, gap: float = LENTIL_DIAMETER * 1.05) -> list[np.ndarray]:
     """`placed` (a new list if None) filled up to `n` lentils from `draw()` (2,) that fall inside
-    `workspace` and clear each other; gives up quietly after 50·n draws (a layout pressed into a corner
-    holds fewer)."""
+    `workspace` at least `gap` from each other; gives up quietly after 50·n draws (a layout pressed into
+    a corner holds fewer)."""
     placed = [] if placed is None else placed
     for _ in range(50 * n):
         if len(placed) >= n:
             break
         p = draw()
-        if workspace.contains(p)[0] and has_room(placed, p):
+        if workspace.contains(p)[0] and has_room(placed, p, gap):
             placed.append(p)
     return placed
 
@@ -140,15 +140,7 @@ def _strays(rng, workspace: Workspace) -> list[np.ndarray]:
     wx, wy = fx * (workspace.x[1] - workspace.x[0]), fy * (workspace.y[1] - workspace.y[0])
     x0, y0 = rng.uniform(workspace.x[0], workspace.x[1] - wx), rng.uniform(workspace.y[0], workspace.y[1] - wy)
     sub = Workspace(x=(x0, x0 + wx), y=(y0, y0 + wy))
-    placed: list[np.ndarray] = []
-    n = int(rng.integers(8, 26))
-    for _ in range(50 * n):
-        if len(placed) >= n:
-            break
-        p = _uniform(rng, sub)
-        if has_room(placed, p, gap=0.015):
-            placed.append(p)
-    return placed
+    return _place(int(rng.integers(8, 26)), lambda: _uniform(rng, sub), sub, gap=0.015)
 
 
 def _line(rng, workspace: Workspace) -> list[np.ndarray]:
