@@ -19,7 +19,7 @@ from icub_drake.dirt.spec import Workspace
 
 # The table's top the arm can clean: the passes' reach (systems.desired_pose.REACH, widened by a
 # centimetre on each side), stopped 3 mm short of the table's front edge at x = −0.15.
-REGION = Workspace(x=(-0.29, -0.153), y=(0.02, 0.27))
+REGION = Workspace(x=(-0.29, -0.153), y=(0.02, 0.30))
 # Grey levels: the white table and its shading stay below 5; a pen line at 0.08 of its ink reaches 15, at
 # 0.05 11. Below what the teacher counts as dirty (0.2), so the wipes go on over faint traces.
 CHROMA = 12

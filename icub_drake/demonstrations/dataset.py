@@ -27,7 +27,7 @@ import numpy as np
 
 from icub_drake.io import sha256_file, write_atomic, write_png
 
-FORMAT = "icub_drake demonstrations v7"
+FORMAT = "icub_drake demonstrations v8"
 ARRAYS = {"times": 1, "X_hand": 7, "p_face": 3, "q": 7, "p_desired": 3, "phase": 1, "yaw": 1}
 # Of the demos, this many start from a partly cleaned table (`dirt.partial`): the robot looks again before
 # passes 2 and 3 and must read what an earlier pass left.

@@ -15,8 +15,9 @@ points are joint-space moves, made by the recorder):
   pushed the lentils aside along the turned sponge and left them on the table (first pass of seeds 0–2,
   teacher's frames: 45 % in the bin; `benchmarks/sweep_diagnosis.py`). The stroke comes in at 20–65° from
   straight, through the swath (the sponge's reach across the stroke) that holds the most lentils, so the
-  sponge's long side lies across it (`sweep_line`). Lentils outside the swath are left for the next pass
-  (look, predict, execute: the robot looks again).
+  sponge's long side lies across it (`sweep_line`); steeper, along the edge, for lentils at the front on
+  the left; where the lentils lie in separate groups, the leftmost group first. Lentils outside the swath
+  are left for the next pass (look, predict, execute: the robot looks again).
 
 Human variability, drawn from the generator: overshoot past the dirt, the glide-in direction (up to ±15°
 from the first stroke), a sweep's sideways bend, per-demo speed (mean 7–14 cm/s, minimum-jerk segments, so
@@ -364,44 +365,110 @@ class Teacher:
 # with the sponge turned by ~30° so that its long side leads. Towards the robot's midline the wrist turns
 # the sponge by 70-80° (its long side along the stroke) and stops it short of the edge, so a straight
 # stroke there only pushes the lentils aside; a person who can reach the box only on the right sweeps
-# towards the right.
-DROP_Y = (0.20, 0.25)
+# towards the right. `DROP_YS` are the candidate drop points' y: four over y 0.20–0.25 and the arm's last
+# reach at 0.27 (clipped 5 mm inside it), for lentils that a stroke's right end slid along the edge past
+# y 0.26: from the far right corner (x < −0.235, y > 0.215), which the arm cannot get behind, a stroke
+# slides a third of them there (seeds 5306 and 5381, the teacher's frames: 75 and 83 % in the bin after
+# three passes with drops up to 0.25, the rest at y 0.27–0.31; 100 and 100 % with the drop at 0.27).
+DROP_Y = (0.20, 0.27)
+DROP_YS = np.r_[np.linspace(0.20, 0.25, 4), 0.27]
 # Stroke directions (rad from +x, towards the robot) a sweep may take: 20-65° to the right, so that the
 # sponge's long side, turned by 30-45° at the edge, lies across the stroke (a straight stroke slides the
 # lentils along it and off its right end).
 HEADINGS = np.deg2rad(np.linspace(20.0, 65.0, 19))
+# Steeper strokes, nearly along the edge, taken only where they carry more lentils than any of `HEADINGS`:
+# lentils near the front on the left (x > −0.20, y < 0.06), which no stroke at 65° or less holds in its
+# swath. Along the edge the wrist turns the sponge by 70-80°, so its long side lies across the table's
+# edge and pushes what lies in front of it along the edge to the drop point (seed 5316, the teacher's
+# frames: three lentils at x −0.18…−0.20, y 0.03–0.05 left after three passes, 81 % in the bin; 100 %
+# with these).
+STEEP_HEADINGS = np.deg2rad(np.linspace(67.5, 85.0, 8))
 # A lentil near either end of the sponge's long side slides off that end instead of being pushed (the
 # side is inclined to the stroke): the swath a stroke counts on is the sponge's reach less this margin.
 SWATH_MARGIN = 0.02
+# Groups of lentils: lentils closer than GROUP_GAP are in one group. Where two or more groups each hold
+# at least GROUP_SHARE of the lentils and GROUP_MIN of them, a sweep takes the one farthest to the left
+# first and leaves the others for the next pass. The count of lentils in a swath would often pick between
+# two groups of about equal size by a lentil or two, which one image cannot tell apart: a network trained
+# on such choices aims between the groups. Two groups of `apart` tables lie ≥ 6 cm apart in y. Left
+# first, because the last stroke then ends where the earlier one's leftovers do not lie in its way (the
+# teacher's frames, seeds 5381 and 5384: 83 and 100 % left first, 79 and 91 % right first).
+GROUP_GAP = 0.05
+GROUP_SHARE = 0.25
+GROUP_MIN = 3
+
+
+def lentil_groups(lentils, gap: float = GROUP_GAP) -> np.ndarray:
+    """(n,) int labels 0, 1, … of the groups of lentils (n, 2): single linkage at `gap` (m)."""
+    lentils = np.asarray(lentils, float).reshape(-1, 2)
+    near = np.linalg.norm(lentils[:, None] - lentils[None], axis=2) < gap
+    labels = np.full(len(lentils), -1)
+    for i in range(len(lentils)):
+        if labels[i] >= 0:
+            continue
+        labels[i] = label = labels.max() + 1
+        stack = [i]
+        while stack:
+            j = stack.pop()
+            for k in np.flatnonzero(near[j] & (labels < 0)):
+                labels[k] = label
+                stack.append(k)
+    return labels
+
+
+def target_group(lentils) -> np.ndarray:
+    """(n,) bool: the lentils (n, 2) a sweep aims at first: the leftmost (smallest y) group holding
+    `GROUP_SHARE` of them (and `GROUP_MIN`) where two or more do, else all."""
+    lentils = np.asarray(lentils, float).reshape(-1, 2)
+    labels = lentil_groups(lentils)
+    sizes = np.bincount(labels) if len(labels) else np.zeros(0, int)
+    big = np.flatnonzero(sizes >= max(GROUP_MIN, GROUP_SHARE * len(lentils)))
+    if len(big) < 2:
+        return np.ones(len(lentils), bool)
+    leftmost = min(big, key=lambda g: lentils[labels == g, 1].mean())
+    return labels == leftmost
+
+
+def _best_stroke(lentils, target, headings):
+    """(score, drop, heading, half, swath mask) of the stroke through `headings` with the most `target`
+    lentils in its swath, then the most lentils; ties as `sweep_line` says."""
+    best = None
+    for y_drop in DROP_YS:
+        drop = np.array([float(edge_reach_x(y_drop)), y_drop])
+        scores, halves, masks = [], [], []
+        for h in headings:
+            u, w = np.array([np.cos(h), np.sin(h)]), np.array([-np.sin(h), np.cos(h)])
+            half = sponge_reach(w) - SWATH_MARGIN
+            d = lentils - drop
+            mask = (d @ u < 0) & (np.abs(d @ w) <= half)
+            scores.append(int((mask & target).sum()) * (len(lentils) + 1) + int(mask.sum()))
+            halves.append(half)
+            masks.append(mask)
+        scores = np.array(scores)
+        first = int(np.argmax(scores))
+        last = first + int(np.argmin(scores[first:] == scores[first])) - 1 if (scores[first:] < scores[first]).any() else len(scores) - 1
+        k = (first + last) // 2
+        if best is None or scores[first] > best[0]:
+            best = (scores[first], drop, float(headings[k]), halves[k], masks[k])
+    return best
 
 
 def sweep_line(lentils) -> tuple[np.ndarray, float, float, np.ndarray]:
     """The stroke that carries the most of the lentils (n, 2) over the edge: (drop point (2,), heading
     (rad), the swath's half-width (m), which lentils lie in the swath (n,) bool).
 
-    Candidate strokes end at the table's edge at y in `DROP_Y` and arrive along one of `HEADINGS`; a lentil
-    is in a stroke's swath when it lies behind the drop point within the sponge's smallest reach across
-    the stroke. Ties (a plateau of headings holding as many) take the middle of the first plateau of the
-    best drop point, so the swath is centred on the group it covers."""
+    Candidate strokes end at the table's edge at y in `DROP_YS` and arrive along one of `HEADINGS` (or of
+    `STEEP_HEADINGS`, where one of those carries more); a lentil is in a stroke's swath when it lies behind
+    the drop point within the sponge's smallest reach across the stroke. Where the lentils lie in separate
+    groups, the stroke counts those of `target_group` first. Ties (a plateau of headings holding as many)
+    take the middle of the first plateau of the best drop point, so the swath is centred on the group it
+    covers."""
     lentils = np.asarray(lentils, float).reshape(-1, 2)
-    best = None
-    for y_drop in np.linspace(*DROP_Y, 4):
-        drop = np.array([float(edge_reach_x(y_drop)), y_drop])
-        counts, halves, masks = [], [], []
-        for h in HEADINGS:
-            u, w = np.array([np.cos(h), np.sin(h)]), np.array([-np.sin(h), np.cos(h)])
-            half = sponge_reach(w) - SWATH_MARGIN
-            d = lentils - drop
-            mask = (d @ u < 0) & (np.abs(d @ w) <= half)
-            counts.append(int(mask.sum()))
-            halves.append(half)
-            masks.append(mask)
-        counts = np.array(counts)
-        first = int(np.argmax(counts))
-        last = first + int(np.argmin(counts[first:] == counts[first])) - 1 if (counts[first:] < counts[first]).any() else len(counts) - 1
-        k = (first + last) // 2
-        if best is None or counts[first] > best[0]:
-            best = (counts[first], drop, float(HEADINGS[k]), halves[k], masks[k])
+    target = target_group(lentils)
+    best = _best_stroke(lentils, target, HEADINGS)
+    steep = _best_stroke(lentils, target, STEEP_HEADINGS)
+    if steep[0] > best[0]:
+        best = steep
     return best[1], best[2], best[3], best[4]
 
 

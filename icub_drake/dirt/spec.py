@@ -65,7 +65,7 @@ WORKSPACE = Workspace(x=(-0.27, -0.19), y=(0.03, 0.25))
 # A sweep pushes the lentils it does not get into the bin up to the table's edge (x = −0.15): a spec
 # marked ``"meta": {"partly_cleaned": true}`` may hold lentils up to this x (a lentil's half-width inside).
 PUSHED_X_MAX = -0.153
-PUSHED_Y_MAX = 0.27  # and up to this y: a slide along the edge carries them past the workspace (the reach and the CNN crop end there)
+PUSHED_Y_MAX = 0.30  # and up to this y: a slide along the edge carries them past the workspace, to where the sponge's end still reaches
 
 
 @dataclass(frozen=True)

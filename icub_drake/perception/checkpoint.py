@@ -1,7 +1,8 @@
 """Checkpoints: weights as safetensors, with the metadata needed to use them in the file's own header.
 
 One file holds everything inference needs: the tensors of the model's state dict and, as safetensors
-string metadata, ``format`` (`FORMAT`), ``arch`` (a key of `networks.ARCHS`), ``normaliser`` (JSON of
+string metadata, ``format`` (`FORMAT`), ``arch`` (a key of `networks.ARCHS`), ``crop`` (JSON: the image crop
+it was trained on, `networks.Arch.crop`; a file without it has `UNRECORDED_CROPS`), ``normaliser`` (JSON of
 `data.Normaliser`), ``training`` (JSON: seed, command, epochs, dataset, ...) and ``tensors_sha256`` (the
 digest of the tensors, `tensors_digest`). safetensors holds no code, so loading a file from elsewhere
 executes nothing. `load_checkpoint` checks the file and names what is wrong: missing, truncated / not
@@ -11,6 +12,7 @@ the architecture, are not finite or do not match their digest (a file changed af
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
 from pathlib import Path
@@ -24,6 +26,8 @@ from .data import Normaliser
 from .networks import ARCHS, Arch
 
 FORMAT = "icub_drake.perception.checkpoint/1"
+# The crop of checkpoints written before the crop was recorded in the file (the default crop of then).
+UNRECORDED_CROPS = {"paper": None, "default": (96, 104, 104, 176)}
 
 
 class CheckpointError(ValueError):
@@ -35,7 +39,7 @@ def save_checkpoint(path, model: nn.Module, arch: Arch, normaliser: Normaliser, 
     from safetensors.torch import save
 
     tensors = {k: v.detach().to("cpu").contiguous() for k, v in model.state_dict().items()}
-    meta = {"format": FORMAT, "arch": arch.name, "normaliser": json.dumps(normaliser.to_dict()),
+    meta = {"format": FORMAT, "arch": arch.name, "crop": json.dumps(arch.crop), "normaliser": json.dumps(normaliser.to_dict()),
             "training": json.dumps(training), "tensors_sha256": tensors_digest(tensors)}
     return write_atomic(path, save(tensors, metadata=meta))
 
@@ -96,6 +100,15 @@ def _read(path, tensors: bool):
     except (KeyError, TypeError, ValueError) as exc:
         raise CheckpointError(f"checkpoint {path} has unreadable metadata ({exc}); expected a JSON normaliser "
                               f"with {list(Normaliser.__dataclass_fields__)}") from None
+    try:
+        crop = json.loads(meta["crop"]) if "crop" in meta else UNRECORDED_CROPS[meta["arch"]]
+    except ValueError:
+        crop = "unreadable"
+    if not (crop is None or (isinstance(crop, list | tuple) and len(crop) == 4
+                             and all(isinstance(v, int) and v >= 0 for v in crop) and crop[2] > 0 and crop[3] > 0)):
+        raise CheckpointError(f"checkpoint {path} has crop {meta['crop']!r}; expected null or [top, left, height, width] "
+                              f"of non-negative integers")
+    parsed["crop"] = None if crop is None else tuple(crop)
     if weights is not None:
         bad = [k for k, v in weights.items() if v.is_floating_point() and not torch.isfinite(v).all()]
         if bad:
@@ -110,7 +123,7 @@ def _read(path, tensors: bool):
 def load_checkpoint(path, device: str | torch.device = "cpu") -> tuple[nn.Module, Arch, Normaliser, dict]:
     """-> (model in eval mode on `device`, arch, normaliser, metadata). Raises CheckpointError naming the fault."""
     weights, meta = _read(path, tensors=True)
-    arch = ARCHS[meta["arch"]]
+    arch = dataclasses.replace(ARCHS[meta["arch"]], crop=meta["crop"])
     model = arch.build()
     expected = model.state_dict()
     missing = sorted(set(expected) - set(weights))

@@ -118,10 +118,11 @@ class Arch:
         return PaperEstimator() if self.name == "paper" else SharedTrunkNet()
 
 
-# Crop of the default: the table region where the samplers put dirt (x −0.27…−0.19, y 0.03…0.25 m), with
-# a margin, measured on rendered images (rows 113–177, columns 120–263 held every dirt pixel of 1000 dev
-# images): rows 96–199, columns 104–279 (16 px margins), shrunk by 0.91 to 160×96.
-DEFAULT_CROP = (96, 104, 104, 176)
+# Crop of the default: the table region where dirt can lie (the samplers' x −0.27…−0.19, y 0.03…0.25 m,
+# and what a sweep pushes along the front edge up to y 0.30), with a margin: rows 96–207, columns
+# 104–295 (the edge at y 0.30 projects to column 287, the front left corner to row 201), resized to
+# 160×96. Checkpoints record the crop they were trained on (`checkpoint`).
+DEFAULT_CROP = (96, 104, 112, 192)
 ARCHS = {
     "paper": Arch("paper", (227, 227), None, isotropic=False, normalise_angles=True),
     "default": Arch("default", (160, 96), DEFAULT_CROP, isotropic=True, normalise_angles=False),

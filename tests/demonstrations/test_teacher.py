@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from icub_drake.demonstrations.teacher import (
-    DROP_Y, PHASES, TABLE_EDGE_X, YAW_RANGE, Teacher, covered_fraction, edge_reach_x, reachable, sponge_reach, sweep_line)
+    DROP_Y, DROP_YS, PHASES, TABLE_EDGE_X, YAW_RANGE, Teacher, covered_fraction, edge_reach_x, lentil_groups, reachable,
+    sponge_reach, sweep_line, target_group)
 from icub_drake.dirt.sampling import sample_dirt
 from icub_drake.dirt.spec import DirtSpec, Scribble
 
@@ -63,8 +64,12 @@ def test_sweeps_carry_the_lentils_over_the_edge_where_the_arm_reaches_past_it():
         in_lane = sweep_line(spec.points())[3]
         assert (start[:2] - end[:2]) @ u < ((spec.points()[in_lane] - end[:2]) @ u).min() or start[0] <= -0.284
         headings.append(plan.params["heading"])
-    # Diagonally towards the robot's right: the sponge's long side across the stroke.
-    assert np.deg2rad(20) - 1e-9 <= min(headings) and max(headings) > np.deg2rad(40)
+    # Diagonally towards the robot's right, the sponge's long side across the stroke; straighter or steeper
+    # only where that carries more lentils (the far right corner, the front on the left).
+    headings = np.array(headings)
+    assert 0.0 <= headings.min() and headings.max() <= np.deg2rad(85) + 1e-9
+    inside = (headings >= np.deg2rad(20) - 1e-9) & (headings <= np.deg2rad(65) + 1e-9)
+    assert inside.mean() >= 0.8 and headings[inside].max() > np.deg2rad(40)
 
 
 def test_human_variability_within_bounds_and_decisions_fixed_by_the_dirt():
@@ -118,3 +123,34 @@ def test_reach_and_coverage_geometry():
     assert not reachable([[-0.19, 0.10, Z + 0.03]], Z)[0]  # lifted near the robot: out of reach
     with pytest.raises(ValueError, match="expected 'wipe' or 'sweep'"):
         Teacher(Z).plan(DirtSpec("mop"), np.random.default_rng(0))
+
+
+def test_separate_groups_of_lentils_are_swept_leftmost_first():
+    rng = np.random.default_rng(0)
+    left = np.c_[rng.normal(-0.23, 0.008, 10), rng.normal(0.07, 0.008, 10)]
+    right = np.c_[rng.normal(-0.23, 0.008, 12), rng.normal(0.21, 0.008, 12)]
+    lentils = np.r_[right, left]
+    # The right group holds more, but the left one is taken first: a count would turn on a lentil or two.
+    assert target_group(lentils).tolist() == [False] * 12 + [True] * 10
+    assert sweep_line(lentils)[3][12:].all()
+    assert lentil_groups(lentils).max() == 1
+    # A single lentil or a small share is not a group to aim at: the stroke still carries the most.
+    assert target_group(np.r_[left, [[-0.25, 0.24]]]).all()
+
+
+def test_lentils_at_the_front_on_the_left_get_a_stroke_along_the_edge():
+    lentils = np.array([[-0.183, 0.059], [-0.163, 0.087], [-0.182, 0.075], [-0.172, 0.053], [-0.174, 0.081],
+                        [-0.165, 0.116], [-0.177, 0.092], [-0.166, 0.063]])
+    drop, heading, _, in_lane = sweep_line(lentils)
+    assert in_lane.all() and np.deg2rad(65) < heading <= np.deg2rad(85) + 1e-9
+    # Where a stroke at 20–65° holds as many, it is taken: the steep ones only where they carry more.
+    _, heading, _, _ = sweep_line(lentils + [-0.06, 0.0])
+    assert heading <= np.deg2rad(65) + 1e-9
+
+
+def test_lentils_slid_past_the_usual_drop_points_are_taken_at_the_arms_last_reach():
+    slid = np.array([[-0.166, 0.299], [-0.229, 0.285], [-0.165, 0.294], [-0.232, 0.283]])
+    drop, _, _, in_lane = sweep_line(slid)
+    assert in_lane.all() and drop[1] == pytest.approx(DROP_YS[-1]) and DROP_YS[-1] == DROP_Y[1]
+    plan = Teacher(Z).plan(DirtSpec("sweep", lentils=slid, meta={"partly_cleaned": True}), np.random.default_rng(0))
+    assert plan.params["drop_y"] > 0.25

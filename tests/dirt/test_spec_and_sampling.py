@@ -234,8 +234,8 @@ def test_lentils_by_the_edge_need_a_spec_marked_partly_cleaned():
     with pytest.raises(DirtSpecError, match=r"\(-0.160, 0.120\) m is outside the workspace"):
         dirt_from_dict(by_edge)
     assert len(dirt_from_dict(dict(by_edge, meta={"partly_cleaned": True})).lentils) == 2
-    assert len(dirt_from_dict({"task": "sweep", "lentils": [[-0.16, 0.265]], "meta": {"partly_cleaned": True}}).lentils) == 1
-    for beyond in ([-0.151, 0.12], [-0.16, 0.275]):
+    assert len(dirt_from_dict({"task": "sweep", "lentils": [[-0.16, 0.295]], "meta": {"partly_cleaned": True}}).lentils) == 1
+    for beyond in ([-0.151, 0.12], [-0.16, 0.305]):
         with pytest.raises(DirtSpecError, match="outside the workspace"):
             dirt_from_dict({"task": "sweep", "lentils": [beyond], "meta": {"partly_cleaned": True}})
 
