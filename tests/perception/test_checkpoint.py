@@ -111,3 +111,17 @@ def test_the_shipped_checkpoint_carries_its_digest():
     with safe_open(str(DEFAULT_CHECKPOINT), framework="pt") as f:
         assert len(f.metadata()["tensors_sha256"]) == 64
     load_checkpoint(DEFAULT_CHECKPOINT)
+
+
+def test_the_crop_a_network_was_trained_on_travels_with_it(tiny_ckpt, tmp_path):
+    from icub_drake.perception.checkpoint import UNRECORDED_CROPS
+
+    _, arch, _, meta = load_checkpoint(tiny_ckpt)
+    assert arch.crop == ARCHS["default"].crop and meta["crop"] == ARCHS["default"].crop
+    # A file from before the crop was recorded is read with the crop of then, not today's.
+    old = _rewrite(tiny_ckpt, tmp_path / "old.safetensors", change_meta=lambda m: m.pop("crop"))
+    assert load_checkpoint(old)[1].crop == UNRECORDED_CROPS["default"] != ARCHS["default"].crop
+    for bad in ('[96, 104, 0, 192]', '"wide"', '[96, 104, 112]', "{"):
+        f = _rewrite(tiny_ckpt, tmp_path / "bad.safetensors", change_meta=lambda m, b=bad: m.update(crop=b))
+        with pytest.raises(CheckpointError, match=r"has crop .*; expected null or \[top, left, height, width\]"):
+            load_checkpoint(f)
