@@ -15,11 +15,12 @@ from __future__ import annotations
 import numpy as np
 
 from icub_drake.config import Scenario
-from icub_drake.dirt.spec import Workspace
+from icub_drake.dirt.spec import PUSHED_X_MAX, PUSHED_Y_MAX, Workspace
 
 # The table's top the arm can clean: the passes' reach (systems.desired_pose.REACH, widened by a
-# centimetre on each side), stopped 3 mm short of the table's front edge at x = −0.15.
-REGION = Workspace(x=(-0.29, -0.153), y=(0.02, 0.30))
+# centimetre on the far and left sides) and, towards the robot and the right, as far as a sweep's
+# leftovers may lie (3 mm short of the table's front edge at x = −0.15, slid along it to y 0.30).
+REGION = Workspace(x=(-0.29, PUSHED_X_MAX), y=(0.02, PUSHED_Y_MAX))
 # Grey levels: the white table and its shading stay below 5; a pen line at 0.08 of its ink reaches 15, at
 # 0.05 11. Below what the teacher counts as dirty (0.2), so the wipes go on over faint traces.
 CHROMA = 12

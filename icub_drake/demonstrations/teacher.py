@@ -370,8 +370,8 @@ class Teacher:
 # y 0.26: from the far right corner (x < −0.235, y > 0.215), which the arm cannot get behind, a stroke
 # slides a third of them there (seeds 5306 and 5381, the teacher's frames: 75 and 83 % in the bin after
 # three passes with drops up to 0.25, the rest at y 0.27–0.31; 100 and 100 % with the drop at 0.27).
-DROP_Y = (0.20, 0.27)
 DROP_YS = np.r_[np.linspace(0.20, 0.25, 4), 0.27]
+DROP_Y = (float(DROP_YS.min()), float(DROP_YS.max()))  # the span of the drop points
 # Stroke directions (rad from +x, towards the robot) a sweep may take: 20-65° to the right, so that the
 # sponge's long side, turned by 30-45° at the edge, lies across the stroke (a straight stroke slides the
 # lentils along it and off its right end).

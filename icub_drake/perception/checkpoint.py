@@ -100,15 +100,7 @@ def _read(path, tensors: bool):
     except (KeyError, TypeError, ValueError) as exc:
         raise CheckpointError(f"checkpoint {path} has unreadable metadata ({exc}); expected a JSON normaliser "
                               f"with {list(Normaliser.__dataclass_fields__)}") from None
-    try:
-        crop = json.loads(meta["crop"]) if "crop" in meta else UNRECORDED_CROPS[meta["arch"]]
-    except ValueError:
-        crop = "unreadable"
-    if not (crop is None or (isinstance(crop, list | tuple) and len(crop) == 4
-                             and all(isinstance(v, int) and v >= 0 for v in crop) and crop[2] > 0 and crop[3] > 0)):
-        raise CheckpointError(f"checkpoint {path} has crop {meta['crop']!r}; expected null or [top, left, height, width] "
-                              f"of non-negative integers")
-    parsed["crop"] = None if crop is None else tuple(crop)
+    parsed["crop"] = _read_crop(meta, path)
     if weights is not None:
         bad = [k for k, v in weights.items() if v.is_floating_point() and not torch.isfinite(v).all()]
         if bad:
@@ -118,6 +110,23 @@ def _read(path, tensors: bool):
             raise CheckpointError(f"checkpoint {path}: its tensors do not match the tensors_sha256 in its metadata "
                                   f"(the file was changed after it was written)")
     return weights, parsed
+
+
+def _read_crop(meta: dict, path) -> tuple[int, int, int, int] | None:
+    """The crop a checkpoint was trained on: its ``crop`` metadata, or `UNRECORDED_CROPS` for its arch."""
+    if "crop" not in meta:
+        return UNRECORDED_CROPS[meta["arch"]]
+    try:
+        crop = json.loads(meta["crop"])
+    except ValueError:
+        crop = "not JSON"
+    if crop is None:
+        return None
+    if isinstance(crop, list) and len(crop) == 4 and all(isinstance(v, int) and v >= 0 for v in crop) \
+            and crop[2] > 0 and crop[3] > 0:
+        return tuple(crop)
+    raise CheckpointError(f"checkpoint {path} has crop {meta['crop']!r}; expected null or [top, left, height, width] "
+                          f"of non-negative integers")
 
 
 def load_checkpoint(path, device: str | torch.device = "cpu") -> tuple[nn.Module, Arch, Normaliser, dict]:
