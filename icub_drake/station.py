@@ -89,14 +89,34 @@ class Station:
         return np.deg2rad(self.scenario.arm.home_deg)
 
 
+# What a lentil presses into the sponge: a disc 5 mm across, touching through three point contacts.
+LENTIL_DIAMETER = 0.005
+LENTIL_CONTACTS = 3
+
+
+def foam_point_stiffness(modulus: float) -> float:
+    """Point-contact stiffness (N/m) of the sponge against one of a lentil's three contact spheres.
+
+    Hydroelastic contact covers the sponge against the table only; a lentil is a point-contact body, and
+    without this the pair took the lentil's own 2000 N/m, so a lentil under the face held the sponge 2 mm
+    off the table like a pebble (measured: no sponge–table force through whole strokes, the arm's PD pushing
+    ~3 mm into the lentils, and up to 3 mm of extra drag behind the path). A foam of modulus E indented by
+    a flat disc of diameter d behaves as a spring of E·d (a flat punch on an elastic half-space, Poisson's
+    ratio ≈ 0 for open-cell foam): 50 N/m for a lentil in a 10 kPa foam, shared by its three spheres. The
+    face then closes over a lentil (0.1 N on it at 2 mm) and stays on the table, as a sponge does."""
+    return modulus * LENTIL_DIAMETER / LENTIL_CONTACTS
+
+
 def _set_proximity(scene_graph, plant: MultibodyPlant, body, mu: float, modulus=None, dissipation=None) -> None:
-    """Overwrite friction (and the hydroelastic modulus / dissipation) of `body`'s collision geometry."""
+    """Overwrite friction (and, for the compliant sponge, the hydroelastic modulus, the point-contact
+    stiffness it implies (`foam_point_stiffness`) and the dissipation) of `body`'s collision geometry."""
     inspector = scene_graph.model_inspector()
     for gid in plant.GetCollisionGeometriesForBody(body):
         props = ProximityProperties(inspector.GetProximityProperties(gid))
         props.UpdateProperty("material", "coulomb_friction", CoulombFriction(mu, mu))
         if modulus is not None:
             props.UpdateProperty("hydroelastic", "hydroelastic_modulus", modulus)
+            props.UpdateProperty("material", "point_contact_stiffness", foam_point_stiffness(modulus))
         if dissipation is not None:
             props.UpdateProperty("material", "hunt_crossley_dissipation", dissipation)
         scene_graph.AssignRole(plant.get_source_id(), gid, props, RoleAssign.kReplace)

@@ -22,6 +22,9 @@ def test_sponge_is_a_compliant_13_by_5_by_6_cm_box_with_the_scenario_modulus(sta
     assert props.HasProperty("hydroelastic", "compliance_type")
     assert props.GetProperty("hydroelastic", "hydroelastic_modulus") == scenario.contact.sponge_hydroelastic_modulus
     assert props.GetProperty("material", "hunt_crossley_dissipation") == scenario.contact.sponge_hunt_crossley_dissipation
+    # Against a lentil the foam is a flat punch 5 mm across, E·d shared by the lentil's three spheres.
+    modulus = scenario.contact.sponge_hydroelastic_modulus
+    assert props.GetProperty("material", "point_contact_stiffness") == pytest.approx(modulus * 0.005 / 3)
 
 
 def test_sponge_face_is_flat_down_when_the_palm_is_down(station):
@@ -123,9 +126,10 @@ def test_a_spinning_lentil_in_flight_keeps_its_spin(fresh_scenario):
     assert np.isfinite(plant.GetPositions(plant_context)).all()
 
 
-def _lentil_under_a_pressed_sponge(scenario, travel_s: float = 0.4, speed: float = 0.1) -> float:
+def _lentil_under_a_pressed_sponge(scenario, travel_s: float = 0.4, speed: float = 0.1) -> tuple[float, float]:
     """The sponge tool, face down and pressed on the table by 2.5 N (the press of a sweep), slid along +x
-    at `speed` over a lentil that lies under its face; returns how far the lentil moved along x (m).
+    at `speed` over a lentil that lies under its face; returns how far the lentil moved along x (m) and
+    the face centre's height above the table top at the end (m, negative: sunk into the foam's press).
     Table, lentil and sponge are the project's models with the scenario's contact settings."""
     from pydrake.math import RollPitchYaw
     from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
@@ -167,7 +171,8 @@ def _lentil_under_a_pressed_sponge(scenario, travel_s: float = 0.4, speed: float
     start = np.array([x0 + 0.012, 0.02, 0.001])  # under the face, 1.3 cm behind its leading side
     plant.SetFreeBodyPose(pc, lentil, RigidTransform(start))
     Simulator(diagram, context).AdvanceTo(travel_s)
-    return float(plant.EvalBodyPoseInWorld(pc, lentil).translation()[0] - start[0])
+    face = plant.GetFrameByName("sponge_face", tool).CalcPoseInWorld(pc).translation()[2]
+    return float(plant.EvalBodyPoseInWorld(pc, lentil).translation()[0] - start[0]), float(face)
 
 
 def test_a_lentil_under_the_pressed_sponge_goes_with_it(scenario):
@@ -176,8 +181,15 @@ def test_a_lentil_under_the_pressed_sponge_goes_with_it(scenario):
     farthest lentils (the arm's reach ends 1-2 cm past the dirt) still takes them. With one friction for
     both (0.5) the lentil, held by the table with its own weight on top of the press, kept half the speed."""
     travel = 0.1 * 0.4
-    moved = _lentil_under_a_pressed_sponge(scenario, 0.4, 0.1)
+    moved, _ = _lentil_under_a_pressed_sponge(scenario, 0.4, 0.1)
     assert moved >= 0.75 * travel, f"the lentil moved {moved * 1e3:.1f} mm of the sponge's {travel * 1e3:.0f} mm"
+
+
+def test_the_pressed_sponge_closes_over_a_lentil_and_stays_on_the_table(scenario):
+    """Foam gives under a 2 mm lentil (`station.foam_point_stiffness`): the face stays on the table, pressed
+    into it, instead of riding 2 mm up on the lentil as on a pebble (the lentil's own 2000 N/m did that)."""
+    _, face_z = _lentil_under_a_pressed_sponge(scenario, 0.4, 0.1)
+    assert face_z < 0.0, f"the face is {face_z * 1e3:.2f} mm above the table top with a 2 mm lentil under it"
 
 
 def test_a_lentil_swept_over_the_edge_falls_into_the_bin_and_rests_on_its_floor(fresh_scenario):

@@ -64,6 +64,8 @@ contact:
   # makes 2 N a 0.8 mm and 10 N a 3.8 mm compression. Then a palm tilt of up to ~0.3° (0.7 mm across
   # the 13 cm width) still leaves the whole face in contact at 2 N, while at 10 N the foam is far from
   # bottoming out. A stiffer foam would lift one edge off at the tilts differential IK leaves.
+  # Against a lentil (a point-contact body) the same foam is a spring of E * 5 mm, so the face closes
+  # over the lentils it lands on and stays on the table (icub_drake.station.foam_point_stiffness).
   sponge_hydroelastic_modulus: 10000.0
   # Hunt-Crossley dissipation (s/m): foam is lossy; 5 s/m damps the press in a few tens of ms without
   # making the contact sticky (dissipation force = 5 s/m * v * F, negligible at wiping speeds).

@@ -37,6 +37,9 @@
         <drake:compliant_hydroelastic/>
         <drake:hydroelastic_modulus value="1.0e4"/>
         <drake:hunt_crossley_dissipation value="5.0"/>
+        <!-- Against point-contact bodies (lentils): a 5 mm disc pressed into a 10 kPa foam, E·d / 3 per
+             contact sphere (icub_drake.station.foam_point_stiffness, which sets it from the modulus). -->
+        <drake:point_contact_stiffness value="16.7"/>
         <drake:mu_dynamic value="1.0"/>
         <drake:mu_static value="1.0"/>
       </drake:proximity_properties>
