@@ -4,10 +4,12 @@ The table is white and the dirt is not: marker ink is red, lentils are brown. A 
 chroma (the largest minus the smallest of R, G, B) exceeds `CHROMA`, counted only on the table's top
 within the arm's reach (`REGION`, projected through the eye's model, so the bin and what lies in it, the
 table's far part and the background never count). The table is `clean` when fewer than `MIN_PIXELS`
-such pixels remain: a lentil 5 mm across covers 5–9 pixels at home gaze, and a pen line faded to 0.08
-of its ink still shows (measured: tests/test_clean_table.py). That is fainter than the teacher's
-`systems.remaining_dirt.INK_VISIBLE` (0.2): a wipe campaign that stopped at 0.2 left a median 1 % of
-the ink in faint traces (99.0 % removed against 99.8 % with every pass made).
+such pixels remain: a lentil 5 mm across covers 5–9 pixels at home gaze, and a pen line faded to 0.02
+of its ink still shows (measured: tests/test_clean_table.py). That is far fainter than the teacher's
+`systems.remaining_dirt.INK_VISIBLE` (0.2): wiping stops only when no trace is left that the 8-bit image
+can tell from the white table. (Stopping at 0.2 left a median 1 % of the ink in faint traces; stopping at
+0.06, 32 of 50 wipes skipped their last pass and one ended at 97.5 % with its whole scribble faded to a
+few per cent, which its second and third passes took to 99.2 %.)
 """
 
 from __future__ import annotations
@@ -21,9 +23,9 @@ from icub_drake.dirt.spec import PUSHED_X_MAX, PUSHED_Y_MAX, Workspace
 # centimetre on the far and left sides) and, towards the robot and the right, as far as a sweep's
 # leftovers may lie (3 mm short of the table's front edge at x = −0.15, slid along it to y 0.30).
 REGION = Workspace(x=(-0.29, PUSHED_X_MAX), y=(0.02, PUSHED_Y_MAX))
-# Grey levels: the white table and its shading stay below 5; a pen line at 0.08 of its ink reaches 15, at
-# 0.05 11. Below what the teacher counts as dirty (0.2), so the wipes go on over faint traces.
-CHROMA = 12
+# Grey levels: the white table and its shading stay below 5 in the eye's renders; a pen line at 0.02 of
+# its ink reaches 7, at 0.015 6, at 0.08 15. So anything above the table's own 4, with a level's margin.
+CHROMA = 6
 MIN_PIXELS = 3
 
 

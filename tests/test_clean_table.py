@@ -28,9 +28,9 @@ def test_a_clean_table_is_clean_and_one_lentil_anywhere_in_reach_is_not(view, ch
 
 
 def test_faint_ink_still_counts_and_fainter_traces_do_not(view, check):
-    # Fainter than systems.remaining_dirt.INK_VISIBLE = 0.2, so that the last passes wipe faint traces.
+    # Far fainter than systems.remaining_dirt.INK_VISIBLE = 0.2, so that the last passes wipe faint traces.
     strokes = sample_dirt(np.random.default_rng(3), "wipe").scribble
-    for amount, clean in ((0.05, True), (0.08, False), (0.2, False), (1.0, False)):
+    for amount, clean in ((0.015, True), (0.02, False), (0.05, False), (0.2, False), (1.0, False)):
         spec = DirtSpec("wipe", scribble=Scribble(strokes.strokes, strokes.width, amount))
         assert check(view.render(spec)) == clean, amount
 

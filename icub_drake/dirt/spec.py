@@ -33,7 +33,7 @@ MAX_LENTILS = 150
 # Vertices over all strokes: the scribble is rasterised segment by segment (the sampler's have < 300).
 MAX_STROKE_POINTS = 20000
 # Below this a scribble is not dirt: a hundredth of a pen line, far fainter than the eye's clean-table
-# check sees (it sees 0.08 of a line, not 0.05), so an episode on it would start "clean".
+# check sees (it sees 0.02 of a line, not 0.015), so an episode on it would start "clean".
 MIN_INK_AMOUNT = 0.01
 
 

@@ -151,9 +151,9 @@ def test_the_result_line_of_an_episode_that_ended_in_its_first_pass():
 
 
 def faint_scribble():
-    """Ink at 0.04 of a pen line: a trace the eye reads as a clean table (clean_table.CHROMA)."""
+    """Ink at 0.01 of a pen line: a trace the eye reads as a clean table (clean_table.CHROMA)."""
     stroke = np.array([[-0.23, 0.12], [-0.22, 0.13], [-0.21, 0.15]])
-    return DirtSpec("wipe", scribble=Scribble((stroke,), 0.006, 0.04))
+    return DirtSpec("wipe", scribble=Scribble((stroke,), 0.006, 0.01))
 
 
 class Refusing:
