@@ -1,9 +1,13 @@
-"""Speed of full episodes: a 3-pass wipe and a 3-pass sweep with 40 lentils, and where the time goes.
+"""Speed of full episodes, one at a time: 3-pass wipes and 3-pass sweeps with 40 lentils, and where the time goes.
 
-Ground-truth frames (no network), no video or replay: the loop itself. Writes
-benchmarks/episode_results.md with the real-time factors and the top of a cProfile of each episode.
+No video or replay: the loop itself. `--episodes` seeds per task from `--seed-start` (each sweep's dirt is
+its seed's first sampled table with at least 40 lentils, cut to 40); `--frames cnn` (default, the shipped
+estimator) or `truth` (the teacher's, no network). Writes benchmarks/episode_results.md: every episode's
+real-time factor (simulated time over wall time, the build of the diagram excluded), each task's median
+and slowest against the targets, and with `--profile` the top of a cProfile of each task's first episode.
+Run it on an otherwise idle machine.
 
-    .venv/bin/python benchmarks/bench_episode.py [--passes 3] [--out benchmarks/episode_results.md]
+    .venv/bin/python benchmarks/bench_episode.py [--episodes 5] [--seed-start 7000] [--frames cnn] [--profile]
 """
 
 from __future__ import annotations
@@ -15,6 +19,9 @@ import io
 import os
 import platform
 import pstats
+import statistics
+import subprocess
+import warnings
 
 import numpy as np
 
@@ -22,11 +29,14 @@ from icub_drake.config import load_scenario
 from icub_drake.dirt.sampling import sample_dirt
 from icub_drake.dirt.spec import DirtSpec
 from icub_drake.io import write_atomic
-from icub_drake.simulate import load_models, simulate_episode
-from icub_drake.truth_frames import TruthEstimator
+from icub_drake.simulate import load_models, make_estimator, simulate_episode
+
+N_LENTILS = 40
+# Real-time factor targets: sweep median and slowest, wipe slowest.
+TARGETS = {"sweep": (0.5, 0.35), "wipe": (None, 1.2)}
 
 
-def spec_for(task: str, seed: int, n_lentils: int = 40) -> DirtSpec:
+def spec_for(task: str, seed: int, n_lentils: int = N_LENTILS) -> DirtSpec:
     rng = np.random.default_rng(seed)
     while True:
         spec = sample_dirt(rng, task)
@@ -34,32 +44,65 @@ def spec_for(task: str, seed: int, n_lentils: int = 40) -> DirtSpec:
             return spec if task == "wipe" else DirtSpec("sweep", lentils=spec.lentils[:n_lentils])
 
 
+def _commit() -> str:
+    try:
+        return subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--episodes", type=int, default=5, help="episodes per task (default 5)")
+    parser.add_argument("--seed-start", type=int, default=7000)
+    parser.add_argument("--frames", choices=("cnn", "truth"), default="cnn")
     parser.add_argument("--passes", type=int, default=3)
+    parser.add_argument("--tasks", default="wipe,sweep")
+    parser.add_argument("--profile", action="store_true", help="profile each task's first episode")
     parser.add_argument("--out", default="benchmarks/episode_results.md")
     args = parser.parse_args()
+    if args.episodes < 1:
+        parser.error(f"--episodes {args.episodes}: expected at least 1")
+    warnings.filterwarnings("ignore", category=RuntimeWarning)
     scenario, models = load_scenario(), load_models()
+    command = ("`.venv/bin/python benchmarks/bench_episode.py --episodes "
+               f"{args.episodes} --seed-start {args.seed_start} --frames {args.frames}{' --profile' if args.profile else ''}`")
     lines = [f"Measured {datetime.date.today()} on {platform.machine()}, {os.cpu_count()} cores, Python "
-             f"{platform.python_version()}; command `.venv/bin/python benchmarks/bench_episode.py`; "
-             f"{args.passes} passes, ground-truth frames, no video or replay.", "",
-             "| episode | simulated (s) | wall (s) | real-time factor | final cleaned |", "|---|---|---|---|---|"]
-    profiles = []
-    for task, seed in (("wipe", 21), ("sweep", 22)):
-        spec = spec_for(task, seed)
-        estimator = TruthEstimator(task, scenario.table.xyz[2], seed)
-        profiler = cProfile.Profile()
-        metrics = profiler.runcall(simulate_episode, scenario, spec, estimator, True, models, passes=args.passes,
-                                   seed=seed, progress=False)
-        key = "ink_removed_fraction" if task == "wipe" else "lentils_in_bin_fraction"
-        label = "wipe" if task == "wipe" else f"sweep, {len(spec.lentils)} lentils"
-        lines.append(f"| {label} | {metrics['sim_time_s']:.1f} | {metrics['wall_time_s']:.1f} | "
-                     f"{metrics['realtime_factor']:.2f} | {metrics['final'][key]:.0%} |")
-        stream = io.StringIO()
-        pstats.Stats(profiler, stream=stream).sort_stats("tottime").print_stats(8)
-        body = "\n".join(line for line in stream.getvalue().splitlines() if line.strip())
-        profiles.append(f"### Profile: {label} (top 8 by own time)\n\n```\n{body[body.find('ncalls'):]}\n```")
-    text = "\n".join(lines) + "\n\n" + "\n\n".join(profiles) + "\n"
+             f"{platform.python_version()}, commit {_commit()}; command {command}; {args.passes} passes, "
+             f"{args.frames} frames, one episode at a time, no video or replay.", "",
+             "| task | seed | dirt | passes made | simulated (s) | wall (s) | real-time factor | cleaned after the last pass |",
+             "|---|---|---|---|---|---|---|---|"]
+    rtf, profiles = {}, []
+    for task in args.tasks.split(","):
+        rtf[task] = []
+        for k in range(args.episodes):
+            seed = args.seed_start + k
+            spec = spec_for(task, seed)
+            estimator, uses_dirt = make_estimator(args.frames, task, scenario, seed)
+            run = lambda: simulate_episode(scenario, spec, estimator, uses_dirt, models, passes=args.passes,  # noqa: E731
+                                           seed=seed, progress=False)
+            if args.profile and k == 0:
+                profiler = cProfile.Profile()
+                metrics = profiler.runcall(run)
+                stream = io.StringIO()
+                pstats.Stats(profiler, stream=stream).sort_stats("tottime").print_stats(8)
+                body = "\n".join(line for line in stream.getvalue().splitlines() if line.strip())
+                profiles.append(f"### Profile: {task}, seed {seed} (top 8 by own time)\n\n```\n{body[body.find('ncalls'):]}\n```")
+            else:
+                metrics = run()
+            key = "ink_removed_fraction" if task == "wipe" else "lentils_in_bin_fraction"
+            dirt = "scribble" if task == "wipe" else f"{len(spec.lentils)} lentils"
+            rtf[task].append(metrics["realtime_factor"])
+            row = (f"| {task} | {seed} | {dirt} | {metrics['passes_used']} | {metrics['sim_time_s']:.1f} | "
+                   f"{metrics['wall_time_s']:.1f} | {metrics['realtime_factor']:.2f} | {metrics['final'][key]:.1%} |")
+            print(row, flush=True)
+            lines.append(row)
+    lines += ["", "| task | episodes | real-time factor, median | slowest | target (median, slowest) |", "|---|---|---|---|---|"]
+    for task, values in rtf.items():
+        median_target, slowest_target = TARGETS[task]
+        target = f"≥ {median_target}×, ≥ {slowest_target}×" if median_target else f"—, ≥ {slowest_target}×"
+        lines.append(f"| {task} | {len(values)} | {statistics.median(values):.2f}× | {min(values):.2f}× | {target} |")
+    text = "\n".join(lines) + "\n" + ("\n" + "\n\n".join(profiles) + "\n" if profiles else "")
     print(text)
     write_atomic(args.out, text)
 

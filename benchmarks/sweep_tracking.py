@@ -8,7 +8,9 @@ teacher's frames, the shipped TP-GMMs; `sweep_diagnosis.first_pass`) this splits
 the stroke towards the edge, the slide along it (set-point within 1 cm of the path's edge-most x) and the
 lift-off the model ends with (path above the table), and the error into x, y and z (and the mean x
 error: negative = the face lags behind the set-point towards the edge), and the share of samples with a
-wrist actuator (prosup, pitch, yaw: 0.45, 0.65, 0.65 N·m in the URDF) at its effort limit. Prints Markdown.
+wrist actuator (prosup, pitch, yaw: 0.45, 0.65, 0.65 N·m in the URDF) at its effort limit; and what holds
+the face up: its height above the table top (negative: pressed into the foam), the sponge–table normal
+force and the lentils under the face (13 × 5 cm). Prints Markdown.
 """
 
 from __future__ import annotations
@@ -28,6 +30,7 @@ PARTS = ("stroke", "slide", "lift-off")
 
 def track(seed: int, scenario: str = "default") -> dict:
     """Per contact sample of pass 1: part (str), error (3,) in m, set-point (3,)."""
+    from icub_drake.episode import PassRecord, _contact_sample
     from icub_drake.station import sponge_face_frame
 
     rows = []
@@ -35,6 +38,7 @@ def track(seed: int, scenario: str = "default") -> dict:
     def watch(episode, context):
         plant, face = episode.station.plant, sponge_face_frame(episode.station)
         source = episode.source
+        table_z = episode.station.scenario.table.xyz[2]
         wrists = [plant.GetJointActuatorByName(f"{j.name()}_motor") for j in episode.station.robot.arm_joints[4:]]
         actuation = plant.get_net_actuation_output_port()
 
@@ -49,15 +53,22 @@ def track(seed: int, scenario: str = "default") -> dict:
             actual = np.array(face.CalcPoseInWorld(plant_context).translation())
             u = actuation.Eval(plant_context)
             saturated = any(abs(u[int(a.input_start())]) >= 0.99 * a.effort_limit() for a in wrists)
-            rows.append((t, plan, desired, actual, saturated))
+            record = PassRecord(frames=[], task="sweep")
+            _contact_sample(episode, context, record)
+            X = face.CalcPoseInWorld(plant_context)
+            poses = episode.diagram.GetOutputPort("plant.body_poses").Eval(context)
+            lentils = np.array([poses[int(b.index())].translation() for b in episode.station.lentils])
+            local = (lentils - X.translation()) @ X.rotation().matrix()
+            under = int(np.count_nonzero((np.abs(local[:, 0]) < 0.025) & (np.abs(local[:, 1]) < 0.065)))
+            rows.append((t, plan, desired, actual, saturated, actual[2] - table_z, record.forces[0], under))
 
         return on_sample
 
     first_pass(seed, watch=watch, scenario=scenario)
     plan = rows[0][1]
     edge_x = plan.path_W[plan.contact > 0.99, 0].max()
-    out = {"part": [], "error": [], "desired": [], "wrist_saturated": []}
-    for t, _, desired, actual, saturated in rows:
+    out = {"part": [], "error": [], "desired": [], "wrist_saturated": [], "height": [], "force": [], "under": []}
+    for t, _, desired, actual, saturated, height, force, under in rows:
         s = np.clip((t - plan.t_path) / plan.path_duration, 0.0, 1.0)
         k = min(int(round(s * (len(plan.path_W) - 1))), len(plan.path_W) - 1)  # nearest path index (timing eased)
         lifted = plan.contact[k] < 0.99
@@ -66,6 +77,9 @@ def track(seed: int, scenario: str = "default") -> dict:
         out["error"].append(actual - desired)
         out["desired"].append(desired)
         out["wrist_saturated"].append(saturated)
+        out["height"].append(height)
+        out["force"].append(force)
+        out["under"].append(under)
     return {k: np.array(v) for k, v in out.items()}
 
 
@@ -77,8 +91,9 @@ def main() -> None:
     warnings.simplefilter("ignore")
     print(f"`benchmarks/sweep_tracking.py --seeds {args.seeds} --scenario {args.scenario}` — {platform.platform()}, Python {platform.python_version()}, "
           f"{os.cpu_count()} cores, {datetime.datetime.now(datetime.timezone.utc):%Y-%m-%d %H:%M} UTC\n")
-    print("| seed | part | samples | RMS (mm) | RMS x / y / z (mm) | mean x error (mm) | set-point x, mean (m) | max (mm) | a wrist at its effort limit |\n"
-          "|---|---|---|---|---|---|---|---|---|")
+    print("| seed | part | samples | RMS (mm) | RMS x / y / z (mm) | mean x error (mm) | set-point x, mean (m) | max (mm) | a wrist at its effort limit "
+          "| face above the table, mean (mm) | sponge on the table, mean (N) | lentils under the face, mean |\n"
+          "|---|---|---|---|---|---|---|---|---|---|---|---|")
     for seed in (int(s) for s in args.seeds.split(",")):
         r = track(seed, args.scenario)
         e = 1e3 * r["error"]
@@ -89,7 +104,8 @@ def main() -> None:
             n = np.linalg.norm(e[sel], axis=1)
             xyz = " / ".join(f"{np.sqrt(np.mean(e[sel, j] ** 2)):.2f}" for j in range(3))
             print(f"| {seed} | {part} | {sel.sum()} | {np.sqrt(np.mean(n ** 2)):.2f} | {xyz} | {e[sel, 0].mean():+.2f} | "
-                  f"{r['desired'][sel, 0].mean():.3f} | {n.max():.2f} | {100 * r['wrist_saturated'][sel].mean():.0f} % |")
+                  f"{r['desired'][sel, 0].mean():.3f} | {n.max():.2f} | {100 * r['wrist_saturated'][sel].mean():.0f} % | "
+                  f"{1e3 * r['height'][sel].mean():+.2f} | {r['force'][sel].mean():.2f} | {r['under'][sel].mean():.1f} |")
 
 
 if __name__ == "__main__":
