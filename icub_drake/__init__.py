@@ -8,3 +8,15 @@ import os as _os
 _os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 __version__ = "0.1.0"
+
+# The public entry points, imported on first use so that `import icub_drake.learning` stays free of Drake.
+_LAZY = {"run_episode": "icub_drake.api", "EpisodeResult": "icub_drake.api", "CleanTableEnv": "icub_drake.clean_table_env"}
+__all__ = sorted(_LAZY)
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        import importlib
+
+        return getattr(importlib.import_module(_LAZY[name]), name)
+    raise AttributeError(f"module 'icub_drake' has no attribute {name!r}")

@@ -112,7 +112,7 @@ def _pass_images(episode: Episode, context, scenario: Scenario) -> tuple[np.ndar
 def simulate_episode(scenario: Scenario, spec: DirtSpec, estimator, uses_dirt: bool, models: dict, *, passes=3,
                      out=None, seed: int = 0, video: bool = True, replay: bool = True, progress: bool = True,
                      command: str = "", timing=None, skip_clean: bool = True, max_passes: int = MAX_AUTO_PASSES,
-                     replace=()) -> dict:
+                     replace=(), looks: list | None = None) -> dict:
     """Simulate the dirt `spec`; write the run folder `out` (if given); return the metrics.
 
     passes: a number, or "auto": look again after each pass until the eye sees a clean table or
@@ -120,7 +120,8 @@ def simulate_episode(scenario: Scenario, spec: DirtSpec, estimator, uses_dirt: b
     ones after it (recorded with ``skipped``: the arm rests and nothing moves); `skip_clean` False looks
     and cleans every pass whatever the image shows (the blind baseline). ``passes_used`` in the metrics
     counts the passes the arm made. `replace`: an earlier run's files in `out`, removed just before this
-    run is written (so that a failure before then leaves them as they were)."""
+    run is written (so that a failure before then leaves them as they were). `looks`: a list that receives
+    each look's image (240, 320, 3) uint8 as the estimator got it."""
     from pydrake.systems.analysis import Simulator
 
     auto = passes == "auto"
@@ -161,6 +162,8 @@ def simulate_episode(scenario: Scenario, spec: DirtSpec, estimator, uses_dirt: b
         def on_look(ctx):
             if out is not None:
                 images.append(_pass_images(episode, ctx, scenario))
+            if looks is not None:
+                looks.append(np.array(episode.diagram.GetOutputPort("camera.rgb_image").Eval(ctx).data[:, :, :3]))
 
         for k in range(passes):
             records.append(run_pass(episode, simulator, k, on_sample=on_sample, on_look=on_look))

@@ -1,0 +1,116 @@
+"""The Python entry point: `run_episode`, one cleaning episode as ``icub-drake simulate`` runs it.
+
+    import icub_drake
+    result = icub_drake.run_episode("sweep", seed=3, frames="truth")
+    print(result.cleaned, result.task_predicted, result.success)
+
+`frames` is who reads the image: "cnn" (the shipped estimator), "truth" (the scripted teacher, given the
+dirt itself) or any callable image (240, 320, 3) uint8 → (task, frames (3, 3) rows x, y, θ in the root
+frame). A run folder is written only when `out` is given.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from icub_drake.campaign.summary import SUCCESS_THRESHOLD
+from icub_drake.dirt.spec import TASKS
+
+
+@dataclass(frozen=True)
+class EpisodeResult:
+    """What an episode did.
+
+    cleaned: per pass, the fraction cleaned after it (ink removed, or lentils in the bin); task_predicted:
+    per pass, the task the look read ("none": it saw a clean table and the pass was skipped); status:
+    "complete", "interrupted" or "diverged: ..."; metrics: the whole of metrics.json; looks: per look, the
+    right-eye image (240, 320, 3) uint8 the estimator was given; out: the run folder, if one was written.
+    """
+
+    task: str
+    cleaned: list[float]
+    task_predicted: list[str]
+    status: str
+    metrics: dict
+    looks: list[np.ndarray] = field(repr=False)
+    out: Path | None = None
+
+    @property
+    def success(self) -> bool:
+        """Complete, and at least 95 % of the ink removed (wipe) or 90 % of the lentils in the bin (sweep)."""
+        return self.status == "complete" and bool(self.cleaned) and self.cleaned[-1] >= SUCCESS_THRESHOLD[self.task]
+
+    @property
+    def passes_used(self) -> int:
+        """The passes the arm made (a skipped pass rests at home)."""
+        return int(self.metrics["passes_used"])
+
+
+def as_dirt_spec(dirt):
+    """A DirtSpec from a DirtSpec, a dict in the dirt-spec format or a JSON path (checked as the CLI's)."""
+    from icub_drake.dirt.spec import DirtSpec, dirt_from_dict, load_dirt_spec
+
+    if isinstance(dirt, DirtSpec):
+        return dirt
+    if isinstance(dirt, dict):
+        return dirt_from_dict(dirt)
+    if isinstance(dirt, (str, Path)):
+        return load_dirt_spec(dirt)
+    raise TypeError(f"dirt = {dirt!r}; expected a DirtSpec, a dict in the dirt-spec format or a path")
+
+
+def _dirt(task: str, dirt, seed: int):
+    from icub_drake.dirt.sampling import sample_dirt
+
+    if dirt is None:
+        return sample_dirt(np.random.default_rng(seed), task)
+    spec = as_dirt_spec(dirt)
+    if spec.task != task:
+        raise ValueError(f"dirt holds a {spec.task!r} spec but task is {task!r}")
+    return spec
+
+
+def _estimator(frames, task: str, scenario, seed: int, checkpoint):
+    from icub_drake.simulate import DEFAULT_CHECKPOINT, make_estimator
+
+    if callable(frames):
+        return frames, False
+    if frames not in ("cnn", "truth"):
+        raise ValueError(f"frames = {frames!r}; expected 'cnn', 'truth' or a callable image → (task, frames)")
+    return make_estimator(frames, task, scenario, seed, DEFAULT_CHECKPOINT if checkpoint is None else checkpoint)
+
+
+def run_episode(task: str, *, seed: int = 0, dirt=None, frames="cnn", passes=3, scenario="default", out=None,
+                checkpoint=None, tpgmm=None, video: bool = True, replay: bool = True, overwrite: bool = False,
+                progress: bool = False) -> EpisodeResult:
+    """Simulate one cleaning episode: look, predict, execute, `passes` times (or "auto": until clean, at most 6).
+
+    task: "wipe" or "sweep"; seed: the dirt's draw (when `dirt` is None) and the teacher's; dirt: a DirtSpec,
+    a dict in the dirt-spec format or a JSON path; frames: "cnn", "truth" or a callable image → (task,
+    frames); scenario: a name in models/scenarios or a YAML path; out: a run folder to write (metrics.json,
+    the looks, with `video` the overview video and with `replay` the Meshcat replay), refused if it holds an
+    earlier run unless `overwrite`; checkpoint, tpgmm: other model files than the shipped ones.
+    """
+    from icub_drake.commands.simulate import check_out
+    from icub_drake.config import load_scenario
+    from icub_drake.simulate import DEFAULT_TPGMM, load_models, simulate_episode
+
+    if task not in TASKS:
+        raise ValueError(f"task = {task!r}; expected one of {', '.join(TASKS)}")
+    scenario = load_scenario(scenario)
+    spec = _dirt(task, dirt, seed)
+    out = None if out is None else Path(out)
+    earlier = check_out(out, overwrite) if out is not None else []
+    models = load_models(DEFAULT_TPGMM if tpgmm is None else tpgmm)
+    estimator, uses_dirt = _estimator(frames, task, scenario, seed, checkpoint)
+    looks: list[np.ndarray] = []
+    metrics = simulate_episode(scenario, spec, estimator, uses_dirt, models, passes=passes, out=out, seed=seed,
+                               video=video, replay=replay, progress=progress, command="icub_drake.run_episode",
+                               replace=earlier, looks=looks)
+    key = "ink_removed_fraction" if task == "wipe" else "lentils_in_bin_fraction"
+    return EpisodeResult(task=task, cleaned=[float(p[key]) for p in metrics["passes"]],
+                         task_predicted=list(metrics["task_predicted"]), status=metrics["status"], metrics=metrics,
+                         looks=looks, out=out)

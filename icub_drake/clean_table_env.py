@@ -1,0 +1,178 @@
+"""`CleanTableEnv`: the cleaning station as a gymnasium environment, one step per pass.
+
+    import icub_drake
+    env = icub_drake.CleanTableEnv(task="sweep")
+    image, info = env.reset(seed=3)
+    action = {"task": 1, "frames": [[-0.27, 0.05, 0.4], [-0.22, 0.12, 0.6], [-0.165, 0.2, 0.8]]}
+    image, reward, terminated, truncated, info = env.step(action)
+
+Observation: the right eye's image (240, 320, 3) uint8, with the arm at home (out of view), as the look
+before the next pass sees it. Action: ``{"task": 0 (wipe) or 1 (sweep), "frames": (3, 3)}``, the three
+reference frames (x, y, θ) in the robot's root frame (m, rad), executed as every pass is: the TP-GMM's
+path for them (moved into the arm's reach if it leaves it; ``info["path_clipped"]``), the press, the
+differential-IK controller, the physics. Reward: the gain in the cleaned fraction (ink removed, or
+lentils in the bin) over the pass. Terminated when the eye's image shows a clean table (the episodes'
+clean check, `clean_table.CleanTableCheck`) or the physics diverged (``info["status"]``); truncated after
+`max_passes` passes. ``reset(seed=S)`` draws the dirt as ``icub-drake simulate --task T --seed S`` does
+(with a fixed task); ``options={"dirt": spec}`` gives it instead (a DirtSpec, a dict or a path).
+
+A policy is any function image → action; `cnn_policy` wraps the shipped estimator as one.
+"""
+
+from __future__ import annotations
+
+import warnings
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from icub_drake.dirt.spec import TASKS
+from icub_drake.systems.desired_pose import REACH
+
+
+class CleanTableEnv(gym.Env):
+    """One cleaning pass per step on a table dirty with ink (wipe) or lentils (sweep).
+
+    task: "wipe", "sweep", or "any" (each reset draws one); max_passes: the pass limit (the paper's 3);
+    scenario: a scenario name or YAML path; tpgmm: TP-GMMs npz (default: the shipped ones); timing: a
+    `robot.pass_plan.PassTiming` (default: the episodes' own).
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 1}
+
+    def __init__(self, task: str = "any", *, max_passes: int = 3, scenario="default", tpgmm=None, timing=None,
+                 render_mode: str | None = None):
+        from icub_drake.clean_table import CleanTableCheck
+        from icub_drake.config import load_scenario
+        from icub_drake.robot.pass_plan import PassTiming
+        from icub_drake.simulate import DEFAULT_TPGMM, load_models
+
+        if task not in (*TASKS, "any"):
+            raise ValueError(f"task = {task!r}; expected 'wipe', 'sweep' or 'any'")
+        if isinstance(max_passes, bool) or not isinstance(max_passes, (int, np.integer)) or max_passes < 1:
+            raise ValueError(f"max_passes = {max_passes!r}; expected a whole number of at least 1")
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(f"render_mode = {render_mode!r}; expected None or 'rgb_array'")
+        self.task, self.max_passes, self.render_mode = task, int(max_passes), render_mode
+        self.scenario = load_scenario(scenario)
+        self._models = load_models(DEFAULT_TPGMM if tpgmm is None else tpgmm)
+        self._timing = PassTiming() if timing is None else timing
+        self._clean = CleanTableCheck(self.scenario)
+        cam = self.scenario.camera
+        self.observation_space = spaces.Box(0, 255, (cam.height, cam.width, 3), np.uint8)
+        low = np.array([[REACH.x[0], REACH.y[0], -np.pi]] * 3)
+        high = np.array([[REACH.x[1], REACH.y[1], np.pi]] * 3)
+        self.action_space = spaces.Dict({"task": spaces.Discrete(len(TASKS)), "frames": spaces.Box(low, high, dtype=np.float64)})
+        self._episode = self._simulator = self._image = None
+        self._action = None
+
+    def _look(self, image):
+        """The estimator the episode's FrameEstimator calls at each look: the step's action."""
+        return self._action
+
+    def _observe(self) -> np.ndarray:
+        port = self._episode.diagram.GetOutputPort("camera.rgb_image")
+        self._image = np.array(port.Eval(self._simulator.get_context()).data[:, :, :3])
+        return self._image
+
+    def _cleaned(self) -> float:
+        from icub_drake.episode import lentil_fractions
+
+        context = self._simulator.get_context()
+        if self._episode.spec.task == "wipe":
+            return float(self._episode.diagram.GetOutputPort("table_dirt.ink_removed_fraction").Eval(context)[0])
+        return float(lentil_fractions(self._episode, context)[0])
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        from pydrake.systems.analysis import Simulator
+
+        from icub_drake.api import as_dirt_spec
+        from icub_drake.dirt.sampling import sample_dirt
+        from icub_drake.episode import build_episode, watch_for_divergence
+
+        super().reset(seed=seed)
+        options = options or {}
+        unknown = sorted(set(options) - {"dirt"})
+        if unknown:
+            raise ValueError(f"options has {unknown[0]!r}; expected only 'dirt'")
+        if options.get("dirt") is not None:
+            spec = as_dirt_spec(options["dirt"])
+            if self.task != "any" and spec.task != self.task:
+                raise ValueError(f"options['dirt'] holds a {spec.task!r} spec but this environment's task is {self.task!r}")
+        else:
+            task = self.task if self.task != "any" else TASKS[int(self.np_random.integers(len(TASKS)))]
+            spec = sample_dirt(self.np_random, task)
+        self._episode = build_episode(self.scenario, spec, self._look, self._models, uses_dirt=False,
+                                      timing=self._timing, skip_clean=False)
+        self._simulator = Simulator(self._episode.diagram, self._episode.context)
+        watch_for_divergence(self._episode, self._simulator)
+        self._pass, self._status, self._last = 0, "running", 0.0
+        return self._observe(), {"task_true": spec.task, "cleaned": 0.0, "pass": 0}
+
+    def step(self, action):
+        from icub_drake.episode import run_pass
+        from icub_drake.systems.press_torque import SimulationDiverged
+
+        if self._episode is None:
+            raise RuntimeError("call reset() before step()")
+        if self._status != "running":
+            raise RuntimeError(f"the episode has ended ({self._status}); call reset()")
+        self._action = _task_frames(action)
+        info = {"task_true": self._episode.spec.task, "pass": self._pass + 1}
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", RuntimeWarning)  # frames out of reach: clipped, reported below
+                if self._pass == 0:
+                    self._simulator.Initialize()  # the first look latches at initialization
+                info.update(run_pass(self._episode, self._simulator, self._pass))
+        except (SimulationDiverged, RuntimeError) as exc:
+            if not isinstance(exc, SimulationDiverged) and "not finite" not in str(exc) and "NaN" not in str(exc):
+                raise
+            self._status = f"diverged: {str(exc).splitlines()[0][:300]}"
+            info.update(status=self._status, cleaned=self._last)
+            return self._image, 0.0, True, False, info
+        self._pass += 1
+        cleaned = self._cleaned()
+        reward, self._last = cleaned - self._last, cleaned
+        image = self._observe()
+        terminated = bool(self._clean(image))
+        truncated = not terminated and self._pass >= self.max_passes
+        if terminated or truncated:
+            self._status = "complete"
+        info.update(status=self._status, cleaned=cleaned)
+        return image, float(reward), terminated, truncated, info
+
+    def render(self):
+        return None if self.render_mode is None or self._image is None else self._image.copy()
+
+    def close(self):
+        self._episode = self._simulator = None
+
+
+def _task_frames(action) -> tuple[str, np.ndarray]:
+    """The action as the FrameEstimator's (task, frames (3, 3)); refuses what is not an action."""
+    if not isinstance(action, dict) or set(action) != {"task", "frames"}:
+        raise ValueError(f"action = {action!r}; expected a dict with 'task' (0 wipe, 1 sweep) and 'frames' (3, 3)")
+    task = action["task"]
+    if isinstance(task, (bool, np.bool_)) or not isinstance(task, (int, np.integer)) or not 0 <= task < len(TASKS):
+        raise ValueError(f"action['task'] = {task!r}; expected 0 (wipe) or 1 (sweep)")
+    frames = np.asarray(action["frames"], dtype=float)
+    if frames.shape != (3, 3) or not np.all(np.isfinite(frames)):
+        raise ValueError(f"action['frames'] has shape {frames.shape} or non-finite values; expected (3, 3) finite "
+                         f"rows (x, y, θ)")
+    return TASKS[int(task)], frames
+
+
+def cnn_policy(checkpoint=None):
+    """The shipped estimator (or `checkpoint`) as a policy: image (240, 320, 3) uint8 → action."""
+    from icub_drake.perception.estimator import load_estimator
+    from icub_drake.simulate import DEFAULT_CHECKPOINT
+
+    estimator = load_estimator(DEFAULT_CHECKPOINT if checkpoint is None else checkpoint, num_threads=1)
+
+    def policy(image: np.ndarray) -> dict:
+        task, frames = estimator(image)
+        return {"task": TASKS.index(task), "frames": np.asarray(frames, dtype=np.float64)}
+
+    return policy
