@@ -13,6 +13,7 @@ import argparse
 import importlib
 import sys
 
+import icub_drake
 from icub_drake.signals import sigterm_as_keyboard_interrupt
 
 # name -> (module, one-line help)
@@ -44,6 +45,7 @@ def build_parser() -> argparse.ArgumentParser:
     debug.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
                        help="show the Python traceback of any error")
     parser = argparse.ArgumentParser(prog="icub-drake", description=__doc__.splitlines()[0], parents=[debug])
+    parser.add_argument("--version", action="version", version=f"icub-drake {icub_drake.__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for name, (module_name, help_text) in COMMANDS.items():
         module = importlib.import_module(module_name)

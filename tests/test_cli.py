@@ -16,6 +16,16 @@ def test_help_lists_every_command(capsys):
     assert all(name in out for name in COMMANDS)
 
 
+def test_version_and_python_dash_m_run_the_same_command_line():
+    import subprocess
+    import sys
+
+    import icub_drake
+
+    done = subprocess.run([sys.executable, "-m", "icub_drake", "--version"], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0 and done.stdout.strip() == f"icub-drake {icub_drake.__version__}"
+
+
 def test_demo_station_writes_a_complete_run_folder(tmp_path, capsys):
     assert main(["demo", "--station-only", "--out", str(tmp_path / "run")]) == 0
     out = tmp_path / "run" / "station"
