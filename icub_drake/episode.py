@@ -16,6 +16,7 @@ from pydrake.systems.framework import Diagram, DiagramBuilder, EventStatus
 from icub_drake.config import Scenario
 from icub_drake.dirt.ink import InkGrid
 from icub_drake.dirt.spec import DirtSpec, DirtSpecError
+from icub_drake.lentil_rest import LentilRest
 from icub_drake.robot.ik import sponge_ik
 from icub_drake.robot.pass_plan import PassTiming
 from icub_drake.station import BIN_HALF_INSIDE, Station, build_station, set_dirt, sponge_face_frame
@@ -47,17 +48,19 @@ class Episode:
     # Collision geometries of the sponge and the table top, to pick their contact out of every sample.
     sponge_geometries: frozenset = frozenset()
     table_geometries: frozenset = frozenset()
+    lentil_rest: LentilRest | None = None  # locks the lentils lying still away from the sponge (None: never)
 
 
 def build_episode(scenario: Scenario, spec: DirtSpec, estimator, models: dict, *, uses_dirt: bool = False,
                   timing: PassTiming = PassTiming(), overview: bool = False, press_N: dict = PRESS_N,
-                  meshcat=None, skip_clean: bool = True) -> Episode:
+                  meshcat=None, skip_clean: bool = True, rest_lentils: bool = True) -> Episode:
     """The episode diagram for the dirt `spec`.
 
     estimator: image → (task, frames (3, 3)) (with ``uses_dirt``: (image, remaining DirtSpec) → ...);
     models: {"wipe": TP-GMM, "sweep": TP-GMM}; `overview` adds the overview camera (videos); `meshcat`
     a MeshcatVisualizer (replays); `skip_clean`: a look whose image shows nothing left to clean skips its
-    pass (`CleanTableCheck`; off for an estimator that must not see the image, the blind baseline).
+    pass (`CleanTableCheck`; off for an estimator that must not see the image, the blind baseline);
+    `rest_lentils`: lock the lentils lying still away from the sponge between samples (`LentilRest`).
     Returns an Episode whose context holds the dirt.
     """
     if spec.binned is not None and len(spec.binned):
@@ -122,7 +125,8 @@ def build_episode(scenario: Scenario, spec: DirtSpec, estimator, models: dict, *
     set_dirt(station, context, spec)
     sponge_ids = frozenset(plant.GetCollisionGeometriesForBody(plant.GetBodyByName("sponge")))
     table_ids = frozenset(plant.GetCollisionGeometriesForBody(plant.GetBodyByName("table_top")))
-    return Episode(diagram, station, look, source, controller, spec, timing, context, visualizer, sponge_ids, table_ids)
+    rest = LentilRest(station) if rest_lentils and len(station.lentils) else None
+    return Episode(diagram, station, look, source, controller, spec, timing, context, visualizer, sponge_ids, table_ids, rest)
 
 
 def lentil_fractions(episode: Episode, context) -> tuple[float, float]:
@@ -223,9 +227,12 @@ def run_pass(episode: Episode, simulator: Simulator, k: int, sample_dt: float = 
     plan = episode.source.plan(episode.source.GetMyContextFromRoot(context))
     record = PassRecord(frames=np.round(frames, 5).tolist(), task=task)
     t = t0 + LOOK_SETTLE
+    plant_context = episode.station.plant.GetMyMutableContextFromRoot(context)
     while task != NOTHING and t < t0 + episode.timing.period - 1e-9:
         t = min(t + sample_dt, t0 + episode.timing.period)
         simulator.AdvanceTo(t)
+        if episode.lentil_rest is not None:
+            episode.lentil_rest.update(plant_context)
         _contact_sample(episode, context, record)
         if plan.in_contact(t - t0):
             _tracking_sample(episode, context, record)
