@@ -3,8 +3,9 @@
 Each subcommand lives in its own module exposing ``add_arguments(parser)`` and ``run(args) -> int``;
 modules keep their heavy imports (pydrake, torch) inside ``run`` so that ``icub-drake --help`` is quick.
 
-Exit status: 0 done, 2 bad input (one line naming what and why), 130 interrupted (Ctrl-C or SIGTERM),
-1 an internal error (one line; ``--debug`` shows its traceback, and the traceback of bad input too).
+Exit status: 0 done, 2 bad input (one line naming what and why), 3 the work ran but an episode diverged
+(``simulate``) or the campaign holds diverged or failed episodes (``evaluate``), 130 interrupted (Ctrl-C or
+SIGTERM), 1 an internal error (one line; ``--debug`` shows its traceback, and the traceback of bad input too).
 """
 
 from __future__ import annotations
@@ -17,6 +18,8 @@ import icub_drake
 from icub_drake.signals import sigterm_as_keyboard_interrupt
 
 # name -> (module, one-line help)
+EXIT_STATUS = ("exit status: 0 done; 2 bad input; 3 an episode diverged (simulate) or the campaign holds diverged or "
+               "failed episodes (evaluate); 130 interrupted; 1 internal error")
 COMMANDS: dict[str, tuple[str, str]] = {
     "demo": ("icub_drake.commands.demo", "render the station and write the camera image and diagram to a run folder"),
     "diagram": ("icub_drake.commands.diagram", "write the station diagram picture (SVG)"),
@@ -44,12 +47,13 @@ def build_parser() -> argparse.ArgumentParser:
     debug = argparse.ArgumentParser(add_help=False)
     debug.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
                        help="show the Python traceback of any error")
-    parser = argparse.ArgumentParser(prog="icub-drake", description=__doc__.splitlines()[0], parents=[debug])
+    parser = argparse.ArgumentParser(prog="icub-drake", description=__doc__.splitlines()[0], parents=[debug],
+                                     epilog=EXIT_STATUS)
     parser.add_argument("--version", action="version", version=f"icub-drake {icub_drake.__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for name, (module_name, help_text) in COMMANDS.items():
         module = importlib.import_module(module_name)
-        p = sub.add_parser(name, help=help_text, description=help_text, parents=[debug])
+        p = sub.add_parser(name, help=help_text, description=help_text, parents=[debug], epilog=EXIT_STATUS)
         module.add_arguments(p)
         p.set_defaults(_run=module.run)
     return parser

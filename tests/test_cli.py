@@ -219,3 +219,27 @@ def test_demos_refuses_an_out_that_is_a_file(tmp_path, capsys):
     assert main(["demos", "--count", "2", "--workers", "1", "--no-progress", "--out", str(afile)]) == 2
     assert "is a file; expected a dataset folder" in capsys.readouterr().err
     assert afile.read_text() == "mine"
+
+
+def test_a_diverged_episode_or_a_campaign_with_failed_rows_exits_with_status_3(tmp_path, monkeypatch, capsys):
+    import icub_drake.evaluate
+    import icub_drake.simulate
+    from icub_drake.evaluate import CampaignResult
+
+    def diverging(*args, **kwargs):
+        return {"passes": [], "status": "diverged: the plant state is not finite at t = 7.2 s"}
+
+    monkeypatch.setattr(icub_drake.simulate, "simulate_episode", diverging)
+    assert main(["simulate", "--task", "wipe", "--frames", "truth", "--out", str(tmp_path / "run")]) == 3
+
+    def campaign(config, out, command=""):
+        from pathlib import Path
+
+        Path(out).mkdir(parents=True, exist_ok=True)
+        (Path(out) / "summary.md").write_text("summary\n")
+        return CampaignResult(planned=2, skipped=0, ran=2, summaries=[{"diverged": 0, "failed": 1}])
+
+    monkeypatch.setattr(icub_drake.evaluate, "run_campaign", campaign)
+    args = ["evaluate", "--task", "wipe", "--episodes", "2", "--conditions", "truth", "--out", str(tmp_path / "c")]
+    assert main(args) == 3
+    assert "1 episodes diverged or failed" in capsys.readouterr().out

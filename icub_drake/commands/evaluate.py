@@ -13,7 +13,7 @@ import os
 import shlex
 from pathlib import Path
 
-from icub_drake.commands.simulate import passes_arg
+from icub_drake.commands.simulate import DIVERGED, passes_arg
 
 CONDITION_HELP = ("cnn: the shipped estimator (--ckpt); truth: the teacher's frames for the remaining dirt; "
                   "blind: the true task and the mean training frames at the workspace centre, image ignored; "
@@ -77,4 +77,9 @@ def run(args) -> int:
           + ("; interrupted" if result.interrupted else ""))
     print((Path(args.out) / "summary.md").read_text())
     print(f"wrote {args.out}/episodes.csv, summary.md, summary.json, cleaned_vs_pass.png, campaign.json")
-    return 130 if result.interrupted else 0
+    if result.interrupted:
+        return 130
+    bad = sum(g["diverged"] + g["failed"] for g in result.summaries)
+    if bad:
+        print(f"{bad} episodes diverged or failed (see episodes.csv); exit status {DIVERGED}")
+    return DIVERGED if bad else 0

@@ -7,6 +7,9 @@ import sys
 from pathlib import Path
 
 
+DIVERGED = 3  # exit status: the episode ran, and its physics diverged (a defect to report, not a result)
+
+
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--task", choices=("wipe", "sweep"), required=True)
     parser.add_argument("--dirt", help="dirt spec JSON (default: sampled from --seed)")
@@ -63,7 +66,9 @@ def run(args) -> int:
                                command=" ".join(["icub-drake", *sys.argv[1:]]), replace=earlier_run)
     print(summary_line(args.task, metrics))
     print(f"wrote {args.out}/metrics.json and the run folder")
-    return 130 if metrics["status"] == "interrupted" else 0
+    if metrics["status"] == "interrupted":
+        return 130
+    return DIVERGED if metrics["status"].startswith("diverged") else 0
 
 
 def passes_arg(text: str):
