@@ -197,6 +197,16 @@ def validate(scenario: Scenario) -> Scenario:
     for key, c, size in (("cx", cam.cx, cam.width), ("cy", cam.cy, cam.height)):
         if not 0 < c < size:
             raise ScenarioError(f"camera.{key}: {c!r} is outside the image; expected a principal point in (0, {size})")
+    # The iCub head's ranges: eye tilt −35…15°, the right eye's pan (version − vergence / 2) ±50°.
+    if not -35.0 <= cam.eyes_tilt_deg <= 15.0:
+        raise ScenarioError(f"camera.eyes_tilt_deg: {cam.eyes_tilt_deg!r} is out of range; expected the iCub's eye "
+                            f"tilt in [-35, 15] degrees")
+    if not 0.0 <= cam.eyes_vergence_deg <= 90.0:
+        raise ScenarioError(f"camera.eyes_vergence_deg: {cam.eyes_vergence_deg!r} is out of range; expected [0, 90] degrees")
+    pan = cam.eyes_version_deg - cam.eyes_vergence_deg / 2
+    if not -50.0 <= pan <= 50.0:
+        raise ScenarioError(f"camera.eyes_version_deg: {cam.eyes_version_deg!r} with vergence {cam.eyes_vergence_deg!r} "
+                            f"turns the right eye by {pan:g}°; expected its pan (version − vergence / 2) in [-50, 50]")
     if not cam.far > cam.near:
         raise ScenarioError(f"camera.far: {cam.far!r}; expected a clipping distance beyond camera.near ({cam.near!r})")
     n = len(RIGHT_ARM_JOINTS)
@@ -268,7 +278,7 @@ def load_scenario(name_or_path: str | Path = "default") -> Scenario:
     except ScenarioError as exc:
         raise ScenarioError(f"{path}: {exc}") from None
     except yaml.YAMLError as exc:
-        raise ScenarioError(f"{path}: not valid YAML: {exc}") from exc
+        raise ScenarioError(f"{path}: not valid YAML: {' '.join(str(exc).split())}") from None
     except (OSError, UnicodeDecodeError) as exc:
         raise ScenarioError(f"{path}: cannot be read: {exc}") from None
     if data is None or data == {}:

@@ -202,9 +202,16 @@ def check_in_workspace(spec: DirtSpec, workspace: Workspace = WORKSPACE) -> None
     points = spec.points()
     inside = workspace.contains(points)
     if not inside.all():
-        bad = points[np.argmin(inside)]
+        i = int(np.argmin(inside))
+        bad = points[i]
+        if spec.task == "wipe":
+            ends = np.cumsum([len(stroke) for stroke in spec.scribble.strokes])
+            stroke = int(np.searchsorted(ends, i, side="right"))
+            where = f"scribble.strokes[{stroke}][{i - (ends[stroke - 1] if stroke else 0)}]"
+        else:
+            where = f"lentils[{i}]"
         raise DirtSpecError(
-            f"dirt point ({bad[0]:.3f}, {bad[1]:.3f}) m is outside the workspace the robot can clean, "
+            f"{where}: dirt point ({bad[0]:.3f}, {bad[1]:.3f}) m is outside the workspace the robot can clean, "
             f"x in [{workspace.x[0]}, {workspace.x[1]}], y in [{workspace.y[0]}, {workspace.y[1]}] (root frame)"
         )
 
