@@ -461,3 +461,27 @@ def test_summarise_rewrites_a_folders_summary_from_its_episodes(tmp_path, capsys
     assert "not a campaign record" in capsys.readouterr().err
     assert main(["summarise", str(tmp_path / "none")]) == 2
     assert "campaign.json: not found" in capsys.readouterr().err
+
+
+@pytest.mark.slow
+def test_sigterm_stops_a_campaign_with_its_rows_kept_and_a_rerun_finishes_it(tmp_path, quick_tpgmm):
+    out = tmp_path / "c"
+    argv = [sys.executable, "-m", "icub_drake", "evaluate", "--task", "wipe", "--episodes", "4", "--conditions", "truth",
+            "--passes", "1", "--timing", "short", "--tpgmm", str(quick_tpgmm), "--workers", "1", "--out", str(out)]
+    env = os.environ | {"PYTHONWARNINGS": "ignore"}
+    proc = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
+    deadline = time.monotonic() + 300
+    while time.monotonic() < deadline and proc.poll() is None:
+        csv = out / "episodes.csv"
+        if csv.exists() and len(csv.read_text().splitlines()) >= 2:  # the header and one episode
+            break
+        time.sleep(0.2)
+    proc.send_signal(signal.SIGTERM)
+    assert proc.wait(timeout=300) == 130
+    kept = results.read_episodes(out / "episodes.csv", results.columns(1))
+    assert 1 <= len(kept) < 4 and (out / "campaign.json").exists()
+    done = subprocess.run(argv, capture_output=True, text=True, env=env, timeout=600)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert f"{4 - len(kept)} episodes ran, {len(kept)} of 4 were already in" in done.stdout
+    rows = results.read_episodes(out / "episodes.csv", results.columns(1))
+    assert sorted(r["seed"] for r in rows) == [0, 1, 2, 3]

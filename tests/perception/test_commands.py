@@ -39,3 +39,34 @@ def test_bad_arguments_are_one_line_errors(tiny_npz, tmp_path, capsys):
     assert main(["evaluate-estimator", "--dataset", str(tiny_npz), "--ckpt", str(tmp_path / "none.safetensors")]) == 2
     assert "does not exist" in capsys.readouterr().err
     assert main(["train", "--dataset", str(tmp_path / "nothing"), "--out", str(tmp_path / "m.safetensors")]) == 2
+
+
+@pytest.mark.slow
+def test_sigterm_stops_train_after_a_whole_epoch_and_a_rerun_resumes_it(tiny_npz, tmp_path):
+    import csv
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    ckpt = tmp_path / "m.safetensors"
+    argv = [sys.executable, "-m", "icub_drake", "train", "--dataset", str(tiny_npz), "--out", str(ckpt), "--epochs",
+            "40", "--threads", "1", "--no-progress"]
+    env = os.environ | {"PYTHONWARNINGS": "ignore"}
+    curve = tmp_path / "m.curve.csv"
+    proc = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
+    deadline = time.monotonic() + 300
+    while time.monotonic() < deadline and proc.poll() is None and not (curve.exists() and curve.stat().st_size):
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGTERM)
+    assert proc.wait(timeout=120) == 130
+    assert not ckpt.exists() and (tmp_path / "m.resume.pt").exists()
+    before = list(csv.DictReader(curve.open()))
+    assert 1 <= len(before) < 40
+    done = subprocess.run(argv, capture_output=True, text=True, env=env, timeout=600)
+    assert done.returncode == 0, done.stderr[-2000:]
+    after = list(csv.DictReader(curve.open()))
+    assert len(after) == 40 and ckpt.exists()
+    keys = [k for k in before[0] if k != "epoch_seconds"]
+    assert [{k: r[k] for k in keys} for r in after[:len(before)]] == [{k: r[k] for k in keys} for r in before]
