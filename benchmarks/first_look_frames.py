@@ -26,7 +26,7 @@ def main(argv=None) -> int:
     from icub_drake.learning.task_frames import task_frames
     from icub_drake.perception.estimator import load_estimator
     from icub_drake.simulate import load_models
-    from icub_drake.systems.desired_pose import N_PATH, clip_to_reach
+    from icub_drake.systems.tp_gmr_trajectory_source import N_PATH, clip_to_reach
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--task", choices=("wipe", "sweep"), default="sweep")

@@ -1,5 +1,5 @@
 """One pass with the frames a checkpoint reads from a look, tracked with the REACH rectangle alone and
-with its far right corner cut (`systems.desired_pose.clip_to_reach`).
+with its far right corner cut (`systems.tp_gmr_trajectory_source.clip_to_reach`).
 
     icub-drake simulate --task wipe --seed 33 --frames cnn --no-video --no-replay --out runs/w33
     .venv/bin/python benchmarks/reach_corner.py --look runs/w33/look_2.png --task wipe --seed 33
@@ -20,7 +20,7 @@ import numpy as np
 
 def rectangle_only(points, reach=None):
     """The clip before the corner cut: x, y into the REACH rectangle."""
-    from icub_drake.systems.desired_pose import REACH
+    from icub_drake.systems.tp_gmr_trajectory_source import REACH
 
     reach = reach or REACH
     p = np.array(points, dtype=float)
@@ -63,7 +63,7 @@ def track(task: str, frames: np.ndarray, seed: int) -> np.ndarray:
 def main(argv=None) -> int:
     import cv2
 
-    import icub_drake.systems.desired_pose as desired_pose
+    import icub_drake.systems.tp_gmr_trajectory_source as trajectory_source
     from icub_drake.perception.estimator import load_estimator
     from icub_drake.simulate import DEFAULT_CHECKPOINT
 
@@ -83,13 +83,13 @@ def main(argv=None) -> int:
     print(f"frames read: {np.round(frames, 3).tolist()}\n")
     print("| clip | tracking RMS (mm) | x / y / z RMS (mm) | worst sample (mm) |")
     print("|---|---|---|---|")
-    shipped = desired_pose.clip_to_reach
+    shipped = trajectory_source.clip_to_reach
     for name, rule in (("rectangle only", rectangle_only), ("corner cut (shipped)", shipped)):
-        desired_pose.clip_to_reach = rule
+        trajectory_source.clip_to_reach = rule
         try:
             e = 1e3 * track(task, frames, args.seed)
         finally:
-            desired_pose.clip_to_reach = shipped
+            trajectory_source.clip_to_reach = shipped
         print(f"| {name} | {np.sqrt((e ** 2).sum(1).mean()):.1f} | "
               f"{' / '.join(f'{v:.1f}' for v in np.sqrt((e ** 2).mean(0)))} | {np.linalg.norm(e, axis=1).max():.1f} |")
     return 0

@@ -19,7 +19,7 @@ import numpy as np
 from icub_drake.config import Scenario
 from icub_drake.dirt.spec import PUSHED_X_MAX, PUSHED_Y_MAX, Workspace
 
-# The table's top the arm can clean: the passes' reach (systems.desired_pose.REACH, widened by a
+# The table's top the arm can clean: the passes' reach (systems.tp_gmr_trajectory_source.REACH, widened by a
 # centimetre on the far and left sides) and, towards the robot and the right, as far as a sweep's
 # leftovers may lie (3 mm short of the table's front edge at x = −0.15, slid along it to y 0.30).
 REGION = Workspace(x=(-0.29, PUSHED_X_MAX), y=(0.02, PUSHED_Y_MAX))

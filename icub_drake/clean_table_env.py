@@ -28,7 +28,7 @@ import numpy as np
 from gymnasium import spaces
 
 from icub_drake.dirt.spec import TASKS
-from icub_drake.systems.desired_pose import REACH
+from icub_drake.systems.tp_gmr_trajectory_source import REACH
 
 
 class CleanTableEnv(gym.Env):
@@ -112,7 +112,7 @@ class CleanTableEnv(gym.Env):
 
     def step(self, action):
         from icub_drake.episode import run_pass
-        from icub_drake.systems.press_torque import SimulationDiverged
+        from icub_drake.systems.press_feedforward import SimulationDiverged
 
         if self._episode is None:
             raise RuntimeError("call reset() before step()")

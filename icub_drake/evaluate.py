@@ -33,9 +33,9 @@ from icub_drake.campaign.episode import BLIND_PLANS, BLIND_SEED, CONDITIONS, TIM
 from icub_drake.config import REPO_ROOT
 from icub_drake.io import sha256_file, write_atomic
 from icub_drake.signals import sigterm_as_keyboard_interrupt
+from icub_drake.tasks import TASKS
 
 FORMAT = "icub_drake.evaluate/1"
-TASKS = ("wipe", "sweep")
 DEFAULT_CHECKPOINT = REPO_ROOT / "models" / "estimator" / "default.safetensors"
 DEFAULT_TPGMM = REPO_ROOT / "models" / "estimator" / "tpgmm.npz"
 

@@ -32,7 +32,7 @@ from icub_drake.config import REPO_ROOT, Scenario, scenario_to_dict
 from icub_drake.dirt.spec import DirtSpec, save_dirt_spec
 from icub_drake.episode import NOT_FINITE, Episode, build_episode, run_pass, watch_for_divergence
 from icub_drake.io import write_atomic, write_png
-from icub_drake.systems.press_torque import SimulationDiverged
+from icub_drake.systems.press_feedforward import SimulationDiverged
 
 DEFAULT_TPGMM = REPO_ROOT / "models" / "estimator" / "tpgmm.npz"
 DEFAULT_CHECKPOINT = REPO_ROOT / "models" / "estimator" / "default.safetensors"
@@ -95,7 +95,7 @@ def _pass_images(episode: Episode, context, scenario: Scenario) -> tuple[np.ndar
     import cv2
 
     from icub_drake.demonstrations.overlay import draw_overlay
-    from icub_drake.systems.task_frames import NOTHING, unpack_task_frames
+    from icub_drake.systems.frame_estimator import NOTHING, unpack_task_frames
 
     diagram = episode.diagram
     rgb = np.ascontiguousarray(diagram.GetOutputPort("camera.rgb_image").Eval(context).data[:, :, :3])

@@ -62,7 +62,7 @@ from icub_drake.robot.icub import (
 )
 from icub_drake.dirt.ink import InkGrid, rasterize
 from icub_drake.dirt.spec import DirtSpec
-from icub_drake.systems.inked_image import InkCompositor
+from icub_drake.systems.ink_compositor import InkCompositor
 from icub_drake.systems.lens_distortion import LensDistortion
 from icub_drake.systems.table_dirt import TableDirt
 

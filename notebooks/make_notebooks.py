@@ -118,7 +118,7 @@ this dirt; its outputs are then evaluated along one pass: look at home, joint-sp
 pass plan is a cache entry of the frames: computed once, not at every port read. Frames or path points
 outside the arm's reach are clipped to it, with a warning."""),
     ("code", """\
-from icub_drake.systems.task_frames import pack_task_frames
+from icub_drake.systems.frame_estimator import pack_task_frames
 
 task, frames = estimator(None, spec)  # the teacher's frames (3, 3) rows (x, y, θ) for this dirt
 source = episode.source

@@ -25,7 +25,7 @@ from pathlib import Path
 
 from icub_drake.io import write_atomic
 
-SKIPPED = "none"  # the task a pass that found the table clean reports (systems.task_frames.NOTHING; tested equal)
+SKIPPED = "none"  # the task a pass that found the table clean reports (systems.frame_estimator.NOTHING; tested equal)
 
 STATUSES = ("complete", "diverged", "failed")
 TASK_KEY = {"wipe": "ink_removed_fraction", "sweep": "lentils_in_bin_fraction"}

@@ -25,7 +25,8 @@ from pathlib import Path
 
 import numpy as np
 
-TASKS = ("wipe", "sweep")
+from icub_drake.tasks import TASKS
+
 LENTIL_DIAMETER = 0.005  # m (models/urdf/lentil.urdf)
 # Each lentil is a free body of the simulation, which slows with their number (40 run at about a third of
 # real time on a 2-core machine; the sampler draws 20-60), and a sponge pushes a layer, not a heap.

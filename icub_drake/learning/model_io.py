@@ -12,9 +12,10 @@ from pathlib import Path
 
 import numpy as np
 
+from icub_drake.tasks import TASKS
+
 from .tp_gmm import TaskParameterizedGMM
 
-TASKS = ("wipe", "sweep")
 N_FRAMES = 4  # the root and the three task frames
 N_DIMS = 4  # t, x, y, z
 

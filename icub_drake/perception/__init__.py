@@ -4,7 +4,7 @@
 - `networks`: the paper's two AlexNets and the default shared-trunk network (`ARCHS`).
 - `training`: seeded, resumable training with a validation curve.
 - `checkpoint`: safetensors weights with their metadata, checked on load.
-- `estimator`: ``load_estimator(path)`` -> the callable `icub_drake.systems.task_frames.FrameEstimator` takes.
+- `estimator`: ``load_estimator(path)`` -> the callable `icub_drake.systems.frame_estimator.FrameEstimator` takes.
 - `evaluation`: the paper's Table I, task accuracy, trajectory AME through the TP-GMM, Fig. 6.
 """
 

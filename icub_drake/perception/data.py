@@ -14,7 +14,8 @@ from dataclasses import dataclass, field
 import numpy as np
 import torch
 
-TASKS = ("wipe", "sweep")
+from icub_drake.tasks import TASKS
+
 IMAGE_SHAPE = (240, 320, 3)
 
 

@@ -1,4 +1,4 @@
-"""The trained network as the callable `icub_drake.systems.task_frames.FrameEstimator` takes.
+"""The trained network as the callable `icub_drake.systems.frame_estimator.FrameEstimator` takes.
 
 ``load_estimator(path)`` -> `CnnEstimator`; ``estimator(image)`` with image (240, 320, 3) uint8 RGB returns
 (task, frames (3, 3)) rows (x, y, θ) of the initial, intermediate and final frames, root frame, metres

@@ -74,7 +74,7 @@ def test_a_row_summarises_the_metrics_of_its_passes():
     assert row["arm_table_contacts"] == 3 and row["off_table"] == 0.02 and row["task_correct"] is False
     skipped = results.row_from_metrics("sweep", "cnn", 4, fake_metrics("sweep", [0.8, 1.0, 1.0], predicted=["sweep", "sweep", "none"]))
     assert skipped["task_correct"] is True  # a pass skipped on a clean table reads no task
-    from icub_drake.systems.task_frames import NOTHING
+    from icub_drake.systems.frame_estimator import NOTHING
 
     assert results.SKIPPED == NOTHING
     diverged = results.row_from_metrics("sweep", "truth", 1, fake_metrics("sweep", [0.3], "diverged: contact\nblew up"))

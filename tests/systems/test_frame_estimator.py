@@ -1,14 +1,11 @@
-"""FrameEstimator and PressFeedforward alone, with FixValue/Eval."""
+"""FrameEstimator alone, with FixValue/Eval: one look per pass, latched between looks, the clean check."""
 
 import numpy as np
 import pytest
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.sensors import ImageRgba8U
 
-from icub_drake.robot.ik import sponge_ik
-from icub_drake.station import sponge_face_frame
-from icub_drake.systems.press_torque import PressFeedforward
-from icub_drake.systems.task_frames import FrameEstimator, pack_task_frames, unpack_task_frames
+from icub_drake.systems.frame_estimator import FrameEstimator, pack_task_frames, unpack_task_frames
 
 
 class CountingEstimator:
@@ -63,28 +60,6 @@ def test_task_frames_pack_round_trip_and_errors():
         pack_task_frames("wipe", frames[:2])
     with pytest.raises(ValueError, match="pass_period"):
         FrameEstimator(CountingEstimator(), pass_period=0.0)
-
-
-def test_press_feedforward_is_the_jacobian_transpose_of_a_downward_force(station):
-    plant, face, joints = station.plant, sponge_face_frame(station), station.robot.arm_joints
-    context_plant = plant.CreateDefaultContext()
-    q = sponge_ik(plant, context_plant, face, joints, np.array([-0.22, 0.12, -0.03]))
-    system = PressFeedforward(plant, joints, face)
-    context = system.CreateDefaultContext()
-    system.GetInputPort("position_measured").FixValue(context, q)
-    system.GetInputPort("press_force").FixValue(context, [5.0])
-    Simulator(system, context).AdvanceTo(0.015)
-    tau = system.GetOutputPort("torque_feedforward").Eval(context)
-    # Virtual work: τ·δq equals the force's work on the face's displacement for any small δq.
-    plant.SetPositions(context_plant, q)
-    p0 = face.CalcPoseInWorld(context_plant).translation()
-    dq = np.full(7, 1e-6)
-    plant.SetPositions(context_plant, q + dq)
-    dp = face.CalcPoseInWorld(context_plant).translation() - p0
-    assert tau @ dq == pytest.approx(np.array([0, 0, -5.0]) @ dp, rel=1e-4)
-    system.GetInputPort("press_force").FixValue(context, [0.0])
-    Simulator(system, context).AdvanceTo(0.03)
-    assert np.all(system.GetOutputPort("torque_feedforward").Eval(context) == 0.0)
 
 
 def test_a_look_that_sees_a_clean_table_latches_nothing_and_keeps_the_frames():

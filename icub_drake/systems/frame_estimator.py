@@ -17,7 +17,8 @@ from pydrake.common.value import Value
 from pydrake.systems.framework import BasicVector, LeafSystem
 from pydrake.systems.sensors import ImageRgba8U
 
-TASKS = ("wipe", "sweep")
+from icub_drake.tasks import TASKS
+
 # What a look latches when the image shows nothing left to clean (the pass is skipped; code 2).
 NOTHING = "none"
 _CODES = TASKS + (NOTHING,)

@@ -8,8 +8,8 @@ from icub_drake.learning.tp_gmm import TaskParameterizedGMM
 from icub_drake.robot.ik import sponge_ik
 from icub_drake.robot.press_motion import sponge_compression
 from icub_drake.station import build_station, sponge_face_frame
-from icub_drake.systems.desired_pose import REACH, TpGmrTrajectorySource, clip_to_reach
-from icub_drake.systems.task_frames import pack_task_frames
+from icub_drake.systems.tp_gmr_trajectory_source import REACH, TpGmrTrajectorySource, clip_to_reach
+from icub_drake.systems.frame_estimator import pack_task_frames
 
 TABLE_Z = -0.03
 FRAMES = np.array([[-0.25, 0.06, 1.2], [-0.22, 0.13, 1.0], [-0.21, 0.21, 1.4]])

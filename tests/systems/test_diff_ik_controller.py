@@ -8,7 +8,7 @@ from pydrake.systems.analysis import Simulator
 from icub_drake.robot.ik import PALM_DOWN, sponge_ik
 from icub_drake.motion import min_jerk
 from icub_drake.station import build_station, sponge_face_frame
-from icub_drake.systems.position_command import DiffIkController
+from icub_drake.systems.diff_ik_controller import DiffIkController
 
 
 @pytest.fixture(scope="module")

@@ -9,7 +9,7 @@ from icub_drake.dirt.ink import InkGrid
 from icub_drake.dirt.spec import DirtSpec, Scribble
 from icub_drake.robot.eye_camera import project
 from icub_drake.station import set_dirt
-from icub_drake.systems.inked_image import InkCompositor, table_lookup_maps
+from icub_drake.systems.ink_compositor import InkCompositor, table_lookup_maps
 
 TABLE_Z = -0.03
 INFO = CameraInfo(160, 120, 150.0, 150.0, 80.0, 60.0)

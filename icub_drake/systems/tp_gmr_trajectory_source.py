@@ -23,10 +23,10 @@ from icub_drake.learning.postprocess import phase_time
 from icub_drake.learning.task_frames import task_frames as frames_to_tp
 from icub_drake.robot.ik import PALM_DOWN
 from icub_drake.robot.pass_plan import PassPlan, PassTiming, RestPlan
-from icub_drake.systems.task_frames import NOTHING, TASK_FRAMES_SIZE, unpack_task_frames
+from icub_drake.systems.frame_estimator import NOTHING, TASK_FRAMES_SIZE, unpack_task_frames
 
 # Where the sponge centre can follow a path with the face flat (differential IK tracks 20 cm lines
-# in it, tests/systems/test_position_command.py). Towards the robot it is bounded by the flat sponge's
+# in it, tests/systems/test_diff_ik_controller.py). Towards the robot it is bounded by the flat sponge's
 # reach at the table's edge (`teacher.edge_reach_x`: −0.175 in front of the robot, up to −0.135 on the
 # right, past the edge, where swept lentils drop into the bin); its far right corner is cut off by the
 # flat sponge's reach too (`clip_to_reach`).
