@@ -29,7 +29,8 @@ from icub_drake.config import load_scenario
 from icub_drake.dirt.sampling import sample_dirt
 from icub_drake.dirt.spec import DirtSpec
 from icub_drake.io import write_atomic
-from icub_drake.simulate import load_models, make_estimator, simulate_episode
+from icub_drake.estimators import make_estimator
+from icub_drake.simulate import load_models, simulate_episode
 
 N_LENTILS = 40
 # Real-time factor targets: sweep median and slowest, wipe slowest.

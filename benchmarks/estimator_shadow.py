@@ -79,7 +79,8 @@ def episode(seed: int, task: str, ckpt: str, redraws: int, out: str) -> tuple[in
     from icub_drake.config import load_scenario
     from icub_drake.demonstrations.overlay import draw_overlay
     from icub_drake.dirt.sampling import sample_dirt
-    from icub_drake.simulate import load_models, make_estimator, simulate_episode
+    from icub_drake.estimators import make_estimator
+    from icub_drake.simulate import load_models, simulate_episode
 
     scenario = load_scenario("default")
     models = load_models()

@@ -33,7 +33,8 @@ def main(argv=None) -> int:
     from icub_drake.config import load_scenario
     from icub_drake.dirt.sampling import sample_dirt
     from icub_drake.episode import build_episode, watch_for_divergence
-    from icub_drake.simulate import load_models, make_estimator
+    from icub_drake.estimators import make_estimator
+    from icub_drake.simulate import load_models
     from icub_drake.station import sponge_face_frame
 
     scenario = load_scenario("default")

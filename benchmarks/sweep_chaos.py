@@ -38,7 +38,8 @@ def episode(seed: int, nudge: int, frames: str) -> tuple[int, int, str, list[flo
     warnings.simplefilter("ignore")
     from icub_drake.config import load_scenario
     from icub_drake.dirt.sampling import sample_dirt
-    from icub_drake.simulate import load_models, make_estimator, simulate_episode
+    from icub_drake.estimators import make_estimator
+    from icub_drake.simulate import load_models, simulate_episode
 
     scenario = load_scenario("default")
     spec = sample_dirt(np.random.default_rng(seed), "sweep")

@@ -44,7 +44,8 @@ def sweep_episode(seed: int, frames: str = "truth", tpgmm=None, scenario: str = 
     from icub_drake.dirt.sampling import sample_dirt
     from icub_drake.dirt.spec import load_dirt_spec
     from icub_drake.episode import build_episode, watch_for_divergence
-    from icub_drake.simulate import load_models, make_estimator
+    from icub_drake.estimators import make_estimator
+    from icub_drake.simulate import load_models
 
     scenario = load_scenario(scenario)
     estimator, uses_dirt = make_estimator(frames, "sweep", scenario, seed)

@@ -25,7 +25,8 @@ def run_layout(path: str, frames: str, ckpt: str | None = None, tpgmm: str | Non
     warnings.filterwarnings("ignore")
     from icub_drake.config import load_scenario
     from icub_drake.dirt.spec import load_dirt_spec
-    from icub_drake.simulate import DEFAULT_CHECKPOINT, DEFAULT_TPGMM, load_models, make_estimator, simulate_episode
+    from icub_drake.estimators import make_estimator
+    from icub_drake.simulate import DEFAULT_CHECKPOINT, DEFAULT_TPGMM, load_models, simulate_episode
 
     scenario = load_scenario("default")
     spec = load_dirt_spec(path)

@@ -5,8 +5,8 @@
     print(result.cleaned, result.task_predicted, result.success)
 
 `frames` is who reads the image: "cnn" (the shipped estimator), "truth" (the scripted teacher, given the
-dirt itself) or any callable image (240, 320, 3) uint8 → (task, frames (3, 3) rows x, y, θ in the root
-frame). A run folder is written only when `out` is given.
+dirt itself), "blind" (the image ignored), "paper" (with the paper architecture's `checkpoint`) or any
+callable image (240, 320, 3) uint8 → (task, frames (3, 3) rows x, y, θ in the root frame). A run folder is written only when `out` is given.
 """
 
 from __future__ import annotations
@@ -74,13 +74,13 @@ def _dirt(task: str, dirt, seed: int):
 
 
 def _estimator(frames, task: str, scenario, seed: int, checkpoint):
-    from icub_drake.simulate import DEFAULT_CHECKPOINT, make_estimator
+    from icub_drake.estimators import CONDITIONS, make_estimator
 
     if callable(frames):
         return frames, False
-    if frames not in ("cnn", "truth"):
-        raise ValueError(f"frames = {frames!r}; expected 'cnn', 'truth' or a callable image → (task, frames)")
-    return make_estimator(frames, task, scenario, seed, DEFAULT_CHECKPOINT if checkpoint is None else checkpoint)
+    if frames not in CONDITIONS:
+        raise ValueError(f"frames = {frames!r}; expected one of {', '.join(CONDITIONS)} or a callable image → (task, frames)")
+    return make_estimator(frames, task, scenario, seed, checkpoint)
 
 
 def run_episode(task: str, *, seed: int = 0, dirt=None, frames="cnn", passes=3, scenario="default", out=None,
@@ -89,8 +89,8 @@ def run_episode(task: str, *, seed: int = 0, dirt=None, frames="cnn", passes=3, 
     """Simulate one cleaning episode: look, predict, execute, `passes` times (or "auto": until clean, at most 6).
 
     task: "wipe" or "sweep"; seed: the dirt's draw (when `dirt` is None) and the teacher's; dirt: a DirtSpec,
-    a dict in the dirt-spec format or a JSON path; frames: "cnn", "truth" or a callable image → (task,
-    frames); scenario: a name in models/scenarios or a YAML path; out: a run folder to write (metrics.json,
+    a dict in the dirt-spec format or a JSON path; frames: "cnn", "truth", "blind", "paper" or a callable
+    image → (task, frames); scenario: a name in models/scenarios or a YAML path; out: a run folder to write (metrics.json,
     the looks, with `video` the overview video and with `replay` the Meshcat replay), refused if it holds an
     earlier run unless `overwrite`; checkpoint, tpgmm: other model files than the shipped ones.
     """
@@ -109,7 +109,7 @@ def run_episode(task: str, *, seed: int = 0, dirt=None, frames="cnn", passes=3, 
     looks: list[np.ndarray] = []
     metrics = simulate_episode(scenario, spec, estimator, uses_dirt, models, passes=passes, out=out, seed=seed,
                                video=video, replay=replay, progress=progress, command="icub_drake.run_episode",
-                               replace=earlier, looks=looks)
+                               replace=earlier, looks=looks, skip_clean=frames != "blind")  # blind: never sees the image
     key = "ink_removed_fraction" if task == "wipe" else "lentils_in_bin_fraction"
     return EpisodeResult(task=task, cleaned=[float(p[key]) for p in metrics["passes"]],
                          task_predicted=list(metrics["task_predicted"]), status=metrics["status"], metrics=metrics,

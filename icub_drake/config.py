@@ -20,6 +20,9 @@ import yaml
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 SCENARIO_DIR = REPO_ROOT / "models" / "scenarios"
+# The shipped models (their card: models/estimator/README.md).
+DEFAULT_CHECKPOINT = REPO_ROOT / "models" / "estimator" / "default.safetensors"
+DEFAULT_TPGMM = REPO_ROOT / "models" / "estimator" / "tpgmm.npz"
 
 RIGHT_ARM_JOINTS = (
     "r_shoulder_pitch",

@@ -30,14 +30,12 @@ from pathlib import Path
 import icub_drake
 from icub_drake.campaign import results, summary
 from icub_drake.campaign.episode import BLIND_PLANS, BLIND_SEED, CONDITIONS, TIMINGS, EpisodeJob, timing_dict
-from icub_drake.config import REPO_ROOT
+from icub_drake.config import DEFAULT_CHECKPOINT, DEFAULT_TPGMM, REPO_ROOT  # noqa: F401 (re-exported)
 from icub_drake.io import sha256_file, write_atomic
 from icub_drake.signals import sigterm_as_keyboard_interrupt
 from icub_drake.tasks import TASKS
 
 FORMAT = "icub_drake.evaluate/1"
-DEFAULT_CHECKPOINT = REPO_ROOT / "models" / "estimator" / "default.safetensors"
-DEFAULT_TPGMM = REPO_ROOT / "models" / "estimator" / "tpgmm.npz"
 
 
 class CampaignError(ValueError):

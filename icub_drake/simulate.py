@@ -28,14 +28,12 @@ import numpy as np
 import yaml
 
 import icub_drake
-from icub_drake.config import REPO_ROOT, Scenario, scenario_to_dict
+from icub_drake.config import DEFAULT_CHECKPOINT, DEFAULT_TPGMM, Scenario, scenario_to_dict  # noqa: F401 (re-exported)
 from icub_drake.dirt.spec import DirtSpec, save_dirt_spec
 from icub_drake.episode import NOT_FINITE, Episode, build_episode, run_pass, watch_for_divergence
 from icub_drake.io import write_atomic, write_png
 from icub_drake.systems.press_feedforward import SimulationDiverged
 
-DEFAULT_TPGMM = REPO_ROOT / "models" / "estimator" / "tpgmm.npz"
-DEFAULT_CHECKPOINT = REPO_ROOT / "models" / "estimator" / "default.safetensors"
 VIDEO_FPS = 10.0
 # What `_write_run` writes into a run folder: a reused folder is emptied of these, never mixed with a new run.
 RUN_FILES = ("metrics.json", "scenario.yaml", "dirt.json", "episode.mp4", "replay.html", "look_*.png", "pass_*.png")
@@ -46,19 +44,6 @@ def load_models(path=DEFAULT_TPGMM) -> dict:
     from icub_drake.learning.model_io import load_tp_gmms
 
     return load_tp_gmms(path)[0]
-
-
-def make_estimator(frames: str, task: str, scenario: Scenario, seed: int, checkpoint=DEFAULT_CHECKPOINT):
-    """(estimator callable, uses_dirt) for ``--frames cnn|truth``."""
-    if frames == "truth":
-        from icub_drake.truth_frames import TruthEstimator
-
-        return TruthEstimator(task, scenario.table.xyz[2], seed), True
-    if frames == "cnn":
-        from icub_drake.perception.estimator import load_estimator
-
-        return load_estimator(checkpoint, num_threads=1), False
-    raise ValueError(f"frames must be 'cnn' or 'truth', got {frames!r}")
 
 
 class _Video:

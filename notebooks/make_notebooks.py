@@ -550,7 +550,8 @@ from icub_drake.config import REPO_ROOT, load_scenario
 from icub_drake.dirt.sampling import sample_dirt
 from icub_drake.dirt.spec import load_dirt_spec
 from icub_drake.robot.pass_plan import PassTiming
-from icub_drake.simulate import load_models, make_estimator, simulate_episode
+from icub_drake.estimators import make_estimator
+from icub_drake.simulate import load_models, simulate_episode
 from icub_drake.truth_frames import teacher_tp_gmms
 
 if FAST:  # two short passes (5.7 s each) with quick models

@@ -21,18 +21,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
+# The estimators live in icub_drake.estimators; campaigns and their tests name them from here too.
+from icub_drake.estimators import (BLIND_PLANS, BLIND_SEED, CONDITIONS, BlindEstimator, blind_frames,  # noqa: F401
+                                   centred, make_estimator, mean_frames)
 from icub_drake.robot.pass_plan import PassTiming
 
 from .results import failed_row, row_from_metrics
 
-CONDITIONS = ("cnn", "truth", "blind", "paper")
 # "short": a 5.7 s pass (tests/episode/test_simulate.py's), for smoke runs and tests; its figures are not
 # comparable with the default timing's.
 TIMINGS = {"default": PassTiming(),
            "short": PassTiming(look=0.2, approach=1.5, descend=0.6, lift=0.4, ret=1.0, max_path=2.0)}
-# The blind frames: the mean over this many teacher plans per task, drawn from this seed.
-BLIND_PLANS = 100
-BLIND_SEED = 0
 
 
 @dataclass(frozen=True)
@@ -57,72 +56,6 @@ class EpisodeJob:
         return self.task, self.condition, self.seed
 
 
-class BlindEstimator:
-    """FrameEstimator callable (image, dirt) → (task, frames (3, 3)) that looks at neither: the true task
-    and fixed frames. A lower bound for perception: what knowing only the task is worth."""
-
-    def __init__(self, task: str, frames):
-        frames = np.asarray(frames, float)
-        if frames.shape != (3, 3) or not np.isfinite(frames).all():
-            raise ValueError(f"blind frames have shape {frames.shape} (finite: {np.isfinite(frames).all()}); "
-                             f"expected finite (3, 3) rows (x, y, θ)")
-        self.task, self.frames = task, frames
-
-    def __call__(self, rgb: np.ndarray, dirt=None) -> tuple[str, np.ndarray]:
-        return self.task, self.frames.copy()
-
-
-def mean_frames(poses: np.ndarray) -> np.ndarray:
-    """poses (n_demos, 3, 3) rows (x, y, θ) -> (3, 3): per frame the mean position and the circular mean
-    heading (a sweep's final heading is ±π: an arithmetic mean of those would point the wrong way)."""
-    poses = np.asarray(poses, float)
-    if poses.ndim != 3 or poses.shape[1:] != (3, 3) or len(poses) == 0:
-        raise ValueError(f"poses have shape {poses.shape}; expected (n_demos >= 1, 3, 3)")
-    heading = np.arctan2(np.sin(poses[:, :, 2]).mean(0), np.cos(poses[:, :, 2]).mean(0))
-    return np.column_stack([poses[:, :, :2].mean(0), heading])
-
-
-def centred(frames: np.ndarray, center: np.ndarray) -> np.ndarray:
-    """frames (3, 3) translated so that the three positions' centroid is `center` (2,); headings kept."""
-    frames = np.array(frames, float)
-    frames[:, :2] += np.asarray(center, float) - frames[:, :2].mean(0)
-    return frames
-
-
-def blind_frames(task: str, table_z: float, n_plans: int = BLIND_PLANS, seed: int = BLIND_SEED) -> np.ndarray:
-    """The ``blind`` condition's frames (3, 3): the mean (`mean_frames`) of the frames of `n_plans` teacher
-    plans for dirt sampled as the dataset's, centred on `WORKSPACE.center`.
-
-    From teacher plans rather than the TP-GMM file (which keeps only the fitted Gaussians and the demo
-    indices, not the frames) or the dataset (git-ignored, not on every machine): the demonstrations the
-    TP-GMMs were fitted on are this teacher's plans for this dirt sampler, so the mean is the same up to
-    sampling noise, and it is reproducible anywhere in about a second."""
-    from icub_drake.dirt.spec import WORKSPACE
-    from icub_drake.truth_frames import teacher_demos
-
-    poses, _ = teacher_demos(task, n_plans, table_z, np.random.default_rng(seed))
-    return centred(mean_frames(poses), WORKSPACE.center)
-
-
-def make_condition_estimator(job: EpisodeJob, table_z: float):
-    """(estimator callable, uses_dirt) for the job's condition."""
-    if job.condition == "truth":
-        from icub_drake.truth_frames import TruthEstimator
-
-        return TruthEstimator(job.task, table_z, job.seed), True
-    if job.condition == "blind":
-        if job.blind_frames is None:
-            raise ValueError("a blind episode needs blind_frames (see blind_frames()); got None")
-        return BlindEstimator(job.task, job.blind_frames), False
-    if job.condition in ("cnn", "paper"):
-        if job.checkpoint is None:
-            raise ValueError(f"a {job.condition} episode needs a checkpoint; got None")
-        from icub_drake.perception.estimator import load_estimator
-
-        return load_estimator(job.checkpoint, num_threads=1), False
-    raise ValueError(f"condition {job.condition!r}; expected one of {CONDITIONS}")
-
-
 def run_episode(job: EpisodeJob) -> dict:
     """Simulate the job's episode (no video, replay or run folder) and return its row; any exception
     becomes a ``failed`` row naming it. An ``interrupted`` episode's row keeps that status (the caller
@@ -135,7 +68,8 @@ def run_episode(job: EpisodeJob) -> dict:
         from icub_drake.simulate import load_models, simulate_episode
 
         scenario = load_scenario(job.scenario)
-        estimator, uses_dirt = make_condition_estimator(job, scenario.table.xyz[2])
+        estimator, uses_dirt = make_estimator(job.condition, job.task, scenario, job.seed, job.checkpoint,
+                                              fixed_frames=job.blind_frames)
         spec = sample_dirt(np.random.default_rng(job.seed), job.task)
         # The blind baseline cleans every pass: it must not see the image, not even to tell that it is clean.
         metrics = simulate_episode(scenario, spec, estimator, uses_dirt, load_models(job.tpgmm), passes=job.passes,

@@ -72,7 +72,8 @@ def run(args) -> int:
 
     from icub_drake.config import load_scenario
     from icub_drake.dirt.sampling import sample_dirt
-    from icub_drake.simulate import load_models, make_estimator, simulate_episode
+    from icub_drake.estimators import make_estimator
+    from icub_drake.simulate import load_models, simulate_episode
 
     out = Path(args.out)
     scenario = load_scenario(args.scenario)

@@ -49,7 +49,8 @@ def run(args) -> int:
     from icub_drake.config import load_scenario
     from icub_drake.dirt.sampling import sample_dirt
     from icub_drake.dirt.spec import load_dirt_spec
-    from icub_drake.simulate import DEFAULT_CHECKPOINT, DEFAULT_TPGMM, load_models, make_estimator, simulate_episode
+    from icub_drake.estimators import make_estimator
+    from icub_drake.simulate import DEFAULT_CHECKPOINT, DEFAULT_TPGMM, load_models, simulate_episode
 
     earlier_run = check_out(Path(args.out), args.overwrite)
     scenario = load_scenario(args.scenario)

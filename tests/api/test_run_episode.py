@@ -44,7 +44,7 @@ def test_any_callable_reads_the_image_and_the_run_folder_is_written_only_when_as
 
 @pytest.mark.parametrize("kwargs, message", [
     ({"task": "mop"}, r"task = 'mop'; expected one of wipe, sweep"),
-    ({"task": "wipe", "frames": "magic"}, r"frames = 'magic'; expected 'cnn', 'truth' or a callable"),
+    ({"task": "wipe", "frames": "magic"}, r"frames = 'magic'; expected one of cnn, truth, blind, paper or a callable"),
     ({"task": "sweep", "dirt": small_scribble()}, r"dirt holds a 'wipe' spec but task is 'sweep'"),
     ({"task": "wipe", "dirt": 3}, r"dirt = 3; expected a DirtSpec, a dict"),
     ({"task": "wipe", "passes": 0}, r"passes = 0"),

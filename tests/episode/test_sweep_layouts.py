@@ -8,7 +8,8 @@ import pytest
 
 from icub_drake.dirt.sampling import sample_lentils
 from icub_drake.dirt.spec import load_dirt_spec
-from icub_drake.simulate import DEFAULT_CHECKPOINT, DEFAULT_TPGMM, load_models, make_estimator, simulate_episode
+from icub_drake.estimators import make_estimator
+from icub_drake.simulate import DEFAULT_CHECKPOINT, DEFAULT_TPGMM, load_models, simulate_episode
 
 pytestmark = [pytest.mark.slow, pytest.mark.skipif(not (DEFAULT_TPGMM.is_file() and DEFAULT_CHECKPOINT.is_file()),
                                                    reason="the shipped estimator and TP-GMMs are not here")]

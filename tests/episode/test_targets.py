@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 
 from icub_drake.dirt.sampling import sample_dirt
-from icub_drake.simulate import DEFAULT_CHECKPOINT, DEFAULT_TPGMM, load_models, make_estimator, simulate_episode
+from icub_drake.estimators import make_estimator
+from icub_drake.simulate import DEFAULT_CHECKPOINT, DEFAULT_TPGMM, load_models, simulate_episode
 
 pytestmark = [pytest.mark.slow, pytest.mark.skipif(not DEFAULT_TPGMM.is_file(), reason=f"{DEFAULT_TPGMM} not shipped")]
 

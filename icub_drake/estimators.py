@@ -1,0 +1,91 @@
+"""Who reads the image: the four ways an episode's frames are chosen, and the one factory that makes them.
+
+- ``cnn`` — the shipped estimator (or another checkpoint of the default architecture) reads the image.
+- ``paper`` — the paper's two-AlexNet configuration (a checkpoint of arch ``paper``).
+- ``truth`` — the frames the scripted teacher would choose for the dirt as it is now (`TruthEstimator`):
+  perception taken out, control left.
+- ``blind`` — `BlindEstimator`: the image ignored; the true task and always the same frames, the mean of
+  the task's teacher frames moved to the workspace centre (`blind_frames`). A lower bound for perception.
+
+Each is a FrameEstimator callable: image (240, 320, 3) uint8 → (task, frames (3, 3) rows x, y, θ), or with
+``uses_dirt`` (image, remaining DirtSpec) → the same.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from icub_drake.config import DEFAULT_CHECKPOINT, Scenario
+
+CONDITIONS = ("cnn", "truth", "blind", "paper")
+# The blind frames: the mean over this many teacher plans per task, drawn from this seed.
+BLIND_PLANS = 100
+BLIND_SEED = 0
+
+
+def make_estimator(kind: str, task: str, scenario: Scenario, seed: int, checkpoint=None, *, fixed_frames=None):
+    """(estimator callable, uses_dirt) for `kind` in `CONDITIONS`.
+
+    checkpoint: the cnn's (default: the shipped one) or the paper's (required); fixed_frames: the blind
+    condition's (3, 3) frames (default: `blind_frames(task, table_z)`); seed: the teacher's draws (truth)."""
+    table_z = scenario.table.xyz[2]
+    if kind == "truth":
+        from icub_drake.truth_frames import TruthEstimator
+
+        return TruthEstimator(task, table_z, seed), True
+    if kind == "blind":
+        return BlindEstimator(task, blind_frames(task, table_z) if fixed_frames is None else fixed_frames), False
+    if kind in ("cnn", "paper"):
+        if checkpoint is None and kind == "paper":
+            raise ValueError("the paper condition needs the paper-architecture checkpoint; got None")
+        from icub_drake.perception.estimator import load_estimator
+
+        return load_estimator(DEFAULT_CHECKPOINT if checkpoint is None else checkpoint, num_threads=1), False
+    raise ValueError(f"frames = {kind!r}; expected one of {', '.join(CONDITIONS)}")
+
+
+class BlindEstimator:
+    """FrameEstimator callable (image, dirt) → (task, frames (3, 3)) that looks at neither: the true task
+    and fixed frames. A lower bound for perception: what knowing only the task is worth."""
+
+    def __init__(self, task: str, frames):
+        frames = np.asarray(frames, float)
+        if frames.shape != (3, 3) or not np.isfinite(frames).all():
+            raise ValueError(f"blind frames have shape {frames.shape} (finite: {np.isfinite(frames).all()}); "
+                             f"expected finite (3, 3) rows (x, y, θ)")
+        self.task, self.frames = task, frames
+
+    def __call__(self, rgb: np.ndarray, dirt=None) -> tuple[str, np.ndarray]:
+        return self.task, self.frames.copy()
+
+
+def mean_frames(poses: np.ndarray) -> np.ndarray:
+    """poses (n_demos, 3, 3) rows (x, y, θ) -> (3, 3): per frame the mean position and the circular mean
+    heading (a sweep's final heading is ±π: an arithmetic mean of those would point the wrong way)."""
+    poses = np.asarray(poses, float)
+    if poses.ndim != 3 or poses.shape[1:] != (3, 3) or len(poses) == 0:
+        raise ValueError(f"poses have shape {poses.shape}; expected (n_demos >= 1, 3, 3)")
+    heading = np.arctan2(np.sin(poses[:, :, 2]).mean(0), np.cos(poses[:, :, 2]).mean(0))
+    return np.column_stack([poses[:, :, :2].mean(0), heading])
+
+
+def centred(frames: np.ndarray, center: np.ndarray) -> np.ndarray:
+    """frames (3, 3) translated so that the three positions' centroid is `center` (2,); headings kept."""
+    frames = np.array(frames, float)
+    frames[:, :2] += np.asarray(center, float) - frames[:, :2].mean(0)
+    return frames
+
+
+def blind_frames(task: str, table_z: float, n_plans: int = BLIND_PLANS, seed: int = BLIND_SEED) -> np.ndarray:
+    """The ``blind`` condition's frames (3, 3): the mean (`mean_frames`) of the frames of `n_plans` teacher
+    plans for dirt sampled as the dataset's, centred on `WORKSPACE.center`.
+
+    From teacher plans rather than the TP-GMM file (which keeps only the fitted Gaussians and the demo
+    indices, not the frames) or the dataset (git-ignored, not on every machine): the demonstrations the
+    TP-GMMs were fitted on are this teacher's plans for this dirt sampler, so the mean is the same up to
+    sampling noise, and it is reproducible anywhere in about a second."""
+    from icub_drake.dirt.spec import WORKSPACE
+    from icub_drake.truth_frames import teacher_demos
+
+    poses, _ = teacher_demos(task, n_plans, table_z, np.random.default_rng(seed))
+    return centred(mean_frames(poses), WORKSPACE.center)
