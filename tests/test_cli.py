@@ -132,41 +132,48 @@ def test_train_never_replaces_a_checkpoint_that_is_not_its_own(tmp_path, capsys)
     assert theirs.read_text() == "weights"
 
 
-def test_sigterm_stops_simulate_like_ctrl_c_with_a_valid_folder(tmp_path):
+def _default_sigint():
+    """In the child before exec: SIGINT as a terminal has it (a background job starts with it ignored)."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
+@pytest.mark.parametrize("signame", ["SIGTERM", "SIGINT"])
+def test_sigterm_or_ctrl_c_stops_simulate_with_a_valid_folder(tmp_path, signame):
     import os
     import signal
     import subprocess
     import sys
-    import time
 
     out = tmp_path / "run"
     proc = subprocess.Popen([sys.executable, "-m", "icub_drake.cli", "simulate", "--task", "wipe", "--frames", "truth",
                              "--no-video", "--no-replay", "--out", str(out)], stderr=subprocess.PIPE, text=True,
-                            env=os.environ | {"PYTHONWARNINGS": "ignore"})
+                            env=os.environ | {"PYTHONWARNINGS": "ignore"}, preexec_fn=_default_sigint)
     # The progress bar past 0 simulated seconds: the episode is running (not still being built).
     seen = _stderr_until(proc, r"\b0\.[1-9]/[\d.]+ sim s|\b[1-9][\d.]*/[\d.]+ sim s", 120)
-    proc.send_signal(signal.SIGTERM)
+    proc.send_signal(getattr(signal, signame))
     rest = proc.communicate(timeout=120)[1]
     assert proc.returncode == 130, seen + rest
     metrics = json.loads((out / "metrics.json").read_text())
     assert metrics["status"] == "interrupted"
 
 
-def test_sigterm_stops_demos_with_the_manifest_up_to_date(tmp_path):
+@pytest.mark.parametrize("signame", ["SIGTERM", "SIGINT"])
+def test_sigterm_or_ctrl_c_stops_demos_with_the_manifest_up_to_date(tmp_path, signame):
     import os
     import signal
     import subprocess
     import sys
-    import time
 
     from icub_drake.demonstrations.dataset import is_done
 
     out = tmp_path / "ds"
     proc = subprocess.Popen([sys.executable, "-m", "icub_drake.cli", "demos", "--count", "40", "--seed", "0",
                              "--out", str(out), "--workers", "1"], stderr=subprocess.PIPE, text=True,
-                            env=os.environ | {"PYTHONWARNINGS": "ignore"})
+                            env=os.environ | {"PYTHONWARNINGS": "ignore"}, preexec_fn=_default_sigint)
     seen = _stderr_until(proc, r"demos:\s+\d+%\|[^|]*\|\s+[3-9]/40", 180)
-    proc.send_signal(signal.SIGTERM)
+    proc.send_signal(getattr(signal, signame))
     rest = proc.communicate(timeout=120)[1]
     assert proc.returncode == 130, seen + rest
     manifest = json.loads((out / "manifest.json").read_text())

@@ -42,7 +42,8 @@ def test_bad_arguments_are_one_line_errors(tiny_npz, tmp_path, capsys):
 
 
 @pytest.mark.slow
-def test_sigterm_stops_train_after_a_whole_epoch_and_a_rerun_resumes_it(tiny_npz, tmp_path):
+@pytest.mark.parametrize("signame", ["SIGTERM", "SIGINT"])
+def test_sigterm_or_ctrl_c_stops_train_after_a_whole_epoch_and_a_rerun_resumes_it(tiny_npz, tmp_path, signame):
     import csv
     import os
     import signal
@@ -55,11 +56,12 @@ def test_sigterm_stops_train_after_a_whole_epoch_and_a_rerun_resumes_it(tiny_npz
             "40", "--threads", "1", "--no-progress"]
     env = os.environ | {"PYTHONWARNINGS": "ignore"}
     curve = tmp_path / "m.curve.csv"
-    proc = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
+    proc = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.monotonic() + 300
     while time.monotonic() < deadline and proc.poll() is None and not (curve.exists() and curve.stat().st_size):
         time.sleep(0.05)
-    proc.send_signal(signal.SIGTERM)
+    proc.send_signal(getattr(signal, signame))
     assert proc.wait(timeout=120) == 130
     assert not ckpt.exists() and (tmp_path / "m.resume.pt").exists()
     before = list(csv.DictReader(curve.open()))
