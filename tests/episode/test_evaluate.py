@@ -268,6 +268,9 @@ def test_a_tiny_campaign_writes_a_row_per_episode_and_its_summary(campaign, tiny
     assert sorted(results.key(r) for r in rows) == [("wipe", c, s) for c in ("blind", "truth") for s in (0, 1)]
     assert all(r["status"] == "complete" and 0 < r["pass1"] <= 1 and r["pass2"] is None for r in rows)
     assert all(0 < r["max_force_N"] < 20 and r["task_correct"] for r in rows)
+    # The teacher's frames on the scribble itself clean more than frames that ignore where it is.
+    by = {c: np.mean([r["pass1"] for r in rows if r["condition"] == c]) for c in ("truth", "blind")}
+    assert by["truth"] > by["blind"] + 0.1, by
     groups = json.loads((out / "summary.json").read_text())["groups"]
     assert [(g["condition"], g["n"]) for g in groups] == [("truth", 2), ("blind", 2)]
     assert (out / "summary.md").read_text().startswith("`icub-drake evaluate (tiny)`")
