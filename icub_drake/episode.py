@@ -20,11 +20,11 @@ from icub_drake.lentil_rest import LentilRest
 from icub_drake.robot.ik import sponge_ik
 from icub_drake.robot.pass_plan import PassTiming
 from icub_drake.station import BIN_HALF_INSIDE, Station, build_station, set_dirt, sponge_face_frame
-from icub_drake.systems.tp_gmr_trajectory_source import TpGmrTrajectorySource
 from icub_drake.systems.diff_ik_controller import DiffIkController
+from icub_drake.systems.frame_estimator import NOTHING, FrameEstimator, unpack_task_frames
 from icub_drake.systems.press_feedforward import PressFeedforward
 from icub_drake.systems.remaining_dirt import RemainingDirt, lentils_on_table
-from icub_drake.systems.frame_estimator import NOTHING, FrameEstimator, unpack_task_frames
+from icub_drake.systems.tp_gmr_trajectory_source import TpGmrTrajectorySource
 
 # The press of each task (N): a firm wipe that removes marker, a light sweep that pushes lentils without
 # pinning them under the sponge. Both well inside the 2–10 N the sponge model is made for.

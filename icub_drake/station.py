@@ -61,7 +61,7 @@ from icub_drake.robot.icub import (
     filter_robot_self_collisions,
 )
 from icub_drake.dirt.ink import InkGrid, rasterize
-from icub_drake.dirt.spec import DirtSpec
+from icub_drake.dirt.spec import LENTIL_DIAMETER, DirtSpec
 from icub_drake.systems.ink_compositor import InkCompositor
 from icub_drake.systems.lens_distortion import LensDistortion
 from icub_drake.systems.table_dirt import TableDirt
@@ -89,8 +89,7 @@ class Station:
         return np.deg2rad(self.scenario.arm.home_deg)
 
 
-# What a lentil presses into the sponge: a disc 5 mm across, touching through three point contacts.
-LENTIL_DIAMETER = 0.005
+# A lentil touches the world through three point contacts (models/urdf/lentil.urdf).
 LENTIL_CONTACTS = 3
 
 

@@ -285,8 +285,8 @@ def test_an_unreadable_tpgmm_file_is_refused(tmp_path, capsys, content):
 
 
 def _checkpoint_variant(tmp_path, name: str):
-    from safetensors.numpy import load_file, save_file
     from safetensors import safe_open
+    from safetensors.numpy import load_file, save_file
 
     with safe_open(str(CHECKPOINT), "np") as f:
         metadata = dict(f.metadata())

@@ -22,8 +22,16 @@ from dataclasses import dataclass
 import numpy as np
 
 # The estimators live in icub_drake.estimators; campaigns and their tests name them from here too.
-from icub_drake.estimators import (BLIND_PLANS, BLIND_SEED, CONDITIONS, BlindEstimator, blind_frames,  # noqa: F401
-                                   centred, make_estimator, mean_frames)
+from icub_drake.estimators import (  # noqa: F401
+    BLIND_PLANS,
+    BLIND_SEED,
+    CONDITIONS,
+    BlindEstimator,
+    blind_frames,
+    centred,
+    make_estimator,
+    mean_frames,
+)
 from icub_drake.robot.pass_plan import PassTiming
 
 from .results import failed_row, row_from_metrics

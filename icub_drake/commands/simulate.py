@@ -6,7 +6,6 @@ import argparse
 import sys
 from pathlib import Path
 
-
 DIVERGED = 3  # exit status: the episode ran, and its physics diverged (a defect to report, not a result)
 
 

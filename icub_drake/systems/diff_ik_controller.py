@@ -21,7 +21,6 @@ from pydrake.systems.framework import BasicVector, LeafSystem
 from icub_drake.robot.diff_ik import SpongeDiffIk
 from icub_drake.robot.ik import PALM_DOWN
 
-
 # Joint speed and acceleration limits of the closed loop, rad/s and rad/s². Measured: at 1.2 rad/s the
 # IK lags 8–18 mm behind 20 cm wipes along x at a 12 cm/s mean (22 cm/s peak) speed; at 3 rad/s (172°/s)
 # every test line tracks to 0.1 mm. The arm's PD then sets the real speed.

@@ -2,6 +2,7 @@
 
 import json
 import re
+
 import numpy as np
 import pytest
 

@@ -5,10 +5,10 @@ import pytest
 
 from icub_drake.dirt.spec import DirtSpec
 from icub_drake.episode import lentil_places
+from icub_drake.estimators import make_estimator
 from icub_drake.robot.pass_plan import PassTiming
 from icub_drake.simulate import load_models, simulate_episode
 from icub_drake.station import BIN_DEPTH, bin_inside
-from icub_drake.estimators import make_estimator
 
 SHORT = PassTiming(look=0.2, approach=1.5, descend=0.6, lift=0.4, ret=1.0, max_path=2.0)
 
