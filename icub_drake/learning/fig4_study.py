@@ -53,8 +53,8 @@ def load_split(path: Path) -> dict[str, np.ndarray]:
     """Read and shape-check a ``--dataset`` npz."""
     if path.is_dir():
         raise ValueError(
-            f"--dataset {path} is a folder: dataset loading not available yet; pass an npz file with arrays "
-            f"{', '.join(SPLIT_KEYS)}"
+            f"--dataset {path} is a folder; export its Fig. 4 split first (icub-drake demos --out {path} --fig4 "
+            f"FILE.npz --task wipe) and give that npz, with arrays {', '.join(SPLIT_KEYS)}"
         )
     if not path.exists():
         raise FileNotFoundError(f"--dataset {path} does not exist")

@@ -50,10 +50,6 @@ def test_study_runs_and_writes_csv_json_png(tmp_path, capsys):
 
 def test_cli_main_registers_the_study(tmp_path):
     cli = importlib.import_module("icub_drake.cli")
-    try:
-        cli.build_parser()
-    except ModuleNotFoundError as exc:  # another subcommand's module is not written yet
-        pytest.skip(f"icub_drake.cli cannot build its parser yet: {exc}")
     assert cli.main(["tpgmm-study", *TINY, "--out", str(tmp_path)]) == 0
     _check_outputs(tmp_path)
 
@@ -66,7 +62,7 @@ def test_dataset_npz_split_and_errors(tmp_path):
     assert _run_direct(["--dataset", str(path), "--counts", "3,7", "--draws", "2", "--n-components", "3",
                         "--no-progress", "--out", str(out)]) == 0
     assert json.loads((out / "fig4_study.json").read_text())["n_train"] == 7
-    with pytest.raises(ValueError, match="dataset loading not available yet"):
+    with pytest.raises(ValueError, match=r"is a folder; export its Fig. 4 split first \(icub-drake demos"):
         _run_direct(["--dataset", str(tmp_path), "--out", str(out)])
     np.savez(path, X_train=X)
     with pytest.raises(ValueError, match=r"lacks arrays \['A_train'"):

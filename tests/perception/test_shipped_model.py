@@ -35,22 +35,27 @@ def test_shipped_estimator_gets_task_and_frames(rendered):
 
     est = load_estimator(SHIPPED)
     assert est.arch.name == "default" and SHIPPED.stat().st_size <= 20e6
-    pos_errs = []
+    pos_errs, ang_errs = [], []
     for image, task, frames, _, layout in rendered:
         pred_task, pred = est(image)
         assert pred_task == TASKS[task]
-        pos, _ = frame_errors(pred, frames)
+        pos, ang = frame_errors(pred, frames)
         if TASKS[task] == "wipe":
             # A wipe starts at the scribble's end on the robot's left; for a scribble along x the two ends
             # lie at nearly the same y, the image barely tells which is which, and a wipe there, back and
-            # there again covers the same ink either way: its frames are scored in the nearer order.
-            pos = min(pos, frame_errors(pred[::-1], frames)[0], key=np.mean)
+            # there again covers the same ink either way: its frames are scored in the nearer order, and
+            # its headings as lines (a wipe read backwards points the other way along the same line).
+            pos, ang = min((pos, ang), frame_errors(pred[::-1], frames), key=lambda e: np.mean(e[0]))
+            ang = np.minimum(ang, np.pi - ang)
         pos_errs.append(pos)
+        ang_errs.append(ang)
         if TASKS[task] == "sweep" and layout in ("clusters", "line"):
             assert pos.max() <= 0.03, (pred.round(3).tolist(), frames.round(3).tolist())
         assert pos.max() <= 0.10, (pred.round(3).tolist(), frames.round(3).tolist())
-    print(f"mean position error {np.mean(pos_errs):.4f} m")
-    assert np.mean(pos_errs) <= 0.03, np.round(pos_errs, 3).tolist()
+    print(f"mean position error {np.mean(pos_errs):.4f} m, angle error {np.mean(ang_errs):.3f} rad")
+    # The shipped network: 0.0176 m and 0.23 rad on these eight (its test split: 0.0215 m, 0.340 rad).
+    assert np.mean(pos_errs) <= 0.022, np.round(pos_errs, 3).tolist()
+    assert np.mean(ang_errs) <= 0.4, np.round(ang_errs, 2).tolist()
     assert (SHIPPED.parent / "tpgmm.npz").exists()
 
 
