@@ -1,7 +1,7 @@
 """A generated corpus of bad inputs, each refused by the command line before any work, in one line.
 
 Families: scenario files (`--scenario`), dirt specs (`--dirt`), TP-GMM files (`--tpgmm`), estimator
-checkpoints (`--checkpoint`) and options. Each case asserts exit status 2, one line on stderr that names
+checkpoints (`--ckpt`) and options. Each case asserts exit status 2, one line on stderr that names
 the offending file, key or option, no traceback, and that nothing was written (no `--out` folder, no other
 file beside the inputs). The loaders themselves are also driven by hypothesis with arbitrary data.
 """
@@ -314,7 +314,7 @@ def _checkpoint_variant(tmp_path, name: str):
                                   "bad normaliser"])
 def test_a_bad_checkpoint_is_refused_naming_the_file(tmp_path, capsys, name):
     path = _checkpoint_variant(tmp_path, name)
-    _one_line_refusal(capsys, ["simulate", "--task", "wipe", "--checkpoint", str(path), "--out", str(tmp_path / "run")],
+    _one_line_refusal(capsys, ["simulate", "--task", "wipe", "--ckpt", str(path), "--out", str(tmp_path / "run")],
                       tmp_path, "bad.safetensors")
 
 
@@ -323,7 +323,7 @@ def test_a_bad_checkpoint_is_refused_naming_the_file(tmp_path, capsys, name):
 def test_an_unreadable_checkpoint_is_refused(tmp_path, capsys, content):
     path = tmp_path / "bad.safetensors"
     path.write_bytes(content)
-    _one_line_refusal(capsys, ["simulate", "--task", "wipe", "--checkpoint", str(path), "--out", str(tmp_path / "run")],
+    _one_line_refusal(capsys, ["simulate", "--task", "wipe", "--ckpt", str(path), "--out", str(tmp_path / "run")],
                       tmp_path, "bad.safetensors")
 
 
@@ -335,7 +335,7 @@ OPTION_CASES = [
     (["simulate", "--task", "wipe", "--passes", "many"], "--passes"),
     (["simulate", "--task", "wipe", "--seed", "abc"], "--seed"),
     (["simulate", "--task", "wipe", "--frames", "oracle"], "--frames"),
-    (["simulate", "--task", "wipe", "--checkpoint", "nowhere.safetensors"], "nowhere.safetensors"),
+    (["simulate", "--task", "wipe", "--ckpt", "nowhere.safetensors"], "nowhere.safetensors"),
     (["simulate", "--task", "wipe", "--tpgmm", "nowhere.npz"], "nowhere.npz"),
     (["evaluate", "--task", "wipe", "--episodes", "0"], "--episodes"),
     (["evaluate", "--task", "wipe", "--episodes", "-3"], "--episodes"),

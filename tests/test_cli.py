@@ -239,7 +239,7 @@ def test_a_diverged_episode_or_a_campaign_with_failed_rows_exits_with_status_3(t
     monkeypatch.setattr(icub_drake.simulate, "simulate_episode", diverging)
     assert main(["simulate", "--task", "wipe", "--frames", "truth", "--out", str(tmp_path / "run")]) == 3
 
-    def campaign(config, out, command=""):
+    def campaign(config, out, command="", progress=True):
         from pathlib import Path
 
         Path(out).mkdir(parents=True, exist_ok=True)
@@ -250,3 +250,15 @@ def test_a_diverged_episode_or_a_campaign_with_failed_rows_exits_with_status_3(t
     args = ["evaluate", "--task", "wipe", "--episodes", "2", "--conditions", "truth", "--out", str(tmp_path / "c")]
     assert main(args) == 3
     assert "1 episodes diverged or failed" in capsys.readouterr().out
+
+
+def test_one_name_per_option_and_no_progress_on_every_long_command():
+    from icub_drake.cli import build_parser
+
+    parser = build_parser()
+    args = parser.parse_args(["simulate", "--task", "wipe", "--ckpt", "net.safetensors", "--no-progress", "--out", "o"])
+    assert args.checkpoint == "net.safetensors" and args.no_progress
+    assert parser.parse_args(["simulate", "--task", "wipe", "--checkpoint", "a", "--out", "o"]).checkpoint == "a"
+    for argv in (["evaluate", "--task", "wipe", "--episodes", "1", "--out", "o"], ["demos", "--out", "o"],
+                 ["train", "--dataset", "d", "--out", "o.safetensors"], ["tpgmm-study", "--synthetic", "--out", "o"]):
+        assert parser.parse_args([*argv, "--no-progress"]).no_progress, argv

@@ -44,6 +44,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="seconds before a running episode is killed and recorded as failed (default 900)")
     parser.add_argument("--retry-failed", action="store_true",
                         help="rerun episodes recorded as failed (diverged ones are results and are kept)")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     parser.add_argument("--out", required=True, help="campaign folder (rerun into it to resume)")
 
 
@@ -72,7 +73,7 @@ def run(args) -> int:
         passes=args.passes, workers=args.workers, ray=args.ray, checkpoint=args.ckpt or str(DEFAULT_CHECKPOINT),
         paper_checkpoint=args.paper_ckpt, tpgmm=args.tpgmm or str(DEFAULT_TPGMM), scenario=args.scenario,
         timing=args.timing, episode_timeout=args.episode_timeout, retry_failed=args.retry_failed)
-    result = run_campaign(config, args.out, command=command_line(args))
+    result = run_campaign(config, args.out, command=command_line(args), progress=not args.no_progress)
     print(f"{result.ran} episodes ran, {result.skipped} of {result.planned} were already in {args.out}/episodes.csv"
           + ("; interrupted" if result.interrupted else ""))
     print((Path(args.out) / "summary.md").read_text())

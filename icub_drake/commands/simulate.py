@@ -18,11 +18,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "table looks clean, at most 6")
     parser.add_argument("--frames", choices=("cnn", "truth"), default="cnn",
                         help="cnn: the shipped estimator; truth: the frames the teacher would choose")
-    parser.add_argument("--checkpoint", help="estimator checkpoint (default: models/estimator/default.safetensors)")
+    parser.add_argument("--ckpt", "--checkpoint", dest="checkpoint",
+                        help="estimator checkpoint (default: models/estimator/default.safetensors)")
     parser.add_argument("--tpgmm", help="TP-GMMs npz (default: models/estimator/tpgmm.npz)")
     parser.add_argument("--scenario", default="default")
     parser.add_argument("--no-video", action="store_true", help="skip the overview video")
     parser.add_argument("--no-replay", action="store_true", help="skip the Meshcat replay")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     parser.add_argument("--out", required=True, help="run folder")
     parser.add_argument("--overwrite", action="store_true",
                         help="reuse a run folder that holds an earlier run (its files are removed first)")
@@ -63,6 +65,7 @@ def run(args) -> int:
     estimator, uses_dirt = make_estimator(args.frames, args.task, scenario, args.seed, args.checkpoint or DEFAULT_CHECKPOINT)
     metrics = simulate_episode(scenario, spec, estimator, uses_dirt, models, passes=args.passes, out=args.out,
                                seed=args.seed, video=not args.no_video, replay=not args.no_replay,
+                               progress=not args.no_progress,
                                command=" ".join(["icub-drake", *sys.argv[1:]]), replace=earlier_run)
     print(summary_line(args.task, metrics))
     print(f"wrote {args.out}/metrics.json and the run folder")
