@@ -31,6 +31,7 @@ from icub_drake.dirt.spec import DirtSpec
 from icub_drake.io import write_atomic
 from icub_drake.estimators import make_estimator
 from icub_drake.simulate import load_models, simulate_episode
+from icub_drake.tasks import CLEANED_KEY
 
 N_LENTILS = 40
 # Real-time factor targets: sweep median and slowest, wipe slowest.
@@ -91,7 +92,7 @@ def main() -> None:
                 profiles.append(f"### Profile: {task}, seed {seed} (top 8 by own time)\n\n```\n{body[body.find('ncalls'):]}\n```")
             else:
                 metrics = run()
-            key = "ink_removed_fraction" if task == "wipe" else "lentils_in_bin_fraction"
+            key = CLEANED_KEY[task]
             dirt = "scribble" if task == "wipe" else f"{len(spec.lentils)} lentils"
             rtf[task].append(metrics["realtime_factor"])
             row = (f"| {task} | {seed} | {dirt} | {metrics['passes_used']} | {metrics['sim_time_s']:.1f} | "

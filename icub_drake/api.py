@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from icub_drake.campaign.summary import SUCCESS_THRESHOLD
-from icub_drake.dirt.spec import TASKS
+from icub_drake.tasks import CLEANED_KEY, TASKS
 
 
 @dataclass(frozen=True)
@@ -110,7 +110,6 @@ def run_episode(task: str, *, seed: int = 0, dirt=None, frames="cnn", passes=3, 
     metrics = simulate_episode(scenario, spec, estimator, uses_dirt, models, passes=passes, out=out, seed=seed,
                                video=video, replay=replay, progress=progress, command="icub_drake.run_episode",
                                replace=earlier, looks=looks, skip_clean=frames != "blind")  # blind: never sees the image
-    key = "ink_removed_fraction" if task == "wipe" else "lentils_in_bin_fraction"
-    return EpisodeResult(task=task, cleaned=[float(p[key]) for p in metrics["passes"]],
+    return EpisodeResult(task=task, cleaned=[float(p[CLEANED_KEY[task]]) for p in metrics["passes"]],
                          task_predicted=list(metrics["task_predicted"]), status=metrics["status"], metrics=metrics,
                          looks=looks, out=out)

@@ -27,7 +27,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from icub_drake.dirt.spec import TASKS
+from icub_drake.tasks import CLEANED_KEY, TASKS
 from icub_drake.systems.tp_gmr_trajectory_source import REACH
 
 
@@ -72,17 +72,10 @@ class CleanTableEnv(gym.Env):
         return self._action
 
     def _observe(self) -> np.ndarray:
-        port = self._episode.diagram.GetOutputPort("camera.rgb_image")
-        self._image = np.array(port.Eval(self._simulator.get_context()).data[:, :, :3])
+        from icub_drake.episode import eye_image
+
+        self._image = eye_image(self._episode, self._simulator.get_context())
         return self._image
-
-    def _cleaned(self) -> float:
-        from icub_drake.episode import lentil_fractions
-
-        context = self._simulator.get_context()
-        if self._episode.spec.task == "wipe":
-            return float(self._episode.diagram.GetOutputPort("table_dirt.ink_removed_fraction").Eval(context)[0])
-        return float(lentil_fractions(self._episode, context)[0])
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         from pydrake.systems.analysis import Simulator
@@ -133,7 +126,7 @@ class CleanTableEnv(gym.Env):
             info.update(status=self._status, cleaned=self._last)
             return self._image, 0.0, True, False, info
         self._pass += 1
-        cleaned = self._cleaned()
+        cleaned = float(info[CLEANED_KEY[self._episode.spec.task]])  # run_pass measured it
         reward, self._last = cleaned - self._last, cleaned
         image = self._observe()
         terminated = bool(self._clean(image))

@@ -129,6 +129,11 @@ def build_episode(scenario: Scenario, spec: DirtSpec, estimator, models: dict, *
     return Episode(diagram, station, look, source, controller, spec, timing, context, visualizer, sponge_ids, table_ids, rest)
 
 
+def eye_image(episode: Episode, context) -> np.ndarray:
+    """The right eye's image now, (240, 320, 3) uint8 RGB: what a look gives the estimator (a copy)."""
+    return np.array(episode.diagram.GetOutputPort("camera.rgb_image").Eval(context).data[:, :, :3])
+
+
 def lentil_fractions(episode: Episode, context) -> tuple[float, float]:
     """(in the bin, off the table elsewhere) as fractions of the episode's lentils."""
     station = episode.station

@@ -30,9 +30,10 @@ import yaml
 import icub_drake
 from icub_drake.config import DEFAULT_CHECKPOINT, DEFAULT_TPGMM, Scenario, scenario_to_dict  # noqa: F401 (re-exported)
 from icub_drake.dirt.spec import DirtSpec, save_dirt_spec
-from icub_drake.episode import NOT_FINITE, Episode, build_episode, run_pass, watch_for_divergence
+from icub_drake.episode import NOT_FINITE, Episode, build_episode, eye_image, run_pass, watch_for_divergence
 from icub_drake.io import write_atomic, write_png
 from icub_drake.systems.press_feedforward import SimulationDiverged
+from icub_drake.tasks import CLEANED_KEY
 
 VIDEO_FPS = 10.0
 # What `_write_run` writes into a run folder: a reused folder is emptied of these, never mixed with a new run.
@@ -83,7 +84,7 @@ def _pass_images(episode: Episode, context, scenario: Scenario) -> tuple[np.ndar
     from icub_drake.systems.frame_estimator import NOTHING, unpack_task_frames
 
     diagram = episode.diagram
-    rgb = np.ascontiguousarray(diagram.GetOutputPort("camera.rgb_image").Eval(context).data[:, :, :3])
+    rgb = eye_image(episode, context)
     task, frames = unpack_task_frames(diagram.GetOutputPort("frame_estimator.task_frames").Eval(context))
     if task == NOTHING:
         shown = rgb.copy()
@@ -148,7 +149,7 @@ def simulate_episode(scenario: Scenario, spec: DirtSpec, estimator, uses_dirt: b
             if out is not None:
                 images.append(_pass_images(episode, ctx, scenario))
             if looks is not None:
-                looks.append(np.array(episode.diagram.GetOutputPort("camera.rgb_image").Eval(ctx).data[:, :, :3]))
+                looks.append(images[-1][0] if out is not None else eye_image(episode, ctx))
 
         for k in range(passes):
             records.append(run_pass(episode, simulator, k, on_sample=on_sample, on_look=on_look))
@@ -188,7 +189,7 @@ def _progress(total: float, enabled: bool):
 
 def _metrics(episode: Episode, records: list, status: str, sim_time: float, wall: float, seed: int,
              scenario: Scenario, command: str) -> dict:
-    key = "ink_removed_fraction" if episode.spec.task == "wipe" else "lentils_in_bin_fraction"
+    key = CLEANED_KEY[episode.spec.task]
     final = records[-1] if records else {}
     return {
         "task_true": episode.spec.task,

@@ -24,11 +24,12 @@ import os
 from pathlib import Path
 
 from icub_drake.io import write_atomic
+from icub_drake.tasks import CLEANED_KEY
 
 SKIPPED = "none"  # the task a pass that found the table clean reports (systems.frame_estimator.NOTHING; tested equal)
 
 STATUSES = ("complete", "diverged", "failed")
-TASK_KEY = {"wipe": "ink_removed_fraction", "sweep": "lentils_in_bin_fraction"}
+TASK_KEY = CLEANED_KEY
 MAX_ERROR_CHARS = 500
 _HEAD = ("task", "condition", "seed", "status", "error")
 _TAIL = ("off_table", "max_force_N", "mean_force_N", "tracking_rms_mm", "arm_table_contacts", "task_correct",

@@ -74,6 +74,7 @@ def run(args) -> int:
     from icub_drake.dirt.sampling import sample_dirt
     from icub_drake.estimators import make_estimator
     from icub_drake.simulate import load_models, simulate_episode
+    from icub_drake.tasks import CLEANED_KEY
 
     out = Path(args.out)
     scenario = load_scenario(args.scenario)
@@ -89,7 +90,7 @@ def run(args) -> int:
         print(f"{task}: simulating {args.passes} passes ({args.frames} frames, seed {seed}) ...")
         metrics = simulate_episode(scenario, spec, estimator, uses_dirt, models, passes=args.passes, out=out / task,
                                    seed=seed, command=f"icub-drake demo --frames {args.frames}")
-        key = "ink_removed_fraction" if task == "wipe" else "lentils_in_bin_fraction"
+        key = CLEANED_KEY[task]
         per_pass = " → ".join(f"{p[key]:.0%}" for p in metrics["passes"])
         lines.append(f"  {task}: {key.replace('_', ' ')} {per_pass}; predicted task {metrics['task_predicted'][0]}; "
                      f"peak force {max(p['max_contact_force_N'] for p in metrics['passes']):.1f} N; "

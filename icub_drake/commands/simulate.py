@@ -93,7 +93,9 @@ def summary_line(task: str, metrics: dict) -> str:
     passes = metrics["passes"]
     if not passes:
         return f"{task}: no pass completed; {metrics['status']}"
-    key = "ink_removed_fraction" if task == "wipe" else "lentils_in_bin_fraction"
+    from icub_drake.tasks import CLEANED_KEY
+
+    key = CLEANED_KEY[task]
     per_pass = ", ".join(f"{p[key]:.0%}" + (" (clean: skipped)" if p.get("skipped") else "") for p in passes)
     return (f"{task}: {key} after each pass: {per_pass}; {metrics.get('passes_used', len(passes))} passes made; "
             f"peak force {max(p['max_contact_force_N'] for p in passes):.1f} N; "
