@@ -61,6 +61,8 @@ def main() -> None:
     parser.add_argument("--passes", type=int, default=3)
     parser.add_argument("--tasks", default="wipe,sweep")
     parser.add_argument("--profile", action="store_true", help="profile each task's first episode")
+    parser.add_argument("--no-lentil-rest", action="store_true",
+                        help="never lock resting lentils (lentil_rest.LentilRest), to measure what locking saves")
     parser.add_argument("--out", default="benchmarks/episode_results.md")
     args = parser.parse_args()
     if args.episodes < 1:
@@ -68,7 +70,8 @@ def main() -> None:
     warnings.filterwarnings("ignore", category=RuntimeWarning)
     scenario, models = load_scenario(), load_models()
     command = ("`.venv/bin/python benchmarks/bench_episode.py --episodes "
-               f"{args.episodes} --seed-start {args.seed_start} --frames {args.frames}{' --profile' if args.profile else ''}`")
+               f"{args.episodes} --seed-start {args.seed_start} --frames {args.frames} --tasks {args.tasks}"
+               f"{' --profile' if args.profile else ''}{' --no-lentil-rest' if args.no_lentil_rest else ''}`")
     lines = [f"Measured {datetime.date.today()} on {platform.machine()}, {os.cpu_count()} cores, Python "
              f"{platform.python_version()}, commit {_commit()}; command {command}; {args.passes} passes, "
              f"{args.frames} frames, one episode at a time, no video or replay.", "",
@@ -82,7 +85,7 @@ def main() -> None:
             spec = spec_for(task, seed)
             estimator, uses_dirt = make_estimator(args.frames, task, scenario, seed)
             run = lambda: simulate_episode(scenario, spec, estimator, uses_dirt, models, passes=args.passes,  # noqa: E731
-                                           seed=seed, progress=False)
+                                           seed=seed, progress=False, rest_lentils=not args.no_lentil_rest)
             if args.profile and k == 0:
                 profiler = cProfile.Profile()
                 metrics = profiler.runcall(run)

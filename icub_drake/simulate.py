@@ -98,7 +98,7 @@ def _pass_images(episode: Episode, context, scenario: Scenario) -> tuple[np.ndar
 def simulate_episode(scenario: Scenario, spec: DirtSpec, estimator, uses_dirt: bool, models: dict, *, passes=3,
                      out=None, seed: int = 0, video: bool = True, replay: bool = True, progress: bool = True,
                      command: str = "", timing=None, skip_clean: bool = True, max_passes: int = MAX_AUTO_PASSES,
-                     replace=(), looks: list | None = None) -> dict:
+                     replace=(), looks: list | None = None, rest_lentils: bool = True) -> dict:
     """Simulate the dirt `spec`; write the run folder `out` (if given); return the metrics.
 
     passes: a number, or "auto": look again after each pass until the eye sees a clean table or
@@ -107,7 +107,8 @@ def simulate_episode(scenario: Scenario, spec: DirtSpec, estimator, uses_dirt: b
     and cleans every pass whatever the image shows (the blind baseline). ``passes_used`` in the metrics
     counts the passes the arm made. `replace`: an earlier run's files in `out`, removed just before this
     run is written (so that a failure before then leaves them as they were). `looks`: a list that receives
-    each look's image (240, 320, 3) uint8 as the estimator got it."""
+    each look's image (240, 320, 3) uint8 as the estimator got it. `rest_lentils`: lock the lentils lying
+    still away from the sponge between samples (`lentil_rest.LentilRest`; off only to measure what it saves)."""
     from pydrake.systems.analysis import Simulator
 
     auto = passes == "auto"
@@ -126,7 +127,8 @@ def simulate_episode(scenario: Scenario, spec: DirtSpec, estimator, uses_dirt: b
     from icub_drake.robot.pass_plan import PassTiming
 
     episode = build_episode(scenario, spec, estimator, models, uses_dirt=uses_dirt, overview=video and out is not None,
-                            meshcat=meshcat, timing=PassTiming() if timing is None else timing, skip_clean=skip_clean)
+                            meshcat=meshcat, timing=PassTiming() if timing is None else timing, skip_clean=skip_clean,
+                            rest_lentils=rest_lentils)
     simulator = Simulator(episode.diagram, episode.context)
     watch_for_divergence(episode, simulator)
     context = simulator.get_mutable_context()
