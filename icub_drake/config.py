@@ -5,12 +5,13 @@ of its physical range, an empty file or a model file that does not exist fails w
 naming the key path (``table.model``), the value and what was expected. Joint angles are checked against
 the robot model's limits when the station is built. A key a file leaves out takes the value of
 `models/scenarios/default.yaml` (the dataclass defaults below are that file's). Model paths are relative
-to the repository root (where `models/` lies) unless absolute.
+to `DATA_ROOT` (the checkout's root, or the installed package: where `models/` lies) unless absolute.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import importlib.resources
 import math
 import typing
 from dataclasses import dataclass, field
@@ -18,11 +19,21 @@ from pathlib import Path
 
 import yaml
 
-REPO_ROOT = Path(__file__).resolve().parents[1]
-SCENARIO_DIR = REPO_ROOT / "models" / "scenarios"
+
+
+def _data_root() -> Path:
+    """The folder that holds `models/`: the package itself when installed from a wheel (which ships
+    `models/` as `icub_drake/models`), else the checkout the package lies in."""
+    package = Path(str(importlib.resources.files("icub_drake")))
+    return package if (package / "models" / "scenarios").is_dir() else package.parent
+
+
+REPO_ROOT = Path(__file__).resolve().parents[1]  # the checkout, where there is one (git, diagrams/)
+DATA_ROOT = _data_root()
+SCENARIO_DIR = DATA_ROOT / "models" / "scenarios"
 # The shipped models (their card: models/estimator/README.md).
-DEFAULT_CHECKPOINT = REPO_ROOT / "models" / "estimator" / "default.safetensors"
-DEFAULT_TPGMM = REPO_ROOT / "models" / "estimator" / "tpgmm.npz"
+DEFAULT_CHECKPOINT = DATA_ROOT / "models" / "estimator" / "default.safetensors"
+DEFAULT_TPGMM = DATA_ROOT / "models" / "estimator" / "tpgmm.npz"
 
 RIGHT_ARM_JOINTS = (
     "r_shoulder_pitch",
@@ -116,7 +127,7 @@ class Scenario:
 
     def model_path(self, relative: str) -> Path:
         path = Path(relative)
-        return path if path.is_absolute() else REPO_ROOT / path
+        return path if path.is_absolute() else DATA_ROOT / path
 
 
 def _type_name(tp) -> str:

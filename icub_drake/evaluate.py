@@ -30,7 +30,7 @@ from pathlib import Path
 import icub_drake
 from icub_drake.campaign import results, summary
 from icub_drake.campaign.episode import BLIND_PLANS, BLIND_SEED, CONDITIONS, TIMINGS, EpisodeJob, timing_dict
-from icub_drake.config import DEFAULT_CHECKPOINT, DEFAULT_TPGMM, REPO_ROOT  # noqa: F401 (re-exported)
+from icub_drake.config import DATA_ROOT, DEFAULT_CHECKPOINT, DEFAULT_TPGMM, REPO_ROOT  # noqa: F401 (re-exported)
 from icub_drake.io import sha256_file, write_atomic
 from icub_drake.signals import sigterm_as_keyboard_interrupt
 from icub_drake.tasks import TASKS
@@ -206,8 +206,14 @@ def _machine() -> dict:
 
 
 def _source() -> dict:
-    """The git commit of the code that ran, and whether the tree had changes (informational)."""
+    """The git commit of the code that ran, and whether the tree had changes (informational); an installed
+    package's version instead (its folder is not a checkout, though it may lie inside someone's)."""
     import subprocess
+
+    if DATA_ROOT != REPO_ROOT:
+        from icub_drake import __version__
+
+        return {"package_version": __version__}
 
     try:
         def git(*cmd):

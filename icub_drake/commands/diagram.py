@@ -3,14 +3,13 @@
 from __future__ import annotations
 
 import argparse
-
-from icub_drake.config import REPO_ROOT
+from pathlib import Path
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--which", choices=("station", "episode"), default="station")
     parser.add_argument("--scenario", default="default", help="scenario name or YAML path (default: default)")
-    parser.add_argument("--out", help="SVG path (default: diagrams/<which>.svg)")
+    parser.add_argument("--out", help="SVG path (default: diagrams/<which>.svg in the current folder)")
     parser.add_argument("--depth", type=int, default=1, help="how many levels of sub-diagrams to expand (default: 1)")
 
 
@@ -35,6 +34,6 @@ def run(args) -> int:
 
     scenario = load_scenario(args.scenario)
     diagram = build_station(scenario).diagram if args.which == "station" else episode_diagram(scenario)
-    out = args.out or REPO_ROOT / "diagrams" / f"{args.which}.svg"
+    out = args.out or Path("diagrams") / f"{args.which}.svg"
     print(f"wrote {write_diagram_svg(diagram, out, args.depth)}")
     return 0
