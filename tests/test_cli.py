@@ -262,3 +262,22 @@ def test_one_name_per_option_and_no_progress_on_every_long_command():
     for argv in (["evaluate", "--task", "wipe", "--episodes", "1", "--out", "o"], ["demos", "--out", "o"],
                  ["train", "--dataset", "d", "--out", "o.safetensors"], ["tpgmm-study", "--synthetic", "--out", "o"]):
         assert parser.parse_args([*argv, "--no-progress"]).no_progress, argv
+
+
+def test_every_option_of_every_command_has_help_that_shows_its_default():
+    import argparse
+
+    from icub_drake.cli import build_parser
+
+    (commands,) = [a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction)]
+    missing = []
+    for name, parser in commands.choices.items():
+        for action in parser._actions:
+            if isinstance(action, argparse._HelpAction) or action.dest == "debug":
+                continue
+            flag = action.option_strings[0] if action.option_strings else action.dest
+            if not action.help:
+                missing.append(f"{name} {flag}: no help")
+            elif action.default not in (None, False) and "default" not in action.help:
+                missing.append(f"{name} {flag}: default {action.default!r} not in its help")
+    assert not missing, missing

@@ -16,7 +16,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--scenario", default="default", help="scenario name or YAML path (default: default)")
     parser.add_argument("--out", default="runs/demo", help="run folder (default: runs/demo)")
     parser.add_argument("--frames", choices=("cnn", "truth"), default="cnn", help="cnn (default): the shipped estimator")
-    parser.add_argument("--passes", type=int, default=3)
+    parser.add_argument("--passes", type=int, default=3, help="passes of each episode (default 3, the paper's)")
     parser.add_argument("--station-only", action="store_true", help="only render the station (no episodes)")
 
 

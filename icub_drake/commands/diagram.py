@@ -7,7 +7,8 @@ from pathlib import Path
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--which", choices=("station", "episode"), default="station")
+    parser.add_argument("--which", choices=("station", "episode"), default="station",
+                        help="the station alone or the whole closed-loop episode (default station)")
     parser.add_argument("--scenario", default="default", help="scenario name or YAML path (default: default)")
     parser.add_argument("--out", help="SVG path (default: diagrams/<which>.svg in the current folder)")
     parser.add_argument("--depth", type=int, default=1, help="how many levels of sub-diagrams to expand (default: 1)")

@@ -21,11 +21,11 @@ CONDITION_HELP = ("cnn: the shipped estimator (--ckpt); truth: the teacher's fra
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--task", choices=("wipe", "sweep", "both"), required=True)
+    parser.add_argument("--task", choices=("wipe", "sweep", "both"), required=True, help="the task of every episode")
     parser.add_argument("--episodes", type=int, required=True, help="episodes per task and condition")
     parser.add_argument("--seed-start", type=int, default=0,
                         help="episode e uses seed SEED_START + e for its dirt and estimator (default 0)")
-    parser.add_argument("--conditions", default="cnn,truth,blind", help=f"comma-separated; {CONDITION_HELP}")
+    parser.add_argument("--conditions", default="cnn,truth,blind", help=f"comma-separated (default cnn,truth,blind); {CONDITION_HELP}")
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1,
                         help="episodes at once (default: the CPU count); with --ray, tasks in flight")
     parser.add_argument("--ray", metavar="ADDRESS",
@@ -38,8 +38,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--passes", type=passes_arg, default=3, metavar="N|auto",
                         help="passes per episode (default 3); auto: until the table looks clean, at most 6")
     parser.add_argument("--timing", choices=("default", "short"), default="default",
-                        help="pass timing; 'short' (5.7 s passes) is for smoke runs, not comparable figures")
-    parser.add_argument("--scenario", default="default")
+                        help="pass timing (default default); 'short' (5.7 s passes) is for smoke runs, not comparable figures")
+    parser.add_argument("--scenario", default="default", help="scenario name or YAML path (default: default)")
     parser.add_argument("--episode-timeout", type=float, default=900.0,
                         help="seconds before a running episode is killed and recorded as failed (default 900)")
     parser.add_argument("--retry-failed", action="store_true",

@@ -10,18 +10,18 @@ DIVERGED = 3  # exit status: the episode ran, and its physics diverged (a defect
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--task", choices=("wipe", "sweep"), required=True)
+    parser.add_argument("--task", choices=("wipe", "sweep"), required=True, help="the task the table is dirtied for")
     parser.add_argument("--dirt", help="dirt spec JSON (default: sampled from --seed)")
     parser.add_argument("--seed", type=int, default=0, help="seeds the dirt and the ground-truth teacher (default 0)")
     parser.add_argument("--passes", type=passes_arg, default=3, metavar="N|auto",
                         help="passes to make (default 3, the paper's); auto: look again after each pass until the "
                              "table looks clean, at most 6")
     parser.add_argument("--frames", choices=("cnn", "truth"), default="cnn",
-                        help="cnn: the shipped estimator; truth: the frames the teacher would choose")
+                        help="cnn (default): the estimator of --ckpt; truth: the frames the teacher would choose")
     parser.add_argument("--ckpt", "--checkpoint", dest="checkpoint",
                         help="estimator checkpoint (default: models/estimator/default.safetensors)")
     parser.add_argument("--tpgmm", help="TP-GMMs npz (default: models/estimator/tpgmm.npz)")
-    parser.add_argument("--scenario", default="default")
+    parser.add_argument("--scenario", default="default", help="scenario name or YAML path (default: default)")
     parser.add_argument("--no-video", action="store_true", help="skip the overview video")
     parser.add_argument("--no-replay", action="store_true", help="skip the Meshcat replay")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")

@@ -42,7 +42,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--counts", default=DEFAULT_COUNTS, help=f"comma-separated demo counts (default {DEFAULT_COUNTS})")
     parser.add_argument("--draws", type=int, default=10, help="random draws per count (default 10)")
     parser.add_argument("--n-components", type=int, default=5, help="TP-GMM components (default 5, as the paper)")
-    parser.add_argument("--method", default="product-then-gmr", choices=("product-then-gmr", "gmr-then-product"))
+    parser.add_argument("--method", default="product-then-gmr", choices=("product-then-gmr", "gmr-then-product"),
+                        help="product of the frames' Gaussians then GMR, or GMR per frame then the product "
+                             "(default product-then-gmr)")
     parser.add_argument("--tolerance", type=float, default=0.05, help="relative margin to the best mean error (default 0.05)")
     parser.add_argument("--seed", type=int, default=0, help="seed of the data generator and the draws (default 0)")
     parser.add_argument("--out", type=Path, required=True, metavar="DIR", help="output folder")
