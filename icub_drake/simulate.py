@@ -2,7 +2,7 @@
 
 The run folder (every file written atomically):
 
-- ``metrics.json`` — the keys of docs/reference.md: task_true, task_predicted, passes (one entry per pass),
+- ``metrics.json`` — the keys of docs/design.md: task_true, task_predicted, passes (one entry per pass),
   final, sim_time_s, wall_time_s, realtime_factor, seed, scenario, package_version; plus status
   ("complete", "interrupted", or "diverged: ..." when the physics blew up) and how the run was made.
 - ``pass_<k>.png`` — what the eye saw at the start of pass k with the predicted frames and the planned

@@ -5,7 +5,7 @@
 
 This file is the notebooks' source: edit a cell here and rerun it (`tests/test_notebooks.py` checks the
 .ipynb files are up to date and runs them). The notebooks import `icub_drake` and plot; the logic is in the
-package (docs/reference.md). Each notebook's first code cell is tagged ``parameters`` (papermill's convention):
+package (docs/design.md). Each notebook's first code cell is tagged ``parameters`` (papermill's convention):
 its knobs, with defaults that make a meaningful run; ``FAST = True`` (injected by the tests) switches to
 a smoke run of a few seconds.
 """
@@ -30,7 +30,7 @@ NOTEBOOKS["01_episode_diagram"] = [
 # 1 · The episode diagram
 
 The closed loop the robot runs — the paper's Fig. 2 (system architecture), as one Drake `Diagram`
-named `episode` (docs/reference.md): the right eye's camera → `FrameEstimator` (looks once per pass, at home)
+named `episode` (docs/design.md): the right eye's camera → `FrameEstimator` (looks once per pass, at home)
 → `TpGmrTrajectorySource` (the TP-GMM/GMR path turned into a pass) → `DiffIkController` (Drake's
 differential IK) → the arm's PD set-points, with `PressFeedforward` (the press, Jᵀ·F) and `TableDirt`
 (the ink the sponge wipes). This notebook shows the diagram, lists its systems and exported ports, and
@@ -517,7 +517,7 @@ NOTEBOOKS["04_episode"] = [
 
 The robot cleans by itself — paper §IV-C and Fig. 7: look at the table, predict the task and the frames,
 generate the GMR path, execute it; three times. `icub_drake.simulate.simulate_episode` runs the episode
-diagram (notebook 1) pass by pass and writes a run folder: `metrics.json` (docs/reference.md), `pass_<k>.png`
+diagram (notebook 1) pass by pass and writes a run folder: `metrics.json` (docs/design.md), `pass_<k>.png`
 (what the eye saw before pass k, with the predicted frames and the planned path: Fig. 7), `episode.mp4`
 (overview camera) and `replay.html` (a self-contained Meshcat replay). The same from the command line:
 `icub-drake simulate --task wipe --out DIR`.
@@ -528,7 +528,7 @@ simulation takes about a minute on 2 CPU cores (real-time factor ≈ 0.6 with th
 FAST = False  # True: a smoke run (the tests set it)
 TASK = "wipe"  # "wipe" (a marker scribble) or "sweep" (lentils)
 SEED = 0  # seed of the sampled dirt (and of the teacher, with FRAMES = "truth")
-DIRT_SPEC = None  # a dirt spec JSON file (docs/reference.md) instead of a sampled dirt
+DIRT_SPEC = None  # a dirt spec JSON file (docs/design.md) instead of a sampled dirt
 FRAMES = "cnn"  # "cnn": the shipped estimator reads the image; "truth": the teacher's frames for the dirt left
 PASSES = 3
 TIMING = None  # None: the default PassTiming; or a dict of its fields, e.g. {"max_path": 2.0}

@@ -1,4 +1,4 @@
-"""The dirt spec: the one way a user hands the simulator a dirty table (JSON, docs/reference.md).
+"""The dirt spec: the one way a user hands the simulator a dirty table (JSON, docs/design.md).
 
 Positions are in the robot root frame, metres, on the table plane::
 

@@ -4,7 +4,7 @@ The iCub's Cartesian controller in the paper "favours position over orientation"
 tracks every selected component of the end-effector twist exactly in direction (J·v = α·V, 0 ≤ α ≤ 1),
 so "weighting" a component means keeping it or leaving it out: position (3) and the face's tilt
 (rotation about the two horizontal axes: 2) are tracked, rotation about the face normal — the vertical
-when the sponge is flat — is left free. With that rotation free (docs/reference.md), a 25 cm wipe was tracked
+when the sponge is flat — is left free. With that rotation free (docs/design.md), a 25 cm wipe was tracked
 to 1.6 mm with 0.24° of palm tilt; the wrist allows so little of it that tracking it costs position.
 What the free rotation does is decided by the null-space term, which pulls the arm gently towards a
 nominal posture (the posture at the start of the contact, typically).

@@ -1,7 +1,7 @@
 """Inverse kinematics of the sponge: right-arm angles that put the sponge face flat on a table point.
 
 Used to place the arm (tests, the teacher's approach pose, the press benchmark). Rotation about the
-vertical is left free within a bound because the iCub's wrist limits it tightly (docs/reference.md).
+vertical is left free within a bound because the iCub's wrist limits it tightly (docs/design.md).
 """
 
 from __future__ import annotations

@@ -17,7 +17,7 @@ from pydrake.common.value import AbstractValue, Value
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
-from icub_drake.demonstrations.teacher import clip_to_contact
+from icub_drake.reach import clip_to_contact
 from icub_drake.dirt.spec import Workspace
 from icub_drake.learning.postprocess import phase_time
 from icub_drake.learning.task_frames import task_frames as frames_to_tp
@@ -27,7 +27,7 @@ from icub_drake.systems.frame_estimator import NOTHING, TASK_FRAMES_SIZE, unpack
 
 # Where the sponge centre can follow a path with the face flat (differential IK tracks 20 cm lines
 # in it, tests/systems/test_diff_ik_controller.py). Towards the robot it is bounded by the flat sponge's
-# reach at the table's edge (`teacher.edge_reach_x`: −0.175 in front of the robot, up to −0.135 on the
+# reach at the table's edge (`reach.edge_reach_x`: −0.175 in front of the robot, up to −0.135 on the
 # right, past the edge, where swept lentils drop into the bin); its far right corner is cut off by the
 # flat sponge's reach too (`clip_to_reach`).
 REACH = Workspace(x=(-0.28, -0.135), y=(0.03, 0.26))
@@ -37,7 +37,7 @@ REST_XY = (-0.23, 0.14)  # the Cartesian set-point reported (not tracked) while 
 
 def clip_to_reach(points: np.ndarray, reach: Workspace = REACH) -> tuple[np.ndarray, bool]:
     """Points (n, ≥2) with x, y clipped into `reach` and then into the flat sponge's reach
-    (`teacher.clip_to_contact` without margins: the region the teacher plans in); and whether any was moved.
+    (`reach.clip_to_contact` without margins: the region the teacher plans in); and whether any was moved.
 
     The second bound only bites in the far right corner (x < −0.25: y ≤ 0.21 at x = −0.28), where the
     wrist cannot hold the face flat: a wipe the shipped CNN aimed at a faint remnant there (seed 33,

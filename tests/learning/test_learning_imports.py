@@ -1,4 +1,4 @@
-"""The learning package imports neither pydrake nor torch (docs/reference.md, "Package layers")."""
+"""The learning package imports neither pydrake nor torch (docs/design.md, "Package layers")."""
 
 import pkgutil
 import subprocess

@@ -1,4 +1,4 @@
-"""The perception package imports torch but never pydrake (docs/reference.md, "Package layers")."""
+"""The perception package imports torch but never pydrake (docs/design.md, "Package layers")."""
 
 import pkgutil
 import subprocess
