@@ -1,7 +1,7 @@
 """Two campaign folders on the seeds both completed: per task and condition, the median cleaned fraction
 after each pass (the figures the README and BENCHMARKS.md give for "the same seeds").
 
-    .venv/bin/python benchmarks/compare_campaigns.py benchmarks/campaigns/sweep_v3 benchmarks/campaigns/sweep_slide_trial
+    .venv/bin/python benchmarks/compare_campaigns.py benchmarks/campaigns/sweep_foam benchmarks/campaigns/sweep_foam_blind
     .venv/bin/python benchmarks/compare_campaigns.py A A --pair cnn,truth   # two conditions of one campaign
 
 Reads only the folders' episodes.csv, with the campaign's own reader (`icub_drake.campaign.results`:

@@ -49,30 +49,6 @@ class EpisodeResult:
         return int(self.metrics["passes_used"])
 
 
-def as_dirt_spec(dirt):
-    """A DirtSpec from a DirtSpec, a dict in the dirt-spec format or a JSON path (checked as the CLI's)."""
-    from icub_drake.dirt.spec import DirtSpec, dirt_from_dict, load_dirt_spec
-
-    if isinstance(dirt, DirtSpec):
-        return dirt
-    if isinstance(dirt, dict):
-        return dirt_from_dict(dirt)
-    if isinstance(dirt, (str, Path)):
-        return load_dirt_spec(dirt)
-    raise TypeError(f"dirt = {dirt!r}; expected a DirtSpec, a dict in the dirt-spec format or a path")
-
-
-def _dirt(task: str, dirt, seed: int):
-    from icub_drake.dirt.sampling import sample_dirt
-
-    if dirt is None:
-        return sample_dirt(np.random.default_rng(seed), task)
-    spec = as_dirt_spec(dirt)
-    if spec.task != task:
-        raise ValueError(f"dirt holds a {spec.task!r} spec but task is {task!r}")
-    return spec
-
-
 def _estimator(frames, task: str, scenario, seed: int, checkpoint):
     from icub_drake.estimators import CONDITIONS, make_estimator
 
@@ -96,12 +72,13 @@ def run_episode(task: str, *, seed: int = 0, dirt=None, frames="cnn", passes=3, 
     """
     from icub_drake.commands.simulate import check_out
     from icub_drake.config import load_scenario
+    from icub_drake.dirt.sampling import episode_dirt
     from icub_drake.simulate import DEFAULT_TPGMM, load_models, simulate_episode
 
     if task not in TASKS:
         raise ValueError(f"task = {task!r}; expected one of {', '.join(TASKS)}")
     scenario = load_scenario(scenario)
-    spec = _dirt(task, dirt, seed)
+    spec = episode_dirt(task, dirt, seed)
     out = None if out is None else Path(out)
     earlier = check_out(out, overwrite) if out is not None else []
     models = load_models(DEFAULT_TPGMM if tpgmm is None else tpgmm)

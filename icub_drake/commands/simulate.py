@@ -45,22 +45,14 @@ def check_out(out: Path, overwrite: bool) -> list[Path]:
 
 
 def run(args) -> int:
-    import numpy as np
-
     from icub_drake.config import load_scenario
-    from icub_drake.dirt.sampling import sample_dirt
-    from icub_drake.dirt.spec import load_dirt_spec
+    from icub_drake.dirt.sampling import episode_dirt
     from icub_drake.estimators import make_estimator
     from icub_drake.simulate import DEFAULT_CHECKPOINT, DEFAULT_TPGMM, load_models, simulate_episode
 
     earlier_run = check_out(Path(args.out), args.overwrite)
     scenario = load_scenario(args.scenario)
-    if args.dirt:
-        spec = load_dirt_spec(args.dirt)
-        if spec.task != args.task:
-            raise ValueError(f"--dirt {args.dirt} holds a {spec.task!r} spec but --task is {args.task!r}")
-    else:
-        spec = sample_dirt(np.random.default_rng(args.seed), args.task)
+    spec = episode_dirt(args.task, args.dirt, args.seed, name=f"--dirt {args.dirt}", task_name="--task")
     models = load_models(args.tpgmm or DEFAULT_TPGMM)
     estimator, uses_dirt = make_estimator(args.frames, args.task, scenario, args.seed, args.checkpoint or DEFAULT_CHECKPOINT)
     metrics = simulate_episode(scenario, spec, estimator, uses_dirt, models, passes=args.passes, out=args.out,

@@ -1,6 +1,6 @@
 """`icub-drake summarise DIR`: rewrite a campaign folder's summary from its episodes, running nothing.
 
-    icub-drake summarise benchmarks/campaigns/sweep_stiff_arm
+    icub-drake summarise benchmarks/campaigns/sweep_foam
 
 Reads DIR/campaign.json (the number of passes, the last command) and DIR/episodes.csv, and writes
 DIR/summary.json, summary.md and cleaned_vs_pass.png with the summary code of this version (e.g. the

@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 
-from icub_drake.dirt.spec import LENTIL_DIAMETER, WORKSPACE, DirtSpec, Scribble, Workspace
+from icub_drake.dirt.spec import LENTIL_DIAMETER, WORKSPACE, DirtSpec, Scribble, Workspace, dirt_from_dict, load_dirt_spec
 
-__all__ = ["LENTIL_DIAMETER", "LENTIL_LAYOUTS", "has_room", "sample_dirt", "sample_lentils", "sample_scribble"]
+__all__ = ["LENTIL_DIAMETER", "LENTIL_LAYOUTS", "as_dirt_spec", "episode_dirt", "has_room", "sample_dirt", "sample_lentils",
+           "sample_scribble"]
 _STEP = 0.002  # m between stroke vertices
 
 
@@ -186,3 +189,25 @@ def sample_dirt(rng: np.random.Generator, task: str, workspace: Workspace = WORK
     if task == "sweep":
         return sample_lentils(rng, workspace)
     raise ValueError(f"task must be 'wipe' or 'sweep', got {task!r}")
+
+
+def as_dirt_spec(dirt) -> DirtSpec:
+    """A DirtSpec from a DirtSpec, a dict in the dirt-spec format or a JSON path (checked alike)."""
+    if isinstance(dirt, DirtSpec):
+        return dirt
+    if isinstance(dirt, dict):
+        return dirt_from_dict(dirt)
+    if isinstance(dirt, (str, Path)):
+        return load_dirt_spec(dirt)
+    raise TypeError(f"dirt = {dirt!r}; expected a DirtSpec, a dict in the dirt-spec format or a path")
+
+
+def episode_dirt(task: str, dirt=None, seed: int = 0, name: str = "dirt", task_name: str = "task") -> DirtSpec:
+    """The dirt of an episode of `task`: `dirt` (see `as_dirt_spec`) when given, which must be of that task,
+    else sampled from `seed`. `name` and `task_name` are what an error calls the two (the CLI's flags)."""
+    if dirt is None:
+        return sample_dirt(np.random.default_rng(seed), task)
+    spec = as_dirt_spec(dirt)
+    if spec.task != task:
+        raise ValueError(f"{name} holds a {spec.task!r} spec but {task_name} is {task!r}")
+    return spec
