@@ -30,7 +30,8 @@ from pathlib import Path
 
 import numpy as np
 
-from sweep_diagnosis import parse_seeds  # benchmarks/ is the script's directory, first on sys.path
+from icub_drake.campaign.seeds import parse_seeds
+
 
 
 def later_looks(folder: Path, hold_out: set[int]) -> tuple[list[np.ndarray], list[int], list[np.ndarray], int]:
@@ -89,7 +90,7 @@ def main(argv=None) -> int:
     ap.add_argument("--looks-from", type=Path, action="append", default=[],
                     help="an earlier set this script wrote: its later looks, as labelled then (repeatable; --hold-out "
                          "does not apply to them: that set left its held-out looks out already)")
-    ap.add_argument("--hold-out", default="", help="seeds whose looks stay out (to score the result on them)")
+    ap.add_argument("--hold-out", type=parse_seeds, default="", help="seeds whose looks stay out (to score the result on them)")
     ap.add_argument("--repeat", type=int, default=3, help="times each look enters the fit split")
     ap.add_argument("--out", type=Path, required=True)
     args = ap.parse_args(argv)
@@ -100,7 +101,7 @@ def main(argv=None) -> int:
     from icub_drake.perception.data import load_demonstrations
 
     data = load_demonstrations(args.dataset)
-    hold_out = set(parse_seeds(args.hold_out)) if args.hold_out else set()
+    hold_out = set(args.hold_out)
     images, tasks, frames, held = [], [], [], 0
     for folder in args.looks:
         i, t, f, h = later_looks(folder, hold_out)

@@ -3,7 +3,7 @@
     .venv/bin/python benchmarks/estimator_edge_piles.py [--ckpt models/estimator/default.safetensors] [--binned 15]
 
 A sweep pushes the lentils it does not get into the bin up to the edge, where the sponge's reach ends
-(`benchmarks/sweep_diagnosis.py`): a thin brown line along the edge, which the v2 network read as a
+(`experiments/sweeping/sweep_diagnosis.py`): a thin brown line along the edge, which the v2 network read as a
 scribble. Probes (seeds 600-611): n lentils in a pile 3–17 mm from the edge (x in [−0.167, −0.153]),
 spread 1–3 cm along it around a random y (0.06–0.22, or 0.22–0.26 where a slide leaves its pile), no
 two overlapping; with `scattered`, three more lentils

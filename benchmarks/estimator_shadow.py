@@ -35,7 +35,8 @@ from pathlib import Path
 
 import numpy as np
 
-from sweep_diagnosis import parse_seeds  # benchmarks/ is the script's directory, first on sys.path
+from icub_drake.campaign.seeds import parse_seeds
+
 
 
 def frame_errors(a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
@@ -189,7 +190,7 @@ def main(argv=None) -> int:
     from icub_drake.simulate import DEFAULT_CHECKPOINT
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--seeds", default="16,31,42")
+    ap.add_argument("--seeds", type=parse_seeds, default="16,31,42")
     ap.add_argument("--task", choices=("wipe", "sweep"), default="sweep")
     ap.add_argument("--ckpt", action="append", help="checkpoint (default: the shipped one); with --score, repeatable")
     ap.add_argument("--score", type=Path, help="score --ckpt on the looks recorded in this folder, run nothing")
@@ -210,7 +211,7 @@ def main(argv=None) -> int:
         raise SystemExit(f"--redraws: expected at least 1, got {args.redraws}")
     if args.out:
         Path(args.out).mkdir(parents=True, exist_ok=True)
-    seeds = parse_seeds(args.seeds)
+    seeds = args.seeds
     rows = []
     with ProcessPoolExecutor(max_workers=args.workers) as pool:
         futures = [pool.submit(episode, s, args.task, ckpts[0], args.redraws, args.out) for s in seeds]

@@ -93,7 +93,7 @@ class ArmConfig:
     gravity_compensation: bool = True
     # Viscous damping of the 7 joints, N·m·s/rad; empty: the URDF's (icub-models gives every joint 1, with a
     # velocity limit of 100 rad/s: placeholders). The motor must overcome it, so at the wrist (0.45–0.65 N·m)
-    # it caps the speed near 0.5 rad/s (benchmarks/sweep_tracking.md).
+    # it caps the speed near 0.5 rad/s (experiments/sweeping/sweep_tracking.md).
     joint_damping: list[float] = field(default_factory=lambda: [1.0, 1.0, 1.0, 1.0, 0.3, 0.3, 0.3])
 
 

@@ -1,7 +1,7 @@
 """Where the iCub's right arm reaches the table with the sponge flat (pure numpy): one map for the teacher
 that plans within it and the trajectory source that keeps the robot's set-points inside it.
 
-Measured with `robot.ik.sponge_ik` over the table (`benchmarks/edge_reach.py` maps the table's edge), then
+Measured with `robot.ik.sponge_ik` over the table (`experiments/reach/edge_reach.py` maps the table's edge), then
 taken a little inside what was found. Root frame: x backward, y to the robot's right, z up.
 """
 

@@ -13,7 +13,7 @@ points are joint-space moves, made by the recorder):
   there its long side leads and pushes what it carries over the edge. Near the robot's midline the wrist
   turns the sponge by 70–80° and stops its centre 2.5 cm short of the edge, so a straight stroke there
   pushed the lentils aside along the turned sponge and left them on the table (first pass of seeds 0–2,
-  teacher's frames: 45 % in the bin; `benchmarks/sweep_diagnosis.py`). The stroke comes in at 20–65° from
+  teacher's frames: 45 % in the bin; `experiments/sweeping/sweep_diagnosis.py`). The stroke comes in at 20–65° from
   straight, through the swath (the sponge's reach across the stroke) that holds the most lentils, so the
   sponge's long side lies across it (`sweep_line`); steeper, along the edge, for lentils at the front on
   the left; where the lentils lie in separate groups, the leftmost group first. Lentils outside the swath

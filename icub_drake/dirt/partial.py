@@ -12,7 +12,7 @@ to 15 % "sweep" in 6 of 6 probes, so late passes ran the sweeping model.
 Lentils are not cleared in place: a pass sweeps a lane (a sponge's width in y) to the table's edge and
 then slides 3–5 cm along it towards +y (the teacher, `demonstrations.teacher`); some of its lentils fall
 in the bin, the rest lie where such a pass leaves them. Measured on the first pass of seeds 0–11 with
-the teacher's frames and the slide trial's TP-GMMs (commit 2044bb2; `benchmarks/sweep_leftovers.py
+the teacher's frames and the slide trial's TP-GMMs (commit 2044bb2; `experiments/sweeping/sweep_leftovers.py
 --tpgmm`): of 222 lentils left on the table, 108 lay in a
 pile along the edge (x −0.19…−0.151: the sponge's reach ends a centimetre short of it) 1.5–4.6 cm past
 the slide's end in +y (10th–90th percentile, median 3.3 cm), carried there by the turned sponge's long

@@ -42,7 +42,7 @@ def clip_to_reach(points: np.ndarray, reach: Workspace = REACH) -> tuple[np.ndar
     The second bound only bites in the far right corner (x < −0.25: y ≤ 0.21 at x = −0.28), where the
     wrist cannot hold the face flat: a wipe the shipped CNN aimed at a faint remnant there (seed 33,
     pass 2) tracked at 7.1 mm RMS within the rectangle, 24.5 mm at its worst sample; clipped to this
-    region the same frames track at 3.2 mm (4.0 mm worst; `benchmarks/reach_corner.py`)."""
+    region the same frames track at 3.2 mm (4.0 mm worst; `experiments/reach/reach_corner.py`)."""
     points = np.array(points, dtype=float)
     clipped = points.copy()
     clipped[:, 0] = np.clip(points[:, 0], *reach.x)

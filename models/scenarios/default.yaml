@@ -21,7 +21,7 @@ arm:
   # only resists the press, friction and tracking errors. These are twice the gains of the first
   # default (models/scenarios/soft_arm.yaml; kd x 1.41, the same damping ratio), which tracked within
   # 5 mm in wiping but not in sweeping (worst 9.3 mm): with these, 50 episodes per task and condition
-  # stayed within 4.8 mm (README, "Closed loop"; benchmarks/sweep_tracking.md).
+  # stayed within 4.8 mm (README, "Closed loop"; experiments/sweeping/sweep_tracking.md).
   kp: [240.0, 240.0, 180.0, 180.0, 36.0, 36.0, 36.0]
   kd: [4.95, 4.95, 3.68, 3.68, 1.23, 1.23, 1.23]
   # Viscous damping in the joints themselves (N·m·s/rad). icub-models gives every joint 1 (with a

@@ -19,7 +19,7 @@ pytestmark = [pytest.mark.slow, pytest.mark.skipif(not DEFAULT_TPGMM.is_file(), 
 # soft_arm.yaml: wipe tracking 4.6 / 5.2 / 5.4 mm on 101-103, sweep 102 short of 90 %); the CNN's sweep
 # seed 104 ended at 60 % with the sliding teacher's networks and passes since the sweeps go over the edge.
 # A sweep episode is one draw: its last digits, and with them its lentils, differ between CPUs (SD ~6
-# points after pass 3, benchmarks/sweep_chaos.md); on one machine it repeats exactly.
+# points after pass 3, experiments/sweeping/sweep_chaos.md); on one machine it repeats exactly.
 _RUNS: dict = {}
 
 

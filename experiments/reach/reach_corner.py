@@ -2,7 +2,7 @@
 with its far right corner cut (`systems.tp_gmr_trajectory_source.clip_to_reach`).
 
     icub-drake simulate --task wipe --seed 33 --frames cnn --no-video --no-replay --out runs/w33
-    .venv/bin/python benchmarks/reach_corner.py --look runs/w33/look_2.png --task wipe --seed 33
+    .venv/bin/python experiments/reach/reach_corner.py --look runs/w33/look_2.png --task wipe --seed 33
 
 Runs pass 1 of the episode of `--seed` (its dirt, default scenario, shipped TP-GMMs) with the frames
 `--ckpt` reads from `--look`, twice: clipping frames and path to the rectangle only (the rule before

@@ -1,7 +1,7 @@
 """Where a sweep's first pass leaves the lentils it does not get into the bin: the rules of
 `dirt.partial.partly_swept` are read off this.
 
-    .venv/bin/python benchmarks/sweep_leftovers.py --seeds 0-11 [--tpgmm NPZ]
+    .venv/bin/python experiments/sweeping/sweep_leftovers.py --seeds 0-11 [--tpgmm NPZ]
 
 For each seed: the sweep dirt `sample_dirt(default_rng(seed), "sweep")`, the teacher's frames (`truth`),
 the shipped TP-GMMs (or `--tpgmm`), one pass (`sweep_diagnosis.first_pass`). A lentil is "left" when it
@@ -18,7 +18,9 @@ import warnings
 
 import numpy as np
 
-from sweep_diagnosis import first_pass, parse_seeds  # benchmarks/ is the script's directory, first on sys.path
+from sweep_diagnosis import first_pass  # the script's directory is first on sys.path
+
+from icub_drake.campaign.seeds import parse_seeds
 
 PILED_X = -0.19
 
@@ -49,7 +51,7 @@ def main() -> None:
     seeds = parse_seeds(args.seeds)
     warnings.simplefilter("ignore")
     tp = f" --tpgmm {args.tpgmm}" if args.tpgmm else ""
-    print(f"`.venv/bin/python benchmarks/sweep_leftovers.py --seeds {args.seeds}{tp}` ({platform.machine()})\n")
+    print(f"`.venv/bin/python experiments/sweeping/sweep_leftovers.py --seeds {args.seeds}{tp}` ({platform.machine()})\n")
     print("| seed | lentils | in the bin | heading | stroke end (x, y) | left | piled |\n|---|---|---|---|---|---|---|")
     piled = []
     total_left = 0

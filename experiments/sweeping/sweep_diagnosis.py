@@ -1,14 +1,14 @@
 """Where the lentils go in a sweep's first pass, and what the sponge did: the measurement behind the README's
 account of why sweeping falls short.
 
-    .venv/bin/python benchmarks/sweep_diagnosis.py --seeds 0,1,2
+    .venv/bin/python experiments/sweeping/sweep_diagnosis.py --seeds 0,1,2
 
 For each seed: the sweep dirt `sample_dirt(default_rng(seed), "sweep")`, the teacher's frames (`truth`),
 the shipped TP-GMMs, one pass. Reports, per seed, the lentils that fell in the bin, those the sponge never
 moved (< 5 mm: it landed on them), those pushed but left on the table and how far they moved sideways
 (+y), and the sponge in contact: its yaw at the first and last contact sample (0 = palm down, fingers
 forward; the long 13 cm side is across the stroke at 0) and the farthest x its face centre reached
-(the table edge is at x = −0.15; the plan goes to −0.175). Writes ``benchmarks/sweep_diagnosis.md``.
+(the table edge is at x = −0.15; the plan goes to −0.175). Writes ``experiments/sweeping/sweep_diagnosis.md``.
 """
 
 from __future__ import annotations
@@ -20,17 +20,6 @@ import platform
 import warnings
 
 import numpy as np
-
-
-def parse_seeds(text: str) -> list[int]:
-    """"0-5" or "0,3,7" → seeds."""
-    try:
-        if "-" in text:
-            lo, hi = (int(v) for v in text.split("-"))
-            return list(range(lo, hi + 1))
-        return [int(v) for v in text.split(",")]
-    except ValueError:
-        raise SystemExit(f"--seeds: expected 'A-B' or 'A,B,…' with integers, got {text!r}") from None
 
 
 def sweep_episode(seed: int, frames: str = "truth", tpgmm=None, scenario: str = "default", dirt=None):
@@ -120,7 +109,7 @@ def main() -> None:
     args = parser.parse_args()
     warnings.simplefilter("ignore")
     rows = [diagnose(int(s)) for s in args.seeds.split(",")]
-    lines = [f"`.venv/bin/python benchmarks/sweep_diagnosis.py --seeds {args.seeds}` ({datetime.date.today()}, "
+    lines = [f"`.venv/bin/python experiments/sweeping/sweep_diagnosis.py --seeds {args.seeds}` ({datetime.date.today()}, "
              f"{platform.machine()}, {os.cpu_count()} cores): first pass of a sweep, teacher's frames.", "",
              "| seed | lentils | in the bin | never moved (landed on) | pushed, left on the table | their mean sideways (+y) move | "
              "sponge yaw, first → last contact | face centre's farthest x |", "|---|---|---|---|---|---|---|---|"]
@@ -132,7 +121,7 @@ def main() -> None:
     print(text)
     from icub_drake.io import write_atomic
 
-    write_atomic("benchmarks/sweep_diagnosis.md", text)
+    write_atomic("experiments/sweeping/sweep_diagnosis.md", text)
 
 
 if __name__ == "__main__":

@@ -1,6 +1,6 @@
 """Where a sweep's tracking error in contact comes from: the first pass, split along the path.
 
-    .venv/bin/python benchmarks/sweep_tracking.py --seeds 0,1,2
+    .venv/bin/python experiments/sweeping/sweep_tracking.py --seeds 0,1,2
 
 The campaign's tracking figure is the RMS over a pass's contact samples of |face centre − set-point|
 (`episode._tracking_sample`). For the first pass of each seed (the sweep dirt of `sample_dirt`, the
@@ -89,7 +89,7 @@ def main() -> None:
     parser.add_argument("--scenario", default="default", help="a scenario name or YAML path (e.g. other arm gains)")
     args = parser.parse_args()
     warnings.simplefilter("ignore")
-    print(f"`benchmarks/sweep_tracking.py --seeds {args.seeds} --scenario {args.scenario}` — {platform.platform()}, Python {platform.python_version()}, "
+    print(f"`experiments/sweeping/sweep_tracking.py --seeds {args.seeds} --scenario {args.scenario}` — {platform.platform()}, Python {platform.python_version()}, "
           f"{os.cpu_count()} cores, {datetime.datetime.now(datetime.timezone.utc):%Y-%m-%d %H:%M} UTC\n")
     print("| seed | part | samples | RMS (mm) | RMS x / y / z (mm) | mean x error (mm) | set-point x, mean (m) | max (mm) | a wrist at its effort limit "
           "| face above the table, mean (mm) | sponge on the table, mean (N) | lentils under the face, mean |\n"

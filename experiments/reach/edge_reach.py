@@ -2,7 +2,7 @@
 `sponge_ik` finds the face flat there (with its preferred yaw), and the sponge's yaw (degrees) if so.
 The map behind `demonstrations.teacher.edge_reach_x` (taken 5 mm inside what it finds).
 
-    .venv/bin/python benchmarks/edge_reach.py [--height 0.0]
+    .venv/bin/python experiments/reach/edge_reach.py [--height 0.0]
 
 `--height` lifts the points above the table top (m): the map behind the teacher's `_EDGE_LIFT`.
 """

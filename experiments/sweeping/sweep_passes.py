@@ -1,7 +1,7 @@
 """A whole sweep episode seen from above, pass by pass: the lentils before each pass, those left on the
 table after it, the pass's planned path and frames — where the lentils that never reach the bin end up.
 
-    .venv/bin/python benchmarks/sweep_passes.py --seed 5003 --frames truth --out /tmp/sweep_5003.png
+    .venv/bin/python experiments/sweeping/sweep_passes.py --seed 5003 --frames truth --out /tmp/sweep_5003.png
 
 The sweep dirt `sample_dirt(default_rng(seed), "sweep")` (as `icub-drake simulate --task sweep --seed S`)
 or the dirt spec `--dirt FILE`, the shipped TP-GMMs, `--frames` truth (the teacher's) or cnn (the shipped estimator), `--passes` passes
@@ -35,7 +35,7 @@ def main(argv=None) -> int:
     from icub_drake.demonstrations.teacher import TABLE_EDGE_X
     from icub_drake.episode import lentil_fractions, lentil_places, run_pass
     from icub_drake.io import write_atomic
-    from sweep_diagnosis import sweep_episode  # benchmarks/ is the script's directory, first on sys.path
+    from sweep_diagnosis import sweep_episode  # the script's directory is first on sys.path
 
     episode, simulator, context, scenario, lentils = sweep_episode(args.seed, args.frames, scenario=args.scenario, dirt=args.dirt)
 

@@ -2,7 +2,7 @@
 centre in contact and its outline along the way — where the lentils go, and which side of the sponge
 pushes them.
 
-    .venv/bin/python benchmarks/sweep_top_view.py --seed 0 --out docs/figures/sweep_top_view_seed0.png [--tpgmm teacher]
+    .venv/bin/python experiments/sweeping/sweep_top_view.py --seed 0 --out docs/figures/sweep_top_view_seed0.png [--tpgmm teacher]
 
 The sweep dirt `sample_dirt(default_rng(seed), "sweep")`, the teacher's frames, one pass
 (`sweep_diagnosis.first_pass`).
@@ -34,7 +34,7 @@ def main(argv=None) -> int:
     from icub_drake.io import write_atomic
     from icub_drake.station import sponge_face_frame
     from icub_drake.truth_frames import teacher_tp_gmms
-    from sweep_diagnosis import first_pass  # benchmarks/ is the script's directory, first on sys.path
+    from sweep_diagnosis import first_pass  # the script's directory is first on sys.path
 
     z = load_scenario("default").table.xyz[2]
     tpgmm = teacher_tp_gmms(80, z, seed=0) if args.tpgmm == "teacher" else args.tpgmm

@@ -1,6 +1,6 @@
 """The floor of a data set for any image-only estimator: how much the teacher's own random choices move the frames.
 
-    .venv/bin/python benchmarks/teacher_floor.py --dataset datasets/icub1000 --split test --redraws 12
+    .venv/bin/python experiments/teacher_floor/teacher_floor.py --dataset datasets/icub1000 --split test --redraws 12
 
 For every demo of the split, the teacher plans its dirt (`dirt.json`) again `--redraws` times with fresh
 random choices (speed, overshoot, glide-in direction, jitter; the decisions the image fixes stay fixed),
@@ -8,7 +8,7 @@ and the post-processed frames are compared with the best single guess for them: 
 circular mean heading of the redraws. The mean error of the redraws to that guess is the error an
 estimator that sees only the dirt cannot avoid (a lower bound up to the guess: the mean is not the exact
 minimiser of the mean distance). Pure numpy; ~1 s per 100 demos. Prints a Markdown table, writes
-``benchmarks/teacher_floor_<split>.md``.
+``experiments/teacher_floor/teacher_floor_<split>.md``.
 """
 
 from __future__ import annotations
@@ -65,7 +65,7 @@ def main() -> None:
         out = floor_of(spec, table_z, args.redraws, int(entry["id"]))
         if out is not None:
             rows[entry["task"]].append(out)
-    lines = [f"`.venv/bin/python benchmarks/teacher_floor.py --dataset {args.dataset} --split {args.split} "
+    lines = [f"`.venv/bin/python experiments/teacher_floor/teacher_floor.py --dataset {args.dataset} --split {args.split} "
              f"--redraws {args.redraws}` ({datetime.date.today()}, {platform.machine()}, {os.cpu_count()} cores)", "",
              "| split subset | n | position floor (m), initial / intermediate / final / mean | angle floor (rad), same |",
              "|---|---|---|---|"]
@@ -77,7 +77,7 @@ def main() -> None:
         lines.append(f"| {name} | {len(rs)} | {fmt(pos)} | {fmt(ang)} |")
     text = "\n".join(lines) + "\n"
     print(text)
-    write_atomic(f"benchmarks/teacher_floor_{args.split}.md", text)
+    write_atomic(f"experiments/teacher_floor/teacher_floor_{args.split}.md", text)
 
 
 if __name__ == "__main__":

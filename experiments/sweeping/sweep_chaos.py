@@ -1,6 +1,6 @@
 """How much of a sweep episode's outcome is chance: the same episode with its lentils nudged by nanometres.
 
-    .venv/bin/python benchmarks/sweep_chaos.py --seeds 0-5 --nudges 3 [--frames truth|cnn] [--workers 2]
+    .venv/bin/python experiments/sweeping/sweep_chaos.py --seeds 0-5 --nudges 3 [--frames truth|cnn] [--workers 2]
 
 For each seed: the sweep dirt of `sample_dirt(default_rng(seed), "sweep")` as a campaign samples it, and
 `--nudges` copies of it with every lentil moved by k nm along x (k = 1 … nudges); each runs a full
@@ -26,7 +26,7 @@ from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
-from sweep_diagnosis import parse_seeds  # benchmarks/ is the script's directory, first on sys.path
+from icub_drake.campaign.seeds import parse_seeds
 
 NUDGE_M = 1e-9
 
@@ -54,14 +54,14 @@ def episode(seed: int, nudge: int, frames: str) -> tuple[int, int, str, list[flo
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--seeds", default="0-5")
+    ap.add_argument("--seeds", type=parse_seeds, default="0-5")
     ap.add_argument("--nudges", type=int, default=3, help="nudged copies per seed (besides the campaign's dirt)")
     ap.add_argument("--frames", choices=("truth", "cnn"), default="truth")
     ap.add_argument("--workers", type=int, default=2)
     args = ap.parse_args(argv)
     if args.nudges < 1:
         raise SystemExit(f"--nudges: expected at least 1, got {args.nudges}")
-    seeds = parse_seeds(args.seeds)
+    seeds = args.seeds
     jobs = [(s, k) for s in seeds for k in range(args.nudges + 1)]
     results: dict[tuple[int, int], tuple[str, list[float]]] = {}
     with ProcessPoolExecutor(max_workers=args.workers) as pool:
@@ -72,7 +72,7 @@ def main(argv=None) -> int:
             print(f"[{i}/{len(jobs)}] seed {s} nudge {k} nm: {status} "
                   + " / ".join(f"{100 * v:.1f}" for v in fractions), file=sys.stderr, flush=True)
 
-    cmd = "benchmarks/sweep_chaos.py " + " ".join(argv if argv is not None else sys.argv[1:])
+    cmd = "experiments/sweeping/sweep_chaos.py " + " ".join(argv if argv is not None else sys.argv[1:])
     print(f"`.venv/bin/python {cmd}` — {platform.platform()}, Python {platform.python_version()}, "
           f"{os.cpu_count()} cores, {datetime.datetime.now(datetime.timezone.utc):%Y-%m-%d %H:%M} UTC; "
           f"frames: {args.frames}\n")

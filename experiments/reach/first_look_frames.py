@@ -1,6 +1,6 @@
 """How far apart two checkpoints' frames are on the first look of campaign seeds (fresh tables).
 
-    .venv/bin/python benchmarks/first_look_frames.py --task sweep --seeds 0-49 --ckpt A --ckpt B
+    .venv/bin/python experiments/reach/first_look_frames.py --task sweep --seeds 0-49 --ckpt A --ckpt B
 
 Renders the dirt of each seed (`sample_dirt`, as an episode's first look) with `EyeView` — the data
 set's renderer, not the episode's camera, so a stand-in for the real first look — and prints, per seed,
@@ -14,8 +14,8 @@ import argparse
 
 import numpy as np
 
-from reach_corner import rectangle_only  # benchmarks/ is the script's directory, first on sys.path
-from sweep_diagnosis import parse_seeds
+from reach_corner import rectangle_only  # the script's directory is first on sys.path
+from icub_drake.campaign.seeds import parse_seeds
 
 
 def main(argv=None) -> int:
@@ -30,7 +30,7 @@ def main(argv=None) -> int:
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--task", choices=("wipe", "sweep"), default="sweep")
-    ap.add_argument("--seeds", default="0-49")
+    ap.add_argument("--seeds", type=parse_seeds, default="0-49")
     ap.add_argument("--ckpt", action="append", required=True, help="two checkpoints")
     args = ap.parse_args(argv)
     if len(args.ckpt) != 2:
@@ -48,7 +48,7 @@ def main(argv=None) -> int:
     print("| seed | tasks | frames apart, mean (cm) | path in the cut corner |")
     print("|---|---|---|---|")
     apart = []
-    for seed in parse_seeds(args.seeds):
+    for seed in args.seeds:
         image = view.render(sample_dirt(np.random.default_rng(seed), args.task))
         (ta, fa), (tb, fb) = (net(image) for net in nets)
         apart.append(100 * frame_errors(fa, fb)[0].mean())

@@ -1,7 +1,7 @@
 """One lentil of a sweep episode followed step by step: its position, speed and spin, with the sponge
 face's position — how a diverging sweep episode came to "the plant state is not finite".
 
-    .venv/bin/python benchmarks/lentil_spin.py --seed 1 --from 4.0 --to 8.2 --lentil 31 [--frames cnn]
+    .venv/bin/python experiments/sweeping/lentil_spin.py --seed 1 --from 4.0 --to 8.2 --lentil 31 [--frames cnn]
 
 The sweep dirt of `--seed`, the shipped models, every 2 ms from `--from` to `--to` s; prints a line per
 step whose spin exceeds `--min-spin` rad/s (and every 100th), and which state entries are not finite when

@@ -1,0 +1,24 @@
+"""Every script under benchmarks/ and experiments/ still starts against the package as it is: its imports
+resolve and its options parse (`--help`). What they measure is in their results files."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from icub_drake.config import REPO_ROOT
+
+SCRIPTS = sorted([*REPO_ROOT.glob("benchmarks/*.py"), *REPO_ROOT.glob("experiments/*/*.py")])
+
+
+def test_the_scripts_are_found():
+    assert len(SCRIPTS) >= 20 and any(p.parts[-3] == "experiments" for p in SCRIPTS)
+
+
+@pytest.mark.parametrize("script", SCRIPTS, ids=lambda p: str(p.relative_to(REPO_ROOT)))
+def test_script_help_runs(script: Path):
+    done = subprocess.run([sys.executable, str(script), "--help"], capture_output=True, text=True, timeout=120,
+                          cwd=REPO_ROOT)
+    assert done.returncode == 0, done.stderr[-1500:]
+    assert "usage:" in done.stdout
