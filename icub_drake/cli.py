@@ -30,6 +30,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "simulate": ("icub_drake.commands.simulate", "run a cleaning episode: look, predict, execute for each pass"),
     "evaluate": ("icub_drake.commands.evaluate", "a resumable campaign of seeded episodes per task and condition, summarised"),
     "summarise": ("icub_drake.commands.summarise", "rewrite a campaign folder's summary from its episodes, running nothing"),
+    "compare": ("icub_drake.commands.compare", "two campaigns on the seeds both completed: medians per pass, paired difference"),
     "overlay": ("icub_drake.commands.overlay", "draw a demonstration's frames and trajectory on its image (Fig. 5)"),
 }
 

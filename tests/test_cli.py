@@ -281,3 +281,26 @@ def test_every_option_of_every_command_has_help_that_shows_its_default():
             elif action.default not in (None, False) and "default" not in action.help:
                 missing.append(f"{name} {flag}: default {action.default!r} not in its help")
     assert not missing, missing
+
+
+def test_compare_pairs_two_campaigns_by_seed(tmp_path, capsys):
+    from icub_drake.campaign.results import append_row, columns
+
+    cols = columns(3)
+    for name, offset in (("a", 0.0), ("b", 0.2)):
+        (tmp_path / name).mkdir()
+        for seed in range(5):
+            for condition, gain in (("cnn", 0.0), ("truth", 0.1)):
+                append_row(tmp_path / name / "episodes.csv",
+                           {"task": "sweep", "condition": condition, "seed": seed, "status": "complete", "error": "",
+                            "pass1": 0.5, "pass2": 0.6, "pass3": 0.7 - offset + gain}, cols)
+    append_row(tmp_path / "b" / "episodes.csv", {"task": "sweep", "condition": "cnn", "seed": 9, "status": "failed",
+                                                  "error": "lost"}, cols)
+    assert main(["compare", str(tmp_path / "a"), str(tmp_path / "b")]) == 0
+    out = capsys.readouterr().out
+    assert "| sweep | cnn | 5 (0–4) | 50.0% / 60.0% / 70.0% | 50.0% / 60.0% / 50.0% | +20.0 points (+20.0 to +20.0) |" in out
+    assert main(["compare", str(tmp_path / "a"), str(tmp_path / "a"), "--pair", "cnn,truth"]) == 0
+    paired = capsys.readouterr().out
+    assert "| sweep | cnn / truth | 5 (0–4) |" in paired and "-10.0 points (-10.0 to -10.0)" in paired
+    assert main(["compare", str(tmp_path / "a"), str(tmp_path / "nowhere")]) == 2
+    assert "episodes.csv: not found" in capsys.readouterr().err
