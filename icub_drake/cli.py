@@ -31,6 +31,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "evaluate": ("icub_drake.commands.evaluate", "a resumable campaign of seeded episodes per task and condition, summarised"),
     "summarise": ("icub_drake.commands.summarise", "rewrite a campaign folder's summary from its episodes, running nothing"),
     "compare": ("icub_drake.commands.compare", "two campaigns on the seeds both completed: medians per pass, paired difference"),
+    "demos-stats": ("icub_drake.commands.demos_stats", "the statistics table of a data set of demonstrations"),
     "overlay": ("icub_drake.commands.overlay", "draw a demonstration's frames and trajectory on its image (Fig. 5)"),
 }
 

@@ -36,25 +36,3 @@ def export_fig4(dataset_dir, path, task: str = "wipe") -> dict:
     split = fig4_split(load_dataset(dataset_dir), table_z, task)
     save_npz(Path(path), split)
     return {"n_train": len(split["X_train"]), "n_val": len(split["X_val"])}
-
-
-def dataset_stats(records: list[dict]) -> dict:
-    """Per task: count, contact-trajectory length mean/std (m), frame positions and angles (mean, std,
-    min, max per frame), attempts; for DATASET.md."""
-    out = {}
-    for task in ("wipe", "sweep", "all"):
-        sel = [r for r in records if task == "all" or r["task"] == task]
-        if not sel:
-            continue
-        frames = np.array([r["frames"] for r in sel])  # (n, 3, 3)
-        lengths = np.array([r["length_m"] for r in sel])
-        attempts = np.array([r["attempts"] for r in sel])
-        out[task] = {
-            "n": len(sel), "length_mean_m": float(lengths.mean()), "length_std_m": float(lengths.std()),
-            "frames_mean": frames.mean(0).round(4).tolist(), "frames_std": frames.std(0).round(4).tolist(),
-            "frames_min": frames.min(0).round(4).tolist(), "frames_max": frames.max(0).round(4).tolist(),
-            "retried": int((attempts > 1).sum()), "failed_attempts": int((attempts - 1).sum()),
-            "tracking_error_max_m": float(max(r["tracking_error_m"] for r in sel)),
-            "duration_mean_s": float(np.mean([r["duration_s"] for r in sel])),
-        }
-    return out

@@ -101,3 +101,10 @@ def test_fig4_split_format(tiny):
     assert split["X_train"].shape == (2, 200, 4) and split["A_val"].shape == (2, 4, 4, 4)
     assert np.allclose(split["X_train"][0, :, 0], np.arange(1, 201) * 0.01)
     assert np.allclose(split["b_train"][:, 1, 1:3], [r["frames"][0][:2] for r in records[:2]])
+
+
+def test_demos_stats_tabulates_the_data_set(tiny, capsys):
+    assert main(["demos-stats", "--dataset", str(tiny)]) == 0
+    out = capsys.readouterr().out
+    assert "| demonstrations | 2 | 2 | 4 |" in out and "| initial |" in out
+    assert main(["demos-stats", "--dataset", str(tiny / "nowhere")]) == 2

@@ -1,21 +1,17 @@
-"""The statistics table of DATASET.md, from a data set's demo records (pure numpy, a few seconds).
+"""The statistics of a data set of demonstrations, from its records (pure numpy, a few seconds for 1000).
 
-    .venv/bin/python benchmarks/dataset_stats.py --dataset datasets/icub1000
-
-Prints Markdown: counts per task and split, partly cleaned tables, contact-trajectory length (mean ± std),
-recording duration, worst accepted tracking error, retries and failed attempts, the frames' positions
-(mean ± std and range) and circular mean headings, for sweeps the share that slid along the edge, and the
-lentils left on the partly swept tables (and in their bins, where a dirt spec gives them).
+Counts per task and split, partly cleaned tables, contact-trajectory length (mean ± std), recording
+duration, worst accepted tracking error, retries and failed attempts, the frames' positions (mean ± std
+and range) and circular mean headings, the sweeps' stroke headings and drop points, and the lentils left
+on the partly swept tables (and in their bins, where a dirt spec gives them). DATASET.md's table.
 """
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 
 import numpy as np
 
-from icub_drake.demonstrations.dataset import load_dataset
 from icub_drake.dirt.spec import load_dirt_spec
 
 
@@ -25,7 +21,9 @@ def _circ_mean(theta: np.ndarray) -> tuple[float, float]:
     return float(np.angle(z)), float(abs(z))
 
 
-def stats(records: list[dict]) -> str:
+def statistics_table(records: list[dict]) -> str:
+    """Markdown: the records' counts per task and split, lengths, durations, tracking, retries, frame
+    statistics, sweep headings and the lentils on partly swept tables (records as `load_dataset` gives)."""
     tasks = ("wipe", "sweep")
     by = {t: [r for r in records if r["task"] == t] for t in tasks}
     cols = [by["wipe"], by["sweep"], records]
@@ -77,18 +75,3 @@ def stats(records: list[dict]) -> str:
             cells.append(f"{m:.2f} ({r:.2f})")
         lines.append(f"| {name} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
-
-
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--dataset", default="datasets/icub1000")
-    args = parser.parse_args()
-    try:
-        records = load_dataset(args.dataset)
-    except ValueError as exc:  # names the folder and what is wrong with it
-        raise SystemExit(str(exc)) from None
-    print(f"`{args.dataset}`\n\n" + stats(records))
-
-
-if __name__ == "__main__":
-    main()
