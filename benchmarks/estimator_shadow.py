@@ -85,7 +85,7 @@ def episode(seed: int, task: str, ckpt: str, redraws: int, out: str) -> tuple[in
 
     scenario = load_scenario("default")
     models = load_models()
-    cnn, _ = make_estimator("cnn", task, scenario, seed, checkpoint=ckpt)
+    cnn, _ = make_estimator("cnn", task, scenario, seed, checkpoint=ckpt, task_per_look=True)  # the network's own readings
     shadow = Shadow(cnn, scenario.table.xyz[2], seed, redraws)
     spec = sample_dirt(np.random.default_rng(seed), task)
     metrics = simulate_episode(scenario, spec, shadow, True, models, passes=3, seed=seed, video=False,

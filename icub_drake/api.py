@@ -49,26 +49,27 @@ class EpisodeResult:
         return int(self.metrics["passes_used"])
 
 
-def _estimator(frames, task: str, scenario, seed: int, checkpoint):
+def _estimator(frames, task: str, scenario, seed: int, checkpoint, task_per_look: bool):
     from icub_drake.estimators import CONDITIONS, make_estimator
 
     if callable(frames):
         return frames, False
     if frames not in CONDITIONS:
         raise ValueError(f"frames = {frames!r}; expected one of {', '.join(CONDITIONS)} or a callable image → (task, frames)")
-    return make_estimator(frames, task, scenario, seed, checkpoint)
+    return make_estimator(frames, task, scenario, seed, checkpoint, task_per_look=task_per_look)
 
 
 def run_episode(task: str, *, seed: int = 0, dirt=None, frames="cnn", passes=3, scenario="default", out=None,
                 checkpoint=None, tpgmm=None, video: bool = True, replay: bool = True, overwrite: bool = False,
-                progress: bool = False) -> EpisodeResult:
+                progress: bool = False, task_per_look: bool = False) -> EpisodeResult:
     """Simulate one cleaning episode: look, predict, execute, `passes` times (or "auto": until clean, at most 6).
 
     task: "wipe" or "sweep"; seed: the dirt's draw (when `dirt` is None) and the teacher's; dirt: a DirtSpec,
     a dict in the dirt-spec format or a JSON path; frames: "cnn", "truth", "blind", "paper" or a callable
     image → (task, frames); scenario: a name in models/scenarios or a YAML path; out: a run folder to write (metrics.json,
     the looks, with `video` the overview video and with `replay` the Meshcat replay), refused if it holds an
-    earlier run unless `overwrite`; checkpoint, tpgmm: other model files than the shipped ones.
+    earlier run unless `overwrite`; checkpoint, tpgmm: other model files than the shipped ones; task_per_look:
+    a network reads each look's task alone (default: the task under all the episode's looks, `EpisodeTask`).
     """
     from icub_drake.commands.simulate import check_out
     from icub_drake.config import load_scenario
@@ -82,7 +83,7 @@ def run_episode(task: str, *, seed: int = 0, dirt=None, frames="cnn", passes=3, 
     out = None if out is None else Path(out)
     earlier = check_out(out, overwrite) if out is not None else []
     models = load_models(DEFAULT_TPGMM if tpgmm is None else tpgmm)
-    estimator, uses_dirt = _estimator(frames, task, scenario, seed, checkpoint)
+    estimator, uses_dirt = _estimator(frames, task, scenario, seed, checkpoint, task_per_look)
     looks: list[np.ndarray] = []
     metrics = simulate_episode(scenario, spec, estimator, uses_dirt, models, passes=passes, out=out, seed=seed,
                                video=video, replay=replay, progress=progress, command="icub_drake.run_episode",

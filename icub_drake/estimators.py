@@ -9,6 +9,9 @@
 
 Each is a FrameEstimator callable: image (240, 320, 3) uint8 → (task, frames (3, 3) rows x, y, θ), or with
 ``uses_dirt`` (image, remaining DirtSpec) → the same.
+
+A network reads the task of the episode, not of the look (`EpisodeTask`, unless ``task_per_look``): the
+table holds ink or lentils from the first look to the last, so every look is evidence about one task.
 """
 
 from __future__ import annotations
@@ -16,6 +19,7 @@ from __future__ import annotations
 import numpy as np
 
 from icub_drake.config import DEFAULT_CHECKPOINT, Scenario
+from icub_drake.tasks import TASKS
 
 CONDITIONS = ("cnn", "truth", "blind", "paper")
 # The blind frames: the mean over this many teacher plans per task, drawn from this seed.
@@ -23,11 +27,14 @@ BLIND_PLANS = 100
 BLIND_SEED = 0
 
 
-def make_estimator(kind: str, task: str, scenario: Scenario, seed: int, checkpoint=None, *, fixed_frames=None):
-    """(estimator callable, uses_dirt) for `kind` in `CONDITIONS`.
+def make_estimator(kind: str, task: str, scenario: Scenario, seed: int, checkpoint=None, *, fixed_frames=None,
+                   task_per_look: bool = False):
+    """(estimator callable, uses_dirt) for `kind` in `CONDITIONS`; one per episode (a network's keeps the
+    episode's task evidence, `EpisodeTask`).
 
     checkpoint: the cnn's (default: the shipped one) or the paper's (required); fixed_frames: the blind
-    condition's (3, 3) frames (default: `blind_frames(task, table_z)`); seed: the teacher's draws (truth)."""
+    condition's (3, 3) frames (default: `blind_frames(task, table_z)`); seed: the teacher's draws (truth);
+    task_per_look: a network's task from each look alone, as the paper reads it."""
     table_z = scenario.table.xyz[2]
     if kind == "truth":
         from icub_drake.truth_frames import TruthEstimator
@@ -40,8 +47,34 @@ def make_estimator(kind: str, task: str, scenario: Scenario, seed: int, checkpoi
             raise ValueError("the paper condition needs the paper-architecture checkpoint; got None")
         from icub_drake.perception.estimator import load_estimator
 
-        return load_estimator(DEFAULT_CHECKPOINT if checkpoint is None else checkpoint, num_threads=1), False
+        network = load_estimator(DEFAULT_CHECKPOINT if checkpoint is None else checkpoint, num_threads=1)
+        return (network if task_per_look else EpisodeTask(network)), False
     raise ValueError(f"frames = {kind!r}; expected one of {', '.join(CONDITIONS)}")
+
+
+class EpisodeTask:
+    """FrameEstimator callable image → (task, frames (3, 3)) around a network's `read` (image → (task
+    probabilities (2,), frames)): the frames of this look, and the task most probable under all the looks
+    of the episode so far.
+
+    The task is the table's and does not change while it is cleaned, so the looks' probabilities multiply
+    (Bayes' rule for a fixed hidden class, the looks' errors taken as independent): the task is the argmax
+    of their summed logs. A fresh table is the network's surest reading (the data set's fresh tables are
+    all read right); a nearly clean one, a few lentils or a faint trace, its least sure, and one such look
+    no longer outvotes the first. Each probability is floored at `FLOOR` so that no single look is
+    certain: later looks that agree can still overturn a wrong first one. One instance per episode."""
+
+    FLOOR = 1e-6
+
+    def __init__(self, network):
+        self.network = network
+        self.log_evidence: np.ndarray | None = None
+
+    def __call__(self, rgb: np.ndarray) -> tuple[str, np.ndarray]:
+        prob, frames = self.network.read(rgb)
+        log_p = np.log(np.clip(np.asarray(prob, float), self.FLOOR, 1.0))
+        self.log_evidence = log_p if self.log_evidence is None else self.log_evidence + log_p
+        return TASKS[int(np.argmax(self.log_evidence))], frames
 
 
 class BlindEstimator:

@@ -61,6 +61,7 @@ class CampaignConfig:
     timing: str = "default"
     episode_timeout: float = 900.0
     retry_failed: bool = False
+    task_per_look: bool = False  # a network's task from each look alone (default: from the episode's looks)
 
 
 @dataclass
@@ -142,7 +143,8 @@ def campaign_settings(config: CampaignConfig, table_z: float, scenario_yaml: str
     for c in config.conditions:
         if c in ("cnn", "paper"):
             path = config.checkpoint if c == "cnn" else config.paper_checkpoint
-            conditions[c] = {"path": str(path), "sha256": sha256_file(path)}
+            conditions[c] = {"path": str(path), "sha256": sha256_file(path),
+                             "task": "per look" if config.task_per_look else "episode"}
         elif c == "blind":
             conditions[c] = {"source": "mean frames of teacher plans, centred on the workspace", "plans": BLIND_PLANS,
                              "seed": BLIND_SEED,
@@ -196,7 +198,7 @@ def plan_jobs(config: CampaignConfig, settings: dict) -> list[EpisodeJob]:
                 frames = settings["conditions"]["blind"]["frames"][task] if c == "blind" else None
                 jobs.append(EpisodeJob(task, c, seed, config.passes, str(config.tpgmm), config.scenario,
                                        config.timing, None if checkpoint is None else str(checkpoint),
-                                       None if frames is None else tuple(map(tuple, frames))))
+                                       None if frames is None else tuple(map(tuple, frames)), config.task_per_look))
     return jobs
 
 

@@ -47,7 +47,7 @@ class EpisodeJob:
     """Everything a worker needs for one episode (picklable: sent to spawned processes and Ray tasks).
 
     checkpoint: the estimator file for ``cnn`` / ``paper`` (else None); blind_frames: (3, 3) rows
-    (x, y, θ) for ``blind`` (else None), computed once by the parent."""
+    (x, y, θ) for ``blind`` (else None), computed once by the parent; task_per_look: see `make_estimator`."""
 
     task: str
     condition: str
@@ -58,6 +58,7 @@ class EpisodeJob:
     timing: str = "default"
     checkpoint: str | None = None
     blind_frames: tuple[tuple[float, float, float], ...] | None = None
+    task_per_look: bool = False
 
     @property
     def key(self) -> tuple[str, str, int]:
@@ -77,7 +78,7 @@ def run_episode(job: EpisodeJob) -> dict:
 
         scenario = load_scenario(job.scenario)
         estimator, uses_dirt = make_estimator(job.condition, job.task, scenario, job.seed, job.checkpoint,
-                                              fixed_frames=job.blind_frames)
+                                              fixed_frames=job.blind_frames, task_per_look=job.task_per_look)
         spec = sample_dirt(np.random.default_rng(job.seed), job.task)
         # The blind baseline cleans every pass: it must not see the image, not even to tell that it is clean.
         metrics = simulate_episode(scenario, spec, estimator, uses_dirt, load_models(job.tpgmm), passes=job.passes,

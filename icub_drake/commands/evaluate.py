@@ -35,6 +35,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="checkpoint of the cnn condition (default: models/estimator/default.safetensors)")
     parser.add_argument("--paper-ckpt", help="checkpoint of arch 'paper', needed by the paper condition")
     parser.add_argument("--tpgmm", help="TP-GMMs npz (default: models/estimator/tpgmm.npz)")
+    parser.add_argument("--task-per-look", action="store_true",
+                        help="a network reads each look's task alone, as the paper does (default: the task under all the episode's looks so far)")
     parser.add_argument("--passes", type=passes_arg, default=3, metavar="N|auto",
                         help="passes per episode (default 3); auto: until the table looks clean, at most 6")
     parser.add_argument("--timing", choices=("default", "short"), default="default",
@@ -56,6 +58,8 @@ def command_line(args) -> str:
                         ("--ray", args.ray)):
         if value:
             parts += [flag, value]
+    if args.task_per_look:
+        parts += ["--task-per-look"]
     if args.timing != "default":
         parts += ["--timing", args.timing]
     if args.scenario != "default":
@@ -72,7 +76,8 @@ def run(args) -> int:
         conditions=tuple(c.strip() for c in args.conditions.split(",") if c.strip()), seed_start=args.seed_start,
         passes=args.passes, workers=args.workers, ray=args.ray, checkpoint=args.ckpt or str(DEFAULT_CHECKPOINT),
         paper_checkpoint=args.paper_ckpt, tpgmm=args.tpgmm or str(DEFAULT_TPGMM), scenario=args.scenario,
-        timing=args.timing, episode_timeout=args.episode_timeout, retry_failed=args.retry_failed)
+        timing=args.timing, episode_timeout=args.episode_timeout, retry_failed=args.retry_failed,
+        task_per_look=args.task_per_look)
     result = run_campaign(config, args.out, command=command_line(args), progress=not args.no_progress)
     print(f"{result.ran} episodes ran, {result.skipped} of {result.planned} were already in {args.out}/episodes.csv"
           + ("; interrupted" if result.interrupted else ""))

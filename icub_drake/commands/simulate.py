@@ -21,6 +21,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--ckpt", "--checkpoint", dest="checkpoint",
                         help="estimator checkpoint (default: models/estimator/default.safetensors)")
     parser.add_argument("--tpgmm", help="TP-GMMs npz (default: models/estimator/tpgmm.npz)")
+    parser.add_argument("--task-per-look", action="store_true",
+                        help="a network reads each look's task alone, as the paper does (default: the task under all the episode's looks so far)")
     parser.add_argument("--scenario", default="default", help="scenario name or YAML path (default: default)")
     parser.add_argument("--no-video", action="store_true", help="skip the overview video")
     parser.add_argument("--no-replay", action="store_true", help="skip the Meshcat replay")
@@ -54,7 +56,8 @@ def run(args) -> int:
     scenario = load_scenario(args.scenario)
     spec = episode_dirt(args.task, args.dirt, args.seed, name=f"--dirt {args.dirt}", task_name="--task")
     models = load_models(args.tpgmm or DEFAULT_TPGMM)
-    estimator, uses_dirt = make_estimator(args.frames, args.task, scenario, args.seed, args.checkpoint or DEFAULT_CHECKPOINT)
+    estimator, uses_dirt = make_estimator(args.frames, args.task, scenario, args.seed, args.checkpoint or DEFAULT_CHECKPOINT,
+                                          task_per_look=args.task_per_look)
     metrics = simulate_episode(scenario, spec, estimator, uses_dirt, models, passes=args.passes, out=args.out,
                                seed=args.seed, video=not args.no_video, replay=not args.no_replay,
                                progress=not args.no_progress,

@@ -68,13 +68,18 @@ class CnnEstimator:
                 out.setdefault(k, []).append(v)
         return {k: np.concatenate(v) for k, v in out.items()}
 
-    def __call__(self, image: np.ndarray) -> tuple[str, np.ndarray]:
+    def read(self, image: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """image (240, 320, 3) uint8 -> (task probabilities (2,) in `TASKS` order, frames (3, 3))."""
         image = check_image(image)
         y = self.predict(image[None])
         frames, prob = y["frames"][0], y["task_prob"][0]
         if not (np.isfinite(frames).all() and np.isfinite(prob).all()):
             raise EstimatorOutputError(f"the network's output is not finite (frames {frames.tolist()}, task "
                                        f"probabilities {prob.tolist()}); the checkpoint's weights may be corrupt")
+        return prob, frames
+
+    def __call__(self, image: np.ndarray) -> tuple[str, np.ndarray]:
+        prob, frames = self.read(image)
         return TASKS[int(prob.argmax())], frames
 
 

@@ -1,0 +1,50 @@
+"""The factory of who reads the image, and the episode's task reading (`EpisodeTask`)."""
+
+import numpy as np
+import pytest
+
+from icub_drake.estimators import CONDITIONS, EpisodeTask, make_estimator
+from icub_drake.simulate import DEFAULT_CHECKPOINT
+
+FRAMES = np.arange(9.0).reshape(3, 3)
+
+
+class Scripted:
+    """A stand-in network whose `read` gives these task probabilities (wipe, sweep) look by look."""
+
+    def __init__(self, *probs):
+        self.probs = list(probs)
+
+    def read(self, rgb):
+        return np.array(self.probs.pop(0)), FRAMES + len(self.probs)
+
+
+def test_one_unsure_look_does_not_outvote_a_sure_first_look():
+    reader = EpisodeTask(Scripted([0.001, 0.999], [0.95, 0.05], [0.9, 0.1]))
+    tasks = [reader(None)[0] for _ in range(3)]
+    assert tasks == ["sweep", "sweep", "sweep"]
+
+
+def test_later_looks_that_agree_overturn_an_unsure_first_look_and_the_frames_are_each_looks_own():
+    reader = EpisodeTask(Scripted([0.4, 0.6], [0.9, 0.1], [0.9, 0.1]))
+    first, second, third = reader(None), reader(None), reader(None)
+    assert (first[0], second[0], third[0]) == ("sweep", "wipe", "wipe")
+    np.testing.assert_array_equal(first[1], FRAMES + 2)
+    np.testing.assert_array_equal(third[1], FRAMES)
+
+
+def test_no_look_is_certain():
+    # A first look of probability 1 would fix the task for good; the floor leaves later looks a say.
+    reader = EpisodeTask(Scripted([0.0, 1.0], [1 - 1e-9, 1e-9], [1 - 1e-9, 1e-9]))
+    assert [reader(None)[0] for _ in range(3)] == ["sweep", "sweep", "wipe"]
+
+
+@pytest.mark.skipif(not DEFAULT_CHECKPOINT.is_file(), reason="the shipped estimator is not here")
+def test_the_factory_gives_a_network_an_episode_task_unless_asked_per_look(scenario):
+    reader, uses_dirt = make_estimator("cnn", "sweep", scenario, 0)
+    assert isinstance(reader, EpisodeTask) and not uses_dirt
+    per_look, _ = make_estimator("cnn", "sweep", scenario, 0, task_per_look=True)
+    assert not isinstance(per_look, EpisodeTask) and hasattr(per_look, "read")
+    with pytest.raises(ValueError, match="expected one of"):
+        make_estimator("oracle", "sweep", scenario, 0)
+    assert set(CONDITIONS) == {"cnn", "truth", "blind", "paper"}
