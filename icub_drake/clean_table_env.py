@@ -158,7 +158,9 @@ def _task_frames(action) -> tuple[str, np.ndarray]:
 
 
 def cnn_policy(checkpoint=None):
-    """The shipped estimator (or `checkpoint`) as a policy: image (240, 320, 3) uint8 → action."""
+    """The shipped estimator (or `checkpoint`) as a policy: image (240, 320, 3) uint8 → action. A policy of
+    the observation alone, it reads each look's task by itself (as the paper does); `run_episode` and the
+    CLI read the task under all of an episode's looks (`icub_drake.estimators.EpisodeTask`)."""
     from icub_drake.perception.estimator import load_estimator
     from icub_drake.simulate import DEFAULT_CHECKPOINT
 
