@@ -27,6 +27,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "train": ("icub_drake.commands.train", "train the CNN frame estimator (paper or default architecture) on a dataset"),
     "evaluate-estimator": ("icub_drake.commands.evaluate_estimator", "Table I, task accuracy, trajectory AME and Fig. 6 of a checkpoint"),
     "demos": ("icub_drake.commands.demos", "generate the dataset of scripted kinesthetic demonstrations"),
+    "dagger-looks": ("icub_drake.commands.dagger_looks", "closed-loop looks of a network, with the teacher's plans for each (DAgger)"),
+    "dagger-set": ("icub_drake.commands.dagger_set", "a data set with those later looks added to its fit split (DAgger)"),
     "simulate": ("icub_drake.commands.simulate", "run a cleaning episode: look, predict, execute for each pass"),
     "evaluate": ("icub_drake.commands.evaluate", "a resumable campaign of seeded episodes per task and condition, summarised"),
     "summarise": ("icub_drake.commands.summarise", "rewrite a campaign folder's summary from its episodes, running nothing"),
