@@ -8,7 +8,7 @@ The run folder (every file written atomically):
 - ``pass_<k>.png`` — what the eye saw at the start of pass k with the predicted frames and the planned
   path drawn on it (the paper's Fig. 7), 2× upscaled; ``look_<k>.png`` — the same image as the estimator
   got it (320×240, nothing drawn), to probe an estimator with.
-- ``episode.mp4`` — the overview camera at 10 frames per simulated second (with ``video``).
+- ``episode.mp4`` — the overview camera at 10 frames per simulated second, H.264 (with ``video``).
 - ``replay.html`` — a self-contained Meshcat replay (with ``replay``).
 - ``scenario.yaml``, ``dirt.json`` — the resolved inputs.
 
@@ -21,7 +21,6 @@ import datetime
 import json
 import platform
 import time
-import warnings
 from pathlib import Path
 
 import numpy as np
@@ -48,32 +47,44 @@ def load_models(path=DEFAULT_TPGMM) -> dict:
 
 
 class _Video:
-    """Collects overview frames; writes an MP4 (OpenCV's mp4v codec) atomically."""
+    """Streams the overview camera's frames, as they are rendered, to an H.264 MP4 (yuv420p, the profile
+    browsers and notebooks play) through the ffmpeg that imageio-ffmpeg ships; into a hidden file beside
+    `path` that `finish` renames into place and `discard` removes. No frame is kept in memory."""
 
-    def __init__(self, episode: Episode):
+    def __init__(self, episode: Episode, path: Path):
         self._port = episode.diagram.GetOutputPort("overview_camera.rgb_image")
-        self.frames: list[np.ndarray] = []
+        self.path, self._tmp = path, path.with_name(f".{path.stem}.tmp.mp4")
+        self._writer = None
+        self.count = 0
 
     def grab(self, context) -> None:
-        self.frames.append(np.ascontiguousarray(self._port.Eval(context).data[:, :, :3]))
+        frame = np.ascontiguousarray(self._port.Eval(context).data[:, :, :3])
+        if self._writer is None:
+            import imageio_ffmpeg
 
-    def write(self, path: Path) -> Path | None:
-        import cv2
+            self._tmp.parent.mkdir(parents=True, exist_ok=True)
+            h, w = frame.shape[:2]
+            self._writer = imageio_ffmpeg.write_frames(
+                str(self._tmp), (w, h), fps=VIDEO_FPS, codec="libx264", pix_fmt_out="yuv420p", quality=None,
+                macro_block_size=2, ffmpeg_log_level="error",
+                output_params=["-crf", "23", "-preset", "veryfast", "-movflags", "+faststart"])
+            self._writer.send(None)
+        self._writer.send(frame)
+        self.count += 1
 
-        if not self.frames:
+    def finish(self) -> Path | None:
+        if self._writer is None:
             return None
-        h, w = self.frames[0].shape[:2]
-        tmp = path.with_name(f".{path.stem}.tmp.mp4")
-        writer = cv2.VideoWriter(str(tmp), cv2.VideoWriter_fourcc(*"mp4v"), VIDEO_FPS, (w, h))
-        for frame in self.frames:
-            writer.write(cv2.cvtColor(frame, cv2.COLOR_RGB2BGR))
-        writer.release()
-        if not tmp.is_file() or tmp.stat().st_size == 0:
-            tmp.unlink(missing_ok=True)
-            warnings.warn("OpenCV could not write an MP4 here; the episode video is skipped")
-            return None
-        tmp.replace(path)
-        return path
+        self._writer.close()
+        self._writer = None
+        self._tmp.replace(self.path)
+        return self.path
+
+    def discard(self) -> None:
+        if self._writer is not None:
+            self._writer.close()
+            self._writer = None
+        self._tmp.unlink(missing_ok=True)
 
 
 def _pass_images(episode: Episode, context, scenario: Scenario) -> tuple[np.ndarray, np.ndarray]:
@@ -136,14 +147,14 @@ def simulate_episode(scenario: Scenario, spec: DirtSpec, estimator, uses_dirt: b
         episode.visualizer.StartRecording(False)
     wall0 = time.perf_counter()
     simulator.Initialize()
-    clip = _Video(episode) if video and out is not None else None
+    clip = _Video(episode, out / "episode.mp4") if video and out is not None else None
     records, status = [], "complete"
     bar = _progress(passes * episode.timing.period, progress)
     images = []
 
     def on_sample(t):
         bar.update(t - bar.n)
-        if clip is not None and t >= len(clip.frames) / VIDEO_FPS - 1e-9:
+        if clip is not None and t >= clip.count / VIDEO_FPS - 1e-9:
             clip.grab(context)
 
     try:
@@ -169,6 +180,10 @@ def simulate_episode(scenario: Scenario, spec: DirtSpec, estimator, uses_dirt: b
         if NOT_FINITE not in str(exc) and "NaN" not in str(exc):
             raise
         status = f"diverged: {str(exc).splitlines()[0][:300]}"
+    except BaseException:
+        if clip is not None:
+            clip.discard()
+        raise
     finally:
         bar.close()
     wall = time.perf_counter() - wall0
@@ -222,7 +237,7 @@ def _write_run(out: Path, metrics: dict, images: list, clip, meshcat, episode: E
         write_png(out / f"look_{k + 1}.png", look)
         write_png(out / f"pass_{k + 1}.png", overlay)
     if clip is not None:
-        clip.write(out / "episode.mp4")
+        clip.finish()
     if meshcat is not None:
         episode.visualizer.StopRecording()
         episode.visualizer.PublishRecording()

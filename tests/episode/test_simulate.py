@@ -49,6 +49,13 @@ def test_a_short_wipe_episode_removes_ink_and_writes_a_complete_run(tmp_path, sc
     assert cv2.imread(str(out / "look_1.png")).shape == (240, 320, 3)  # the estimator's input, as it got it
     assert "<html" in (out / "replay.html").read_text()[:2000].lower()
     assert not list(out.glob(".*"))
+    import imageio_ffmpeg
+
+    reader = imageio_ffmpeg.read_frames(str(out / "episode.mp4"))
+    meta = next(reader)
+    assert meta["codec"] == "h264" and meta["fps"] == 10.0, meta  # plays in browsers and notebooks
+    frames = [np.frombuffer(f, np.uint8).reshape(meta["size"][1], meta["size"][0], 3) for f in reader]
+    assert len(frames) == pytest.approx(10 * SHORT.period, abs=1.5) and frames[-1].std() > 10
 
 
 def test_interrupting_an_episode_leaves_a_valid_partial_run(tmp_path, scenario, models):
