@@ -304,3 +304,13 @@ def test_compare_pairs_two_campaigns_by_seed(tmp_path, capsys):
     assert "| sweep | cnn / truth | 5 (0–4) |" in paired and "-10.0 points (-10.0 to -10.0)" in paired
     assert main(["compare", str(tmp_path / "a"), str(tmp_path / "nowhere")]) == 2
     assert "episodes.csv: not found" in capsys.readouterr().err
+
+
+def test_demo_says_where_each_picture_and_video_of_an_episode_is(tmp_path):
+    from icub_drake.commands.demo import _pictures
+
+    for name in ("episode.mp4", "pass_1.png", "pass_2.png", "metrics.json"):
+        (tmp_path / name).write_bytes(b"x" * 10)
+    shown = _pictures(tmp_path)
+    assert [p.name for p, _ in shown] == ["episode.mp4", "pass_1.png", "pass_2.png"]
+    assert "H.264" in shown[0][1] and "look 2" in shown[2][1]

@@ -65,6 +65,14 @@ def render_station(scenario, out) -> list:
     return written
 
 
+def _pictures(folder) -> list:
+    """(path, what it shows) of an episode folder's pictures and videos that exist."""
+    shown = [("episode.mp4", "the overview camera, H.264 video"), ("replay.html", "Meshcat replay, open in a browser")]
+    shown += [(p.name, f"look {p.stem.split('_')[1]} with the predicted frames and path")
+              for p in sorted(folder.glob("pass_*.png"))]
+    return [(folder / name, what) for name, what in shown if (folder / name).is_file()]
+
+
 def run(args) -> int:
     from pathlib import Path
 
@@ -94,7 +102,8 @@ def run(args) -> int:
         per_pass = " → ".join(f"{p[key]:.0%}" for p in metrics["passes"])
         lines.append(f"  {task}: {key.replace('_', ' ')} {per_pass}; predicted task {metrics['task_predicted'][0]}; "
                      f"peak force {max(p['max_contact_force_N'] for p in metrics['passes']):.1f} N; "
-                     f"{metrics['realtime_factor']:.2f}× real time → {out / task}/")
+                     f"{metrics['wall_time_s']:.0f} s, {metrics['realtime_factor']:.2f}× real time")
+        lines += [f"    {path} ({what}, {path.stat().st_size / 1e6:.1f} MB)" for path, what in _pictures(out / task)]
         if metrics["status"] != "complete":
             break
     print("results:")
