@@ -157,6 +157,7 @@ def cleaned_vs_pass_png(rows: list[dict], passes: int) -> bytes:
     x = np.arange(1, passes + 1)
     conditions = list(dict.fromkeys(c for _, c in groups))  # one colour per condition in every panel
     for ax, task in zip(axes, tasks):
+        lowest = SUCCESS_THRESHOLD[task]
         for condition in conditions:
             complete = [r for r in rows
                         if (r["task"], r["condition"]) == (task, condition) and r["status"] == "complete"]
@@ -168,8 +169,14 @@ def cleaned_vs_pass_png(rows: list[dict], passes: int) -> bytes:
             ax.errorbar(x, median, yerr=[median - q25, q75 - median], fmt="o-", color=colour, capsize=3,
                         label=f"{condition} (n = {len(complete)})")
             ax.fill_between(x, q25, q75, color=colour, alpha=0.2, lw=0)
-        ax.axhline(SUCCESS_THRESHOLD[task], color="grey", ls=":", lw=1)
-        ax.set(title=task, xlabel="pass", xticks=x, ylim=(0, 1.02),
+            lowest = min(lowest, float(q25.min()))
+        threshold = SUCCESS_THRESHOLD[task]
+        ax.axhline(threshold, color="grey", ls=":", lw=1)
+        ax.annotate(f"success ≥ {threshold:.0%} after pass {passes}", (x[0], threshold), xytext=(0, 3),
+                    textcoords="offset points", fontsize=7, color="grey")
+        # From just under the lowest quartile shown: wipes end within a point of 100 %, a 0–1 axis hides them.
+        bottom = max(0.0, np.floor((lowest - 0.02) * 20) / 20)
+        ax.set(title=task, xlabel="pass", xticks=x, ylim=(bottom, 1.0 + 0.02 * (1.0 - bottom)),
                ylabel="ink removed" if task == "wipe" else "lentils in the bin")
         if ax.get_legend_handles_labels()[0]:
             ax.legend(loc="lower right", fontsize=8)
