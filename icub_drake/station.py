@@ -179,7 +179,7 @@ def _add_camera(builder: DiagramBuilder, scene_graph, scenario: Scenario, X_WC: 
 
 OVERVIEW_SIZE = (480, 360)
 # In front of the robot and to its right, above the table, looking at the workspace and the robot.
-OVERVIEW_EYE, OVERVIEW_TARGET = np.array([-0.95, 0.75, 0.45]), np.array([-0.15, 0.10, -0.05])
+OVERVIEW_EYE, OVERVIEW_TARGET = np.array([-0.70, 0.55, 0.60]), np.array([-0.20, 0.12, -0.03])
 
 
 def look_at(eye: np.ndarray, target: np.ndarray) -> RigidTransform:
@@ -193,18 +193,26 @@ def look_at(eye: np.ndarray, target: np.ndarray) -> RigidTransform:
     return RigidTransform(RotationMatrix(np.column_stack([x, y, z])), eye)
 
 
-def _add_overview_camera(builder: DiagramBuilder, scene_graph):
-    """A colour camera that sees the whole scene (head included), for episode videos."""
+def _add_overview_camera(builder: DiagramBuilder, scene_graph, dirt, table_z: float):
+    """A colour camera that sees the whole scene (head included), for episode videos, with the table's ink
+    drawn into it as into the eye's image (the same grid: it fades where the sponge wipes); returns the
+    system whose ``rgb_image`` is the picture."""
     scene_graph.AddRenderer(OVERVIEW_RENDERER, MakeRenderEngineVtk(RenderEngineVtkParams()))
     w, h = OVERVIEW_SIZE
-    core = RenderCameraCore(OVERVIEW_RENDERER, CameraInfo(w, h, np.deg2rad(50.0)), ClippingRange(0.05, 5.0), RigidTransform())
+    info = CameraInfo(w, h, np.deg2rad(50.0))
+    core = RenderCameraCore(OVERVIEW_RENDERER, info, ClippingRange(0.05, 5.0), RigidTransform())
+    X_WC = look_at(OVERVIEW_EYE, OVERVIEW_TARGET)
     sensor = builder.AddNamedSystem(
         "overview_camera",
-        RgbdSensor(scene_graph.world_frame_id(), look_at(OVERVIEW_EYE, OVERVIEW_TARGET), ColorRenderCamera(core, False),
+        RgbdSensor(scene_graph.world_frame_id(), X_WC, ColorRenderCamera(core, False),
                    DepthRenderCamera(core, DepthRange(0.05, 5.0))),
     )
     builder.Connect(scene_graph.get_query_output_port(), sensor.query_object_input_port())
-    return sensor
+    ink = builder.AddNamedSystem("overview_ink_compositor", InkCompositor(info, X_WC, table_z))
+    builder.Connect(sensor.color_image_output_port(), ink.GetInputPort("rgb_image_rendered"))
+    builder.Connect(sensor.depth_image_32F_output_port(), ink.GetInputPort("depth_image_rendered"))
+    builder.Connect(dirt.GetOutputPort("ink"), ink.GetInputPort("ink"))
+    return ink
 
 
 def _add_right_arm(builder: DiagramBuilder, plant: MultibodyPlant, scenario: Scenario, robot: RobotHandles, feedforward: bool):
@@ -319,8 +327,8 @@ def build_station(scenario: Scenario, *, camera: bool = True, feedforward_input:
         builder.ExportOutput(cam.GetOutputPort("label_image"), "camera.label_image")
 
     if overview:
-        sensor = _add_overview_camera(builder, scene_graph)
-        builder.ExportOutput(sensor.color_image_output_port(), "overview_camera.rgb_image")
+        picture = _add_overview_camera(builder, scene_graph, dirt, scenario.table.xyz[2])
+        builder.ExportOutput(picture.GetOutputPort("rgb_image"), "overview_camera.rgb_image")
 
     builder.ExportOutput(plant.get_state_output_port(), "plant.state")
     builder.ExportOutput(plant.get_contact_results_output_port(), "plant.contact_results")

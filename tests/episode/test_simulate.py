@@ -57,6 +57,13 @@ def test_a_short_wipe_episode_removes_ink_and_writes_a_complete_run(tmp_path, sc
     frames = [np.frombuffer(f, np.uint8).reshape(meta["size"][1], meta["size"][0], 3) for f in reader]
     assert len(frames) == pytest.approx(10 * SHORT.period, abs=1.5) and frames[-1].std() > 10
 
+    def ink_pixels(rgb):  # the red marker on the grey table, as the overview camera shows it
+        r, g, b = (rgb[..., i].astype(int) for i in range(3))
+        return int(((r > g + 40) & (r > b + 40)).sum())
+
+    first, last = ink_pixels(frames[0]), ink_pixels(frames[-1])
+    assert first > 20 and last < 0.8 * first, (first, last)  # the ink shows in the overview, and fades
+
 
 def test_interrupting_an_episode_leaves_a_valid_partial_run(tmp_path, scenario, models):
     class Interrupt:
