@@ -67,10 +67,10 @@ def test_arm_at_home_is_not_in_the_image(station, home_context):
     labels = station.diagram.GetOutputPort("camera.label_image").Eval(home_context).data[:, :, 0]
     plant = station.plant
     seen = {plant.get_body(BodyIndex(int(v))).name() for v in np.unique(labels) if 0 <= v < plant.num_bodies()}
-    arm_and_tool = {b.name() for b in (plant.get_body(i) for i in plant.GetBodyIndices(station.robot.instance))
-                    if b.name().startswith("r_")} | {"tool_base", "sponge"}
+    # None of the robot: its colour (icub.ROBOT_RGBA, for the overview) never reaches the network's input.
+    robot_and_tool = {plant.get_body(i).name() for i in plant.GetBodyIndices(station.robot.instance)} | {"tool_base", "sponge"}
     assert "table_top" in seen
-    assert not seen & arm_and_tool, f"arm visible: {seen & arm_and_tool}"
+    assert not seen & robot_and_tool, f"robot visible: {seen & robot_and_tool}"
 
 
 def test_arm_over_the_table_is_in_the_image(fresh_scenario):

@@ -29,6 +29,11 @@ OVERVIEW_RENDERER = "overview"
 # The eye's optical centre lies inside the head's visual mesh, whose face would fill a corner of the
 # image; the real camera looks out through its lens. These links are drawn by the overview renderer only.
 HIDDEN_FROM_EYE = ("head",)
+# icub-models colours every link black, so the robot renders as a silhouette. The real iCub's covers are
+# light grey plastic; this grey makes it read as a robot in the overview video and the Meshcat replay.
+# The eye never sees the robot at its looks (home posture; tests/test_station.py), so the network's input
+# does not depend on it.
+ROBOT_RGBA = "0.78 0.78 0.8 1"
 
 
 @dataclass
@@ -52,7 +57,8 @@ def add_icub(plant: MultibodyPlant, parser: Parser, scenario: Scenario) -> Robot
     """Parse the robot and its tool into `plant` (not yet finalized) as the scenario says."""
     model = cached_model(scenario.robot)
     parser.package_map().Add("iCub", str(model.package_root))
-    (instance,) = parser.AddModelsFromString(_hide_from_eye(model.urdf.read_text()), "urdf")
+    urdf = _hide_from_eye(model.urdf.read_text()).replace('<color rgba="0 0 0 1"', f'<color rgba="{ROBOT_RGBA}"')
+    (instance,) = parser.AddModelsFromString(urdf, "urdf")
     plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("root_link", instance), RigidTransform())
 
     revolute = [plant.get_joint(j) for j in plant.GetJointIndices(instance)]
