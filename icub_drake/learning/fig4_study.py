@@ -138,7 +138,7 @@ def _plot(counts, mean, std, chosen, title) -> bytes:
     ax.set_xscale("log")
     ax.set_xlabel("number of demonstrations")
     ax.set_ylabel("GMR trajectory error on validation [cm]")
-    ax.set_title(title)
+    ax.set_title(title, fontsize=9)
     ax.legend()
     fig.tight_layout()
     buf = io.BytesIO()
@@ -171,6 +171,9 @@ def run(args: argparse.Namespace) -> int:
         "version": version, "python": platform.python_version(), "machine": platform.platform(),
         "chosen_n_demos": chosen, "error_unit": "m",
     }
+    # The figure says what was measured, not where the file lay (the path is in the JSON beside it).
+    title = (f"Fig. 4: GMR error against demonstrations\n{'synthetic data' if args.synthetic else 'demonstrations'}, "
+             f"{header['n_val']} for validation, K = {args.n_components}, {args.method}, {args.draws} draws")
     args.out.mkdir(parents=True, exist_ok=True)
     text = io.StringIO()
     text.write(f"# {json.dumps(header)}\n")
@@ -181,7 +184,7 @@ def run(args: argparse.Namespace) -> int:
     _write_atomic(args.out / "fig4_study.csv", text.getvalue().encode())
     result = dict(header, counts=counts, errors_m=errors.round(8).tolist())
     _write_atomic(args.out / "fig4_study.json", (json.dumps(result, indent=2) + "\n").encode())
-    _write_atomic(args.out / "fig4_study.png", _plot(np.array(counts), mean, std, chosen, source.split(" (")[0]))
+    _write_atomic(args.out / "fig4_study.png", _plot(np.array(counts), mean, std, chosen, title))
     print(f"chosen number of demonstrations: {chosen} (mean error {100 * mean[counts.index(chosen)]:.2f} cm, "
           f"best {100 * mean.min():.2f} cm); wrote {args.out}/fig4_study.{{csv,json,png}}")
     return 0
