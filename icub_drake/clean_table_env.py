@@ -80,8 +80,7 @@ class CleanTableEnv(gym.Env):
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         from pydrake.systems.analysis import Simulator
 
-        from icub_drake.dirt.sampling import as_dirt_spec
-        from icub_drake.dirt.sampling import sample_dirt
+        from icub_drake.dirt.sampling import as_dirt_spec, sample_dirt
         from icub_drake.episode import build_episode, watch_for_divergence
 
         super().reset(seed=seed)

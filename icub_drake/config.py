@@ -28,7 +28,7 @@ def _data_root() -> Path:
     return package if (package / "models" / "scenarios").is_dir() else package.parent
 
 
-REPO_ROOT = Path(__file__).resolve().parents[1]  # the checkout, where there is one (git, diagrams/)
+REPO_ROOT = Path(__file__).resolve().parents[1]  # the checkout, where there is one (its git commit)
 DATA_ROOT = _data_root()
 SCENARIO_DIR = DATA_ROOT / "models" / "scenarios"
 # The shipped models (their card: models/estimator/README.md).

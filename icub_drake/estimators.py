@@ -62,16 +62,19 @@ class EpisodeTask:
     of their summed logs. A fresh table is the network's surest reading (the data set's fresh tables are
     all read right); a nearly clean one, a few lentils or a faint trace, its least sure, and one such look
     no longer outvotes the first. Each probability is floored at `FLOOR` so that no single look is
-    certain: later looks that agree can still overturn a wrong first one. One instance per episode."""
+    certain: later looks that agree can still overturn a wrong first one. One instance per episode;
+    `look_task` is the latest look's own reading."""
 
     FLOOR = 1e-6
 
     def __init__(self, network):
         self.network = network
         self.log_evidence: np.ndarray | None = None
+        self.look_task: str | None = None
 
     def __call__(self, rgb: np.ndarray) -> tuple[str, np.ndarray]:
         prob, frames = self.network.read(rgb)
+        self.look_task = TASKS[int(np.argmax(prob))]
         log_p = np.log(np.clip(np.asarray(prob, float), self.FLOOR, 1.0))
         self.log_evidence = log_p if self.log_evidence is None else self.log_evidence + log_p
         return TASKS[int(np.argmax(self.log_evidence))], frames

@@ -270,6 +270,10 @@ def _previous_campaign(out: Path, settings: dict) -> dict | None:
                                 f"`icub-drake evaluate` (or a new one)")
         return None
     previous = json.loads(json_path.read_text())
+    for network in ("cnn", "paper"):  # campaigns from before the key read each look's task alone
+        recorded = previous.get("settings", {}).get("conditions", {}).get(network)
+        if isinstance(recorded, dict) and "path" in recorded:
+            recorded.setdefault("task", "per look")
     found = conflicts(previous.get("settings", {}), settings)
     if previous.get("format") != FORMAT or found:
         why = "; ".join(found) or f"format {previous.get('format')!r}, expected {FORMAT!r}"

@@ -178,6 +178,8 @@ def simulate_episode(scenario: Scenario, spec: DirtSpec, estimator, uses_dirt: b
     except RuntimeError as exc:
         # The monitor's stop (see watch_for_divergence), or Drake's contact solver meeting a NaN itself.
         if NOT_FINITE not in str(exc) and "NaN" not in str(exc):
+            if clip is not None:
+                clip.discard()
             raise
         status = f"diverged: {str(exc).splitlines()[0][:300]}"
     except BaseException:
@@ -186,14 +188,18 @@ def simulate_episode(scenario: Scenario, spec: DirtSpec, estimator, uses_dirt: b
         raise
     finally:
         bar.close()
-    wall = time.perf_counter() - wall0
-    sim_time = context.get_time()
-    metrics = _metrics(episode, records, status, sim_time, wall, seed, scenario, command)
-    metrics["passes_requested"] = f"auto (at most {passes})" if auto else passes
-    if out is not None:
-        for path in replace:
-            path.unlink(missing_ok=True)
-        _write_run(out, metrics, images, clip, meshcat, episode, scenario, spec)
+    try:
+        wall = time.perf_counter() - wall0
+        sim_time = context.get_time()
+        metrics = _metrics(episode, records, status, sim_time, wall, seed, scenario, command)
+        metrics["passes_requested"] = f"auto (at most {passes})" if auto else passes
+        if out is not None:
+            for path in replace:
+                path.unlink(missing_ok=True)
+            _write_run(out, metrics, images, clip, meshcat, episode, scenario, spec)
+    finally:
+        if clip is not None:
+            clip.discard()  # after a finished video: nothing left to remove
     return metrics
 
 

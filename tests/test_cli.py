@@ -278,7 +278,8 @@ def test_every_option_of_every_command_has_help_that_shows_its_default():
             flag = action.option_strings[0] if action.option_strings else action.dest
             if not action.help:
                 missing.append(f"{name} {flag}: no help")
-            elif action.default not in (None, False, []) and "default" not in action.help:
+            elif action.default is not None and action.default is not False and action.default != [] \
+                    and "default" not in action.help:
                 missing.append(f"{name} {flag}: default {action.default!r} not in its help")
     assert not missing, missing
 

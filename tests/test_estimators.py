@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from icub_drake.estimators import CONDITIONS, EpisodeTask, make_estimator
+from icub_drake.estimators import EpisodeTask, make_estimator
 from icub_drake.simulate import DEFAULT_CHECKPOINT
 
 FRAMES = np.arange(9.0).reshape(3, 3)
@@ -21,8 +21,11 @@ class Scripted:
 
 def test_one_unsure_look_does_not_outvote_a_sure_first_look():
     reader = EpisodeTask(Scripted([0.001, 0.999], [0.95, 0.05], [0.9, 0.1]))
-    tasks = [reader(None)[0] for _ in range(3)]
-    assert tasks == ["sweep", "sweep", "sweep"]
+    tasks, own = [], []
+    for _ in range(3):
+        tasks.append(reader(None)[0])
+        own.append(reader.look_task)
+    assert tasks == ["sweep", "sweep", "sweep"] and own == ["sweep", "wipe", "wipe"]
 
 
 def test_later_looks_that_agree_overturn_an_unsure_first_look_and_the_frames_are_each_looks_own():
@@ -35,7 +38,8 @@ def test_later_looks_that_agree_overturn_an_unsure_first_look_and_the_frames_are
 
 def test_no_look_is_certain():
     # A first look of probability 1 would fix the task for good; the floor leaves later looks a say.
-    reader = EpisodeTask(Scripted([0.0, 1.0], [1 - 1e-9, 1e-9], [1 - 1e-9, 1e-9]))
+    # (Look 1 floored: log 1e-6 against wipe; each later look adds log 1e-4 against sweep.)
+    reader = EpisodeTask(Scripted([0.0, 1.0], [1 - 1e-4, 1e-4], [1 - 1e-4, 1e-4]))
     assert [reader(None)[0] for _ in range(3)] == ["sweep", "sweep", "wipe"]
 
 
@@ -47,4 +51,3 @@ def test_the_factory_gives_a_network_an_episode_task_unless_asked_per_look(scena
     assert not isinstance(per_look, EpisodeTask) and hasattr(per_look, "read")
     with pytest.raises(ValueError, match="expected one of"):
         make_estimator("oracle", "sweep", scenario, 0)
-    assert set(CONDITIONS) == {"cnn", "truth", "blind", "paper"}

@@ -3,6 +3,7 @@ and runs from another folder (slow: builds a wheel, renders the station, runs a 
 
 import json
 import os
+import shutil
 import subprocess
 import sys
 import zipfile
@@ -23,8 +24,15 @@ SHIPPED = ["models/scenarios/default.yaml", "models/urdf/table.urdf", "models/ur
 def installed(tmp_path_factory) -> Path:
     """The folder the wheel was installed into (--target: the checkout's package is not on its path)."""
     tmp = tmp_path_factory.mktemp("wheel")
+    # From the tracked files alone, as a fresh clone has them: a build/ left in the checkout is not reused.
+    source = tmp / "source"
+    tracked = subprocess.run(["git", "ls-files", "-z"], cwd=REPO_ROOT, capture_output=True, check=True).stdout
+    for name in filter(None, tracked.decode().split("\0")):
+        if (REPO_ROOT / name).is_file():
+            (source / name).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(REPO_ROOT / name, source / name)
     # No build isolation: the build backend is the environment's (a dev dependency), nothing is fetched.
-    subprocess.run([sys.executable, "-m", "pip", "wheel", str(REPO_ROOT), "--no-deps", "--no-build-isolation",
+    subprocess.run([sys.executable, "-m", "pip", "wheel", str(source), "--no-deps", "--no-build-isolation",
                     "--quiet", "-w", str(tmp / "dist")], check=True, timeout=600)
     (wheel,) = (tmp / "dist").glob("icub_drake-*.whl")
     names = set(zipfile.ZipFile(wheel).namelist())

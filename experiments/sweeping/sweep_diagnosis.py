@@ -21,6 +21,8 @@ import warnings
 
 import numpy as np
 
+from icub_drake.campaign.seeds import parse_seeds
+
 
 def sweep_episode(seed: int, frames: str = "truth", tpgmm=None, scenario: str = "default", dirt=None):
     """The initialised sweep episode of `seed` (its sampled dirt, or the dirt spec file `dirt`; `frames`
@@ -108,7 +110,7 @@ def main() -> None:
     parser.add_argument("--seeds", default="0,1,2")
     args = parser.parse_args()
     warnings.simplefilter("ignore")
-    rows = [diagnose(int(s)) for s in args.seeds.split(",")]
+    rows = [diagnose(s) for s in parse_seeds(args.seeds)]
     lines = [f"`.venv/bin/python experiments/sweeping/sweep_diagnosis.py --seeds {args.seeds}` ({datetime.date.today()}, "
              f"{platform.machine()}, {os.cpu_count()} cores): first pass of a sweep, teacher's frames.", "",
              "| seed | lentils | in the bin | never moved (landed on) | pushed, left on the table | their mean sideways (+y) move | "

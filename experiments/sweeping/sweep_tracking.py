@@ -23,6 +23,8 @@ import warnings
 
 import numpy as np
 
+from icub_drake.campaign.seeds import parse_seeds
+
 from sweep_diagnosis import first_pass
 
 PARTS = ("stroke", "slide", "lift-off")
@@ -94,7 +96,7 @@ def main() -> None:
     print("| seed | part | samples | RMS (mm) | RMS x / y / z (mm) | mean x error (mm) | set-point x, mean (m) | max (mm) | a wrist at its effort limit "
           "| face above the table, mean (mm) | sponge on the table, mean (N) | lentils under the face, mean |\n"
           "|---|---|---|---|---|---|---|---|---|---|---|---|")
-    for seed in (int(s) for s in args.seeds.split(",")):
+    for seed in parse_seeds(args.seeds):
         r = track(seed, args.scenario)
         e = 1e3 * r["error"]
         for part in ("all",) + PARTS:

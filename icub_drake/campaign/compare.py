@@ -19,11 +19,14 @@ PASSES = ("pass1", "pass2", "pass3")
 
 
 def complete_rows(folder: str | Path) -> dict[tuple[str, str, int], dict]:
-    """{(task, condition, seed): row} of the complete episodes in folder/episodes.csv (3-pass columns)."""
+    """{(task, condition, seed): row} of the complete episodes in folder/episodes.csv (any pass count; the
+    comparison reads passes 1–3)."""
     path = Path(folder) / "episodes.csv"
     if not path.is_file():
         raise FileNotFoundError(f"{path}: not found; expected a campaign folder written by `icub-drake evaluate`")
-    rows = read_episodes(path, columns(3))
+    with path.open() as f:
+        header = f.readline().strip().split(",")
+    rows = read_episodes(path, columns(max(3, sum(c.startswith("pass") for c in header))))
     return {(r["task"], r["condition"], r["seed"]): r for r in rows if r["status"] == "complete"}
 
 

@@ -11,9 +11,11 @@ def parse_seeds(text: str) -> list[int]:
     for part in filter(None, (p.strip() for p in text.split(","))):
         try:
             lo, _, hi = part.partition("-")
+            if hi and int(hi) < int(lo):
+                raise ValueError
             seeds += list(range(int(lo), int(hi) + 1)) if hi else [int(lo)]
         except ValueError:
-            raise ValueError(f"seeds {text!r}: expected integers and ranges A-B separated by commas") from None
+            raise ValueError(f"seeds {text!r}: expected integers and ranges A-B (A ≤ B) separated by commas") from None
     return seeds
 
 

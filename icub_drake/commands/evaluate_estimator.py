@@ -17,7 +17,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--split", default="test", help="split to evaluate (default test)")
     parser.add_argument("--ckpt", type=Path, required=True, help="checkpoint written by `icub-drake train`")
     parser.add_argument("--out", type=Path, default=None, metavar="DIR", help="output folder")
-    parser.add_argument("--tpgmm-seed", type=int, default=0, help="seed of the 70 demos per task the TP-GMM is fitted on")
+    parser.add_argument("--tpgmm-seed", type=int, default=0, help="seed of the 70 demos per task the TP-GMM is fitted on (default 0)")
     parser.add_argument("--threads", type=int, default=None, help="torch CPU threads")
 
 

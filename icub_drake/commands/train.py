@@ -19,7 +19,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--arch", choices=("paper", "default"), default="default", help="architecture (default: default)")
     parser.add_argument("--out", type=Path, required=True, metavar="CKPT", help="checkpoint path (.safetensors)")
     parser.add_argument("--epochs", type=int, default=None, help="epochs (default: the architecture's recipe)")
-    parser.add_argument("--seed", type=int, default=0, help="seed of initialisation, shuffling, dropout, augmentation")
+    parser.add_argument("--seed", type=int, default=0, help="seed of initialisation, shuffling, dropout, augmentation (default 0)")
     parser.add_argument("--device", default="auto", help="auto (the default: CUDA when available), cpu, cuda, cuda:1, ...")
     parser.add_argument("--threads", type=int, default=None, help="torch CPU threads (default: torch's choice)")
     parser.add_argument("--train-split", default="fit", help="split to fit on (default fit: the paper's 500)")

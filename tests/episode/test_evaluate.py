@@ -488,3 +488,13 @@ def test_sigterm_stops_a_campaign_with_its_rows_kept_and_a_rerun_finishes_it(tmp
     assert f"{4 - len(kept)} episodes ran, {len(kept)} of 4 were already in" in done.stdout
     rows = results.read_episodes(out / "episodes.csv", results.columns(1))
     assert sorted(r["seed"] for r in rows) == [0, 1, 2, 3]
+
+
+def test_a_campaign_from_before_the_episode_task_does_not_resume_with_it(tmp_path):
+    from icub_drake.evaluate import FORMAT, CampaignError, _previous_campaign
+
+    cnn = {"path": "net.safetensors", "sha256": "ab"}
+    (tmp_path / "campaign.json").write_text(json.dumps({"format": FORMAT, "settings": {"conditions": {"cnn": cnn}}}))
+    with pytest.raises(CampaignError, match="conditions.cnn.task"):
+        _previous_campaign(tmp_path, {"conditions": {"cnn": {**cnn, "task": "episode"}}})
+    assert _previous_campaign(tmp_path, {"conditions": {"cnn": {**cnn, "task": "per look"}}})
