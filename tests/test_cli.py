@@ -315,3 +315,6 @@ def test_demo_says_where_each_picture_and_video_of_an_episode_is(tmp_path):
     shown = _pictures(tmp_path)
     assert [p.name for p, _ in shown] == ["episode.mp4", "pass_1.png", "pass_2.png"]
     assert "H.264" in shown[0][1] and "look 2" in shown[2][1]
+    from icub_drake.commands.demo import _size
+
+    assert (_size(45_000), _size(17_000_000)) == ("45 kB", "17.0 MB")

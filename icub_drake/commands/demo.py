@@ -65,6 +65,10 @@ def render_station(scenario, out) -> list:
     return written
 
 
+def _size(n: int) -> str:
+    return f"{n / 1e6:.1f} MB" if n >= 1e5 else f"{n / 1e3:.0f} kB"
+
+
 def _pictures(folder) -> list:
     """(path, what it shows) of an episode folder's pictures and videos that exist."""
     shown = [("episode.mp4", "the overview camera, H.264 video"), ("replay.html", "Meshcat replay, open in a browser")]
@@ -103,7 +107,7 @@ def run(args) -> int:
         lines.append(f"  {task}: {key.replace('_', ' ')} {per_pass}; predicted task {metrics['task_predicted'][0]}; "
                      f"peak force {max(p['max_contact_force_N'] for p in metrics['passes']):.1f} N; "
                      f"{metrics['wall_time_s']:.0f} s, {metrics['realtime_factor']:.2f}× real time")
-        lines += [f"    {path} ({what}, {path.stat().st_size / 1e6:.1f} MB)" for path, what in _pictures(out / task)]
+        lines += [f"    {path} ({what}, {_size(path.stat().st_size)})" for path, what in _pictures(out / task)]
         if metrics["status"] != "complete":
             break
     print("results:")
