@@ -30,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-from icub_drake.io import write_atomic
+from icub_drake.io import write_atomic, write_png
 
 
 def frame_errors(a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
@@ -66,15 +66,6 @@ class Shadow:
         self.looks.append({"rgb": np.array(rgb), "task": self.reader.look_task, "frames": np.array(frames),
                            "plans": plans, "n": n, "lentils": lentils})
         return task, frames
-
-
-def _write_png(path: Path, rgb: np.ndarray) -> None:
-    import cv2
-
-    ok, png = cv2.imencode(".png", cv2.cvtColor(np.ascontiguousarray(rgb), cv2.COLOR_RGB2BGR))
-    if not ok:
-        raise ValueError(f"{path}: the image could not be encoded as PNG")
-    write_atomic(path, png.tobytes())
 
 
 def record_looks(seed: int, task: str, checkpoint: str | Path, out: str | Path | None, redraws: int = 8,
@@ -123,8 +114,8 @@ def record_looks(seed: int, task: str, checkpoint: str | Path, out: str | Path |
             pts = np.round(uv[np.all(np.isfinite(uv), axis=1)]).astype(np.int32).reshape(-1, 1, 2)
             cv2.polylines(image, [pts], False, (255, 0, 255), 1, cv2.LINE_AA)
         stem = Path(out) / f"seed{seed}_look{k}"
-        _write_png(stem.with_suffix(".png"), cv2.resize(image, None, fx=2, fy=2, interpolation=cv2.INTER_NEAREST))
-        _write_png(stem.with_name(stem.name + "_raw.png"), look["rgb"])
+        write_png(stem.with_suffix(".png"), cv2.resize(image, None, fx=2, fy=2, interpolation=cv2.INTER_NEAREST))
+        write_png(stem.with_name(stem.name + "_raw.png"), look["rgb"])
         record = {"seed": seed, "look": k, "task": task, "cnn_task": look["task"],
                   "cnn_frames": look["frames"].round(5).tolist(),
                   "teacher_frames": [p.round(5).tolist() for p, _ in look["plans"]],

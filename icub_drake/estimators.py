@@ -69,14 +69,14 @@ class EpisodeTask:
 
     def __init__(self, network):
         self.network = network
-        self.log_evidence: np.ndarray | None = None
+        self.log_evidence = np.zeros(len(TASKS))  # the summed log probabilities of the looks so far
         self.look_task: str | None = None
 
     def __call__(self, rgb: np.ndarray) -> tuple[str, np.ndarray]:
         prob, frames = self.network.read(rgb)
         self.look_task = TASKS[int(np.argmax(prob))]
         log_p = np.log(np.clip(np.asarray(prob, float), self.FLOOR, 1.0))
-        self.log_evidence = log_p if self.log_evidence is None else self.log_evidence + log_p
+        self.log_evidence = self.log_evidence + log_p
         return TASKS[int(np.argmax(self.log_evidence))], frames
 
 

@@ -148,22 +148,44 @@ def simulate_episode(scenario: Scenario, spec: DirtSpec, estimator, uses_dirt: b
     wall0 = time.perf_counter()
     simulator.Initialize()
     clip = _Video(episode, out / "episode.mp4") if video and out is not None else None
+    images = []
+    try:
+        records, status = _run_passes(episode, simulator, scenario, passes, auto, clip, images, out is not None, looks,
+                                      progress)
+        wall = time.perf_counter() - wall0
+        metrics = _metrics(episode, records, status, context.get_time(), wall, seed, scenario, command)
+        metrics["passes_requested"] = f"auto (at most {passes})" if auto else passes
+        if out is not None:
+            for path in replace:
+                path.unlink(missing_ok=True)
+            _write_run(out, metrics, images, clip, meshcat, episode, scenario, spec)
+    finally:
+        if clip is not None:
+            clip.discard()  # a finished video was renamed already: nothing left to remove
+    return metrics
+
+
+def _run_passes(episode: Episode, simulator, scenario: Scenario, passes: int, auto: bool, clip, images: list,
+                keep_images: bool, looks: list | None, progress: bool) -> tuple[list, str]:
+    """Run up to `passes` passes (fewer when a look sees a clean table with `auto`); returns the pass records
+    and the status: complete, interrupted or diverged (any other error propagates). Appends each look's
+    (image, overlay) to `images` when `keep_images`, and each look's image to `looks` when given."""
+    context = simulator.get_mutable_context()
     records, status = [], "complete"
     bar = _progress(passes * episode.timing.period, progress)
-    images = []
 
     def on_sample(t):
         bar.update(t - bar.n)
         if clip is not None and t >= clip.count / VIDEO_FPS - 1e-9:
             clip.grab(context)
 
-    try:
-        def on_look(ctx):
-            if out is not None:
-                images.append(_pass_images(episode, ctx, scenario))
-            if looks is not None:
-                looks.append(images[-1][0] if out is not None else eye_image(episode, ctx))
+    def on_look(ctx):
+        if keep_images:
+            images.append(_pass_images(episode, ctx, scenario))
+        if looks is not None:
+            looks.append(images[-1][0] if keep_images else eye_image(episode, ctx))
 
+    try:
         for k in range(passes):
             records.append(run_pass(episode, simulator, k, on_sample=on_sample, on_look=on_look))
             if records[-1]["skipped"]:
@@ -178,29 +200,11 @@ def simulate_episode(scenario: Scenario, spec: DirtSpec, estimator, uses_dirt: b
     except RuntimeError as exc:
         # The monitor's stop (see watch_for_divergence), or Drake's contact solver meeting a NaN itself.
         if NOT_FINITE not in str(exc) and "NaN" not in str(exc):
-            if clip is not None:
-                clip.discard()
             raise
         status = f"diverged: {str(exc).splitlines()[0][:300]}"
-    except BaseException:
-        if clip is not None:
-            clip.discard()
-        raise
     finally:
         bar.close()
-    try:
-        wall = time.perf_counter() - wall0
-        sim_time = context.get_time()
-        metrics = _metrics(episode, records, status, sim_time, wall, seed, scenario, command)
-        metrics["passes_requested"] = f"auto (at most {passes})" if auto else passes
-        if out is not None:
-            for path in replace:
-                path.unlink(missing_ok=True)
-            _write_run(out, metrics, images, clip, meshcat, episode, scenario, spec)
-    finally:
-        if clip is not None:
-            clip.discard()  # after a finished video: nothing left to remove
-    return metrics
+    return records, status
 
 
 def _progress(total: float, enabled: bool):

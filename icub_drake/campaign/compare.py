@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from icub_drake.campaign.results import columns, read_episodes
+from icub_drake.campaign.results import read_episodes
 
 PASSES = ("pass1", "pass2", "pass3")
 
@@ -24,9 +24,7 @@ def complete_rows(folder: str | Path) -> dict[tuple[str, str, int], dict]:
     path = Path(folder) / "episodes.csv"
     if not path.is_file():
         raise FileNotFoundError(f"{path}: not found; expected a campaign folder written by `icub-drake evaluate`")
-    with path.open() as f:
-        header = f.readline().strip().split(",")
-    rows = read_episodes(path, columns(max(3, sum(c.startswith("pass") for c in header))))
+    rows = read_episodes(path, None)
     return {(r["task"], r["condition"], r["seed"]): r for r in rows if r["status"] == "complete"}
 
 

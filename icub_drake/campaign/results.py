@@ -133,9 +133,10 @@ def _parse(name: str, text: str):
     return float(text)
 
 
-def read_episodes(path: str | Path, cols: tuple[str, ...]) -> list[dict]:
+def read_episodes(path: str | Path, cols: tuple[str, ...] | None) -> list[dict]:
     """The typed rows of the CSV at `path` ([] if it does not exist); a trailing partial line (no final
-    newline: a write cut short) is ignored. Raises ResultsError for another header, a malformed row or an
+    newline: a write cut short) is ignored. `cols` None: the file's own header, which must be
+    `columns(n)` for its n pass columns. Raises ResultsError for another header, a malformed row or an
     episode that two rows give."""
     path = Path(path)
     if not path.is_file():
@@ -145,6 +146,8 @@ def read_episodes(path: str | Path, cols: tuple[str, ...]) -> list[dict]:
     if not lines:
         return []
     header = tuple(next(csv.reader([lines[0]])))
+    if cols is None:
+        cols = columns(sum(c.startswith("pass") for c in header))
     if header != cols:
         raise ResultsError(f"{path} has columns {list(header)}; expected {list(cols)} (another campaign's "
                            f"results, or a campaign with a different number of passes)")

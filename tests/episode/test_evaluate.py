@@ -498,3 +498,13 @@ def test_a_campaign_from_before_the_episode_task_does_not_resume_with_it(tmp_pat
     with pytest.raises(CampaignError, match="conditions.cnn.task"):
         _previous_campaign(tmp_path, {"conditions": {"cnn": {**cnn, "task": "episode"}}})
     assert _previous_campaign(tmp_path, {"conditions": {"cnn": {**cnn, "task": "per look"}}})
+
+
+def test_the_csv_is_read_with_its_own_header_when_asked(tmp_path):
+    path = tmp_path / "episodes.csv"
+    results.append_row(path, {"task": "wipe", "condition": "cnn", "seed": 1, "status": "complete", "error": "",
+                              "pass1": 0.5, "pass6": 0.9}, results.columns(6))
+    (row,) = results.read_episodes(path, None)
+    assert row["pass6"] == 0.9 and row["pass4"] is None
+    with pytest.raises(results.ResultsError, match="expected"):
+        results.read_episodes(path, results.columns(3))

@@ -88,6 +88,26 @@ def test_interrupting_an_episode_leaves_a_valid_partial_run(tmp_path, scenario, 
     assert written["status"] == "interrupted" and len(written["passes"]) == 1
 
 
+def test_an_episode_that_fails_leaves_no_half_written_video(tmp_path, scenario, models):
+    class Broken:
+        """An estimator that fails on the second look, after a pass of video was streamed."""
+
+        def __init__(self):
+            self.inner, self.calls = TruthEstimator("wipe", scenario.table.xyz[2], seed=0), 0
+
+        def __call__(self, rgb, dirt):
+            self.calls += 1
+            if self.calls == 2:
+                raise ValueError("broken estimator")
+            return self.inner(rgb, dirt)
+
+    out = tmp_path / "run"
+    with pytest.raises(ValueError, match="broken estimator"):
+        simulate_episode(scenario, small_scribble(), Broken(), True, models, passes=2, out=out, timing=SHORT,
+                         progress=False, replay=False, skip_clean=False)
+    assert not out.exists() or not list(out.iterdir()), list(out.iterdir())
+
+
 @pytest.mark.parametrize(
     "content, message",
     [
