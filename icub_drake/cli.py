@@ -15,7 +15,7 @@ import importlib
 import sys
 
 import icub_drake
-from icub_drake.signals import sigterm_as_keyboard_interrupt
+from icub_drake.signals import interrupted, interrupts_as_keyboard_interrupt
 
 # name -> (module, one-line help)
 EXIT_STATUS = ("exit status: 0 done; 2 bad input; 3 an episode diverged (simulate) or the campaign holds diverged or "
@@ -67,19 +67,20 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     debug = getattr(args, "debug", False)
     try:
-        with sigterm_as_keyboard_interrupt():
+        with interrupts_as_keyboard_interrupt():
             return int(args._run(args) or 0)
     except KeyboardInterrupt:
         print(f"icub-drake {args.command}: interrupted", file=sys.stderr)
         return 130
-    except (CommandError, ValueError, *_PATH_ERRORS) as exc:
-        if debug:
-            raise
-        print(f"icub-drake {args.command}: error: {exc}", file=sys.stderr)
-        return 2
     except Exception as exc:
+        if interrupted():  # the interrupt surfaced as another error (an extension's, or a consequence of it)
+            print(f"icub-drake {args.command}: interrupted ({type(exc).__name__} after it)", file=sys.stderr)
+            return 130
         if debug:
             raise
+        if isinstance(exc, (CommandError, ValueError, *_PATH_ERRORS)):
+            print(f"icub-drake {args.command}: error: {exc}", file=sys.stderr)
+            return 2
         print(f"icub-drake {args.command}: internal error: {type(exc).__name__}: {exc} "
               "(rerun with --debug for the traceback)", file=sys.stderr)
         return 1

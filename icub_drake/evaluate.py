@@ -32,7 +32,7 @@ from icub_drake.campaign import results, summary
 from icub_drake.campaign.episode import BLIND_PLANS, BLIND_SEED, CONDITIONS, TIMINGS, EpisodeJob, timing_dict
 from icub_drake.config import DATA_ROOT, DEFAULT_CHECKPOINT, DEFAULT_TPGMM, REPO_ROOT  # noqa: F401 (re-exported)
 from icub_drake.io import sha256_file, write_atomic
-from icub_drake.signals import sigterm_as_keyboard_interrupt
+from icub_drake.signals import interrupts_as_keyboard_interrupt
 from icub_drake.tasks import TASKS
 
 FORMAT = "icub_drake.evaluate/1"
@@ -344,7 +344,7 @@ def run_campaign(config: CampaignConfig, out, *, command: str = "", progress: bo
     # `kill` (SIGTERM) stops a campaign as Ctrl-C does: by default it would end this process at once and
     # leave its episode processes running, orphaned, to the end of their episodes.
     try:
-        with sigterm_as_keyboard_interrupt():
+        with interrupts_as_keyboard_interrupt():
             if jobs:
                 if executor is None:
                     executor = _ray_tasks(config) if config.ray else LocalProcesses(config.workers)

@@ -1,4 +1,4 @@
-"""SIGTERM as Ctrl-C within the block, the earlier handler back after it, nothing done off the main thread."""
+"""SIGTERM and SIGINT as Ctrl-C within the block, recorded; the earlier handlers back after it; nothing done off the main thread."""
 
 import os
 import signal
@@ -6,7 +6,7 @@ import threading
 
 import pytest
 
-from icub_drake.signals import sigterm_as_keyboard_interrupt
+from icub_drake.signals import interrupts_as_keyboard_interrupt
 
 
 def test_sigterm_raises_keyboard_interrupt_inside_and_the_handler_comes_back():
@@ -14,7 +14,7 @@ def test_sigterm_raises_keyboard_interrupt_inside_and_the_handler_comes_back():
     previous = signal.signal(signal.SIGTERM, mine)
     try:
         with pytest.raises(KeyboardInterrupt):
-            with sigterm_as_keyboard_interrupt():
+            with interrupts_as_keyboard_interrupt():
                 os.kill(os.getpid(), signal.SIGTERM)
         assert signal.getsignal(signal.SIGTERM) is mine
     finally:
@@ -26,10 +26,54 @@ def test_off_the_main_thread_it_changes_nothing():
     seen = []
 
     def body():
-        with sigterm_as_keyboard_interrupt():
+        with interrupts_as_keyboard_interrupt():
             seen.append(signal.getsignal(signal.SIGTERM))
 
     t = threading.Thread(target=body)
     t.start()
     t.join()
     assert seen == [before] and signal.getsignal(signal.SIGTERM) is before
+
+
+def test_an_interrupt_whose_keyboard_interrupt_was_swallowed_still_stops_the_loop_and_is_known():
+    from icub_drake.signals import interrupted, raise_if_interrupted
+
+    with pytest.raises(KeyboardInterrupt):
+        with interrupts_as_keyboard_interrupt():
+            assert not interrupted()
+            try:
+                os.kill(os.getpid(), signal.SIGINT)
+            except KeyboardInterrupt:
+                pass  # as Python does with one raised in a weakref callback
+            assert interrupted()
+            raise_if_interrupted()
+    assert interrupted()  # for the command's error handler, after the block
+    raise_if_interrupted()  # outside a block: nothing
+    with interrupts_as_keyboard_interrupt():
+        assert not interrupted()  # a new outermost block starts afresh
+
+
+def test_a_sigint_that_the_parent_ignores_stays_ignored():
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        with interrupts_as_keyboard_interrupt():
+            assert signal.getsignal(signal.SIGINT) is signal.SIG_IGN
+            os.kill(os.getpid(), signal.SIGINT)
+        assert signal.getsignal(signal.SIGINT) is signal.SIG_IGN
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def test_a_command_whose_interrupt_surfaced_as_another_error_exits_as_interrupted(monkeypatch, tmp_path, capsys):
+    import icub_drake.commands.summarise as summarise
+    from icub_drake.cli import main
+
+    def run(args):
+        try:
+            os.kill(os.getpid(), signal.SIGINT)
+        except KeyboardInterrupt:
+            raise RuntimeError("an extension's own error") from None
+
+    monkeypatch.setattr(summarise, "run", run)
+    assert main(["summarise", str(tmp_path)]) == 130
+    assert "interrupted (RuntimeError after it)" in capsys.readouterr().err

@@ -31,6 +31,7 @@ from tqdm import tqdm
 
 from icub_drake.io import write_atomic
 from icub_drake.learning.metrics import frame_errors
+from icub_drake.signals import raise_if_interrupted
 
 from .checkpoint import save_checkpoint
 from .data import FrameData, Normaliser, prepare_images
@@ -248,6 +249,7 @@ def train(data: FrameData, arch_name: str, out, *, epochs: int | None = None, se
         write_atomic(resume, buf.getvalue())
         write_curve(out, curve)
         done_this_run += 1
+        raise_if_interrupted()  # an interrupt whose KeyboardInterrupt was swallowed stops here, resumably
     if len(curve) < epochs:
         return {"finished": False, "epochs_done": len(curve)}
     if arch_name == "paper":
