@@ -22,6 +22,7 @@ from icub_drake.robot.pass_plan import PassTiming
 from icub_drake.station import BIN_HALF_INSIDE, Station, build_station, set_dirt, sponge_face_frame
 from icub_drake.systems.diff_ik_controller import DiffIkController
 from icub_drake.systems.frame_estimator import NOTHING, FrameEstimator, unpack_task_frames
+from icub_drake.systems.meshcat_ink_visualizer import MeshcatInkVisualizer
 from icub_drake.systems.press_feedforward import PressFeedforward
 from icub_drake.systems.remaining_dirt import RemainingDirt, lentils_on_table
 from icub_drake.systems.tp_gmr_trajectory_source import TpGmrTrajectorySource
@@ -30,6 +31,9 @@ from icub_drake.systems.tp_gmr_trajectory_source import TpGmrTrajectorySource
 # pinning them under the sponge. Both well inside the 2–10 N the sponge model is made for.
 PRESS_N = {"wipe": 6.0, "sweep": 2.5}
 LOOK_SETTLE = 1e-3  # s after a pass starts at which its look has run
+# Replay keyframes per simulated second, as the video: Meshcat interpolates between them. At 30 a 3-pass
+# sweep of 20 lentils wrote 19.6 MB, at 15 16.2: 10.5 MB of it the iCub meshes, 2.2 Meshcat itself.
+REPLAY_FPS = 10.0
 
 
 @dataclass
@@ -117,8 +121,10 @@ def build_episode(scenario: Scenario, spec: DirtSpec, estimator, models: dict, *
         from pydrake.geometry import MeshcatVisualizer, MeshcatVisualizerParams
 
         params = MeshcatVisualizerParams()
-        params.publish_period = 1.0 / 30.0
+        params.publish_period = 1.0 / REPLAY_FPS
         visualizer = MeshcatVisualizer.AddToBuilder(builder, sub.GetOutputPort("scene_graph.query_object"), meshcat, params)
+        ink = builder.AddNamedSystem("meshcat_ink", MeshcatInkVisualizer(meshcat, table_z))
+        builder.Connect(sub.GetOutputPort("table_dirt.ink"), ink.GetInputPort("ink"))
     diagram = builder.Build()
     diagram.set_name("episode")
     context = diagram.CreateDefaultContext()

@@ -8,8 +8,10 @@ The run folder (every file written atomically):
 - ``pass_<k>.png`` — what the eye saw at the start of pass k with the predicted frames and the planned
   path drawn on it (the paper's Fig. 7), 2× upscaled; ``look_<k>.png`` — the same image as the estimator
   got it (320×240, nothing drawn), to probe an estimator with.
-- ``episode.mp4`` — the overview camera at 10 frames per simulated second, H.264 (with ``video``).
-- ``replay.html`` — a self-contained Meshcat replay (with ``replay``).
+- ``episode.mp4`` — 10 frames per simulated second, H.264 (with ``video``): the eye's image with the
+  frames and path it planned (Fig. 7 as a video) beside the overview camera, where the ink fades.
+- ``replay.html`` — a self-contained Meshcat replay (with ``replay``): the robot, the lentils, and the ink
+  as patches that fade where the sponge wipes (`MeshcatInkVisualizer`).
 - ``scenario.yaml``, ``dirt.json`` — the resolved inputs.
 
 Ctrl-C stops the simulation, and what was simulated so far is written as a valid partial run.
@@ -47,18 +49,18 @@ def load_models(path=DEFAULT_TPGMM) -> dict:
 
 
 class _Video:
-    """Streams the overview camera's frames, as they are rendered, to an H.264 MP4 (yuv420p, the profile
-    browsers and notebooks play) through the ffmpeg that imageio-ffmpeg ships; into a hidden file beside
-    `path` that `finish` renames into place and `discard` removes. No frame is kept in memory."""
+    """Streams the episode's video frames (`video_frame`), as they are rendered, to an H.264 MP4 (yuv420p,
+    the profile browsers and notebooks play) through the ffmpeg that imageio-ffmpeg ships; into a hidden
+    file beside `path` that `finish` renames into place and `discard` removes. No frame is kept in memory."""
 
-    def __init__(self, episode: Episode, path: Path):
-        self._port = episode.diagram.GetOutputPort("overview_camera.rgb_image")
+    def __init__(self, episode: Episode, path: Path, scenario: Scenario):
+        self._episode, self._scenario = episode, scenario
         self.path, self._tmp = path, path.with_name(f".{path.stem}.tmp.mp4")
         self._writer = None
         self.count = 0
 
     def grab(self, context) -> None:
-        frame = np.ascontiguousarray(self._port.Eval(context).data[:, :, :3])
+        frame = video_frame(self._episode, context, self._scenario)
         if self._writer is None:
             import imageio_ffmpeg
 
@@ -87,8 +89,9 @@ class _Video:
         self._tmp.unlink(missing_ok=True)
 
 
-def _pass_images(episode: Episode, context, scenario: Scenario) -> tuple[np.ndarray, np.ndarray]:
-    """The eye's image now (240, 320, 3), and with the latched frames and the planned path drawn, 2× upscaled."""
+def eye_with_plan(episode: Episode, context, scenario: Scenario) -> tuple[np.ndarray, np.ndarray]:
+    """The eye's image now (240, 320, 3) uint8, and a copy with the latched frames and the planned path drawn
+    (the paper's Fig. 7), or "clean: pass skipped" where the look saw nothing left to clean."""
     import cv2
 
     from icub_drake.demonstrations.overlay import draw_overlay
@@ -103,7 +106,33 @@ def _pass_images(episode: Episode, context, scenario: Scenario) -> tuple[np.ndar
     else:
         path = diagram.GetOutputPort("trajectory_source.planned_path").Eval(context).reshape(-1, 3)
         shown = draw_overlay(rgb, frames, path, scenario)
+    return rgb, shown
+
+
+def _pass_images(episode: Episode, context, scenario: Scenario) -> tuple[np.ndarray, np.ndarray]:
+    """The eye's image now (240, 320, 3), and with the latched frames and the planned path drawn, 2× upscaled."""
+    import cv2
+
+    rgb, shown = eye_with_plan(episode, context, scenario)
     return rgb, cv2.resize(shown, None, fx=2, fy=2, interpolation=cv2.INTER_NEAREST)
+
+
+def video_frame(episode: Episode, context, scenario: Scenario) -> np.ndarray:
+    """One frame of the episode video (360, 960, 3) uint8: on the left the right eye's image with the
+    latched frames and the planned path (scaled to the overview's height), on the right the overview
+    camera; captioned with the simulated time and the pass."""
+    import cv2
+
+    overview = np.asarray(episode.diagram.GetOutputPort("overview_camera.rgb_image").Eval(context).data[:, :, :3])
+    _, eye = eye_with_plan(episode, context, scenario)
+    h = overview.shape[0]
+    eye = cv2.resize(eye, (round(eye.shape[1] * h / eye.shape[0]), h), interpolation=cv2.INTER_LINEAR)
+    frame = np.ascontiguousarray(np.hstack([eye, overview]))
+    t = context.get_time()
+    k = min(int(t // episode.timing.period) + 1, 99)
+    for text, x in ((f"right eye, pass {k}: frames and path", 8), (f"overview  t = {t:5.1f} s", eye.shape[1] + 8)):
+        cv2.putText(frame, text, (x, 20), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (20, 20, 20), 1, cv2.LINE_AA)
+    return frame
 
 
 def simulate_episode(scenario: Scenario, spec: DirtSpec, estimator, uses_dirt: bool, models: dict, *, passes=3,
@@ -147,7 +176,7 @@ def simulate_episode(scenario: Scenario, spec: DirtSpec, estimator, uses_dirt: b
         episode.visualizer.StartRecording(False)
     wall0 = time.perf_counter()
     simulator.Initialize()
-    clip = _Video(episode, out / "episode.mp4") if video and out is not None else None
+    clip = _Video(episode, out / "episode.mp4", scenario) if video and out is not None else None
     images = []
     try:
         records, status = _run_passes(episode, simulator, scenario, passes, auto, clip, images, out is not None, looks,

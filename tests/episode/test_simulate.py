@@ -56,13 +56,21 @@ def test_a_short_wipe_episode_removes_ink_and_writes_a_complete_run(tmp_path, sc
     assert meta["codec"] == "h264" and meta["fps"] == 10.0, meta  # plays in browsers and notebooks
     frames = [np.frombuffer(f, np.uint8).reshape(meta["size"][1], meta["size"][0], 3) for f in reader]
     assert len(frames) == pytest.approx(10 * SHORT.period, abs=1.5) and frames[-1].std() > 10
+    assert meta["size"] == (960, 360)  # the eye with its plan (480 × 360) beside the overview (480 × 360)
 
-    def ink_pixels(rgb):  # the red marker on the grey table, as the overview camera shows it
-        r, g, b = (rgb[..., i].astype(int) for i in range(3))
+    def ink_pixels(rgb):  # the red marker on the grey table, as the overview camera shows it (the right half)
+        r, g, b = (rgb[:, 480:, i].astype(int) for i in range(3))
         return int(((r > g + 40) & (r > b + 40)).sum())
 
     first, last = ink_pixels(frames[0]), ink_pixels(frames[-1])
     assert first > 20 and last < 0.8 * first, (first, last)  # the ink shows in the overview, and fades
+    eye = frames[len(frames) // 2][:, :480].astype(int)
+    assert ((eye[..., 2] > 200) & (eye[..., 0] < 60) & (eye[..., 1] < 60)).sum() > 10  # the final frame's blue circle
+    from meshcat_replay import animated_property, shown_at
+
+    tracks = animated_property((out / "replay.html").read_text(), "/dirt/ink")
+    at_start, at_end = shown_at(tracks, 0.0), shown_at(tracks, SHORT.period)
+    assert at_start > 5 and at_end < 0.7 * at_start, (at_start, at_end)  # the replay's ink patches fade
 
 
 def test_interrupting_an_episode_leaves_a_valid_partial_run(tmp_path, scenario, models):
