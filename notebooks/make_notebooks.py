@@ -1,18 +1,24 @@
-"""Writes the notebooks of this folder from the cell sources below; they hold no outputs.
+"""Writes the notebooks of this folder from the cell sources below, and runs them so that they are stored with
+their outputs (figures, tables, the diagram) for a reader on a code host.
 
-    .venv/bin/python notebooks/make_notebooks.py            # rewrite every notebook
-    .venv/bin/python notebooks/make_notebooks.py --check    # exit 1 if a notebook differs from its source here
+    .venv/bin/python notebooks/make_notebooks.py            # rewrite every notebook from its source and run it
+    .venv/bin/python notebooks/make_notebooks.py 04_episode # only that one
+    .venv/bin/python notebooks/make_notebooks.py --check    # exit 1 if a notebook's cells differ from their source
 
-This file is the notebooks' source: edit a cell here and rerun it (`tests/test_notebooks.py` checks the
-.ipynb files are up to date and runs them). The notebooks import `icub_drake` and plot; the logic is in the
-package (docs/design.md). Each notebook's first code cell is tagged ``parameters`` (papermill's convention):
-its knobs, with defaults that make a meaningful run; ``FAST = True`` (injected by the tests) switches to
-a smoke run of a few seconds.
+This file is the notebooks' source: edit a cell here and rerun it (`tests/test_notebooks.py` checks that the
+.ipynb files' cells are up to date and runs them). A notebook runs with its defaults, in a kernel of this
+interpreter, in this folder, as Jupyter would; its outputs go to runs/notebooks/ (not committed: the stored
+notebook shows the pictures, while links to a replay or a video there work only where it ran). The
+notebooks import `icub_drake` and plot; the logic is in the package (docs/design.md). Each notebook's
+first code cell is tagged ``parameters`` (papermill's convention): its knobs, with defaults that make a
+meaningful run; ``FAST = True`` (injected by the tests) switches to a smoke run of a few seconds.
 """
 
 from __future__ import annotations
 
+import copy
 import sys
+import time
 from pathlib import Path
 
 import nbformat
@@ -47,6 +53,7 @@ IK_STEPS = 30  # controller updates in the unit step of DiffIkController"""),
     ("code", """\
 import icub_drake  # noqa: F401 -- first: it keeps numpy's BLAS to one thread, faster on these small matrices
 
+import os
 from pathlib import Path
 
 import matplotlib.pyplot as plt
@@ -84,7 +91,7 @@ if REGENERATE_SVG:
         svg = write_diagram_svg(diagram, OUT / "episode.svg")
     except GraphvizMissing as exc:
         print(f"{exc}; showing the shipped {svg.name}")
-print(svg)
+print(os.path.relpath(svg, Path.cwd()))
 display(SVG(filename=str(svg)))"""),
     ("md", "## Systems and exported ports"),
     ("code", """\
@@ -565,7 +572,7 @@ timing = PassTiming() if TIMING is None else PassTiming(**TIMING)
 models = teacher_tp_gmms(QUICK_MODELS, scenario.table.xyz[2], seed=SEED) if QUICK_MODELS else load_models()
 estimator, uses_dirt = make_estimator(FRAMES, spec.task, scenario, SEED)
 print(f"{spec.task}, frames from {FRAMES}, {PASSES} passes of {timing.period:.1f} s, "
-      f"{'teacher-fitted' if QUICK_MODELS else 'shipped'} TP-GMMs; writing {OUT}")
+      f"{'teacher-fitted' if QUICK_MODELS else 'shipped'} TP-GMMs; writing {os.path.relpath(OUT, Path.cwd())}")
 metrics = simulate_episode(scenario, spec, estimator, uses_dirt, models, passes=PASSES, out=OUT, seed=SEED,
                            video=VIDEO, progress=not FAST, timing=timing, command="notebooks/04_episode.ipynb")
 print(f"status {metrics['status']}: {metrics['sim_time_s']:.1f} s simulated in {metrics['wall_time_s']:.1f} s "
@@ -603,7 +610,7 @@ when this notebook runs in Jupyter from the repository). Drag to orbit, use the 
 scrub through the episode."""),
     ("code", """\
 replay = OUT / "replay.html"
-print(f"Meshcat replay: {replay} ({replay.stat().st_size / 1e6:.1f} MB)")
+print(f"Meshcat replay: {os.path.relpath(replay, Path.cwd())} ({replay.stat().st_size / 1e6:.1f} MB)")
 display(IFrame(os.path.relpath(replay, Path.cwd()), width="100%", height=520))
 if VIDEO and (OUT / "episode.mp4").exists():
     display(Video(os.path.relpath(OUT / "episode.mp4", Path.cwd()), width=640))"""),
@@ -611,7 +618,7 @@ if VIDEO and (OUT / "episode.mp4").exists():
 
 
 def build(name: str) -> nbformat.NotebookNode:
-    """The notebook `name` (no outputs, deterministic cell ids)."""
+    """The notebook `name` from its source (no outputs, deterministic cell ids)."""
     cells = []
     for i, (kind, source) in enumerate(NOTEBOOKS[name]):
         cell_id = f"{name.split('_')[0]}-{i:02d}"
@@ -631,17 +638,59 @@ def text(name: str) -> str:
     return nbformat.writes(build(name)) + "\n"
 
 
+def cells_only(nb: nbformat.NotebookNode) -> str:
+    """The notebook as `text` writes it, less what a run adds: outputs, execution counts and times, the
+    kernel's language details. Two notebooks with the same cells give the same string."""
+    nb = copy.deepcopy(nb)
+    for cell in nb.cells:
+        cell.metadata.pop("execution", None)
+        if cell.cell_type == "code":
+            cell.outputs, cell.execution_count = [], None
+    nb.metadata = nbformat.from_dict({"kernelspec": KERNELSPEC, "language_info": LANGUAGE_INFO})
+    return nbformat.writes(nb) + "\n"
+
+
+def execute(nb: nbformat.NotebookNode, workdir: Path, timeout_s: int = 1800) -> nbformat.NotebookNode:
+    """Run `nb` in place, in a kernel of this interpreter (whatever kernels the machine has), from `workdir`."""
+    import json
+    import tempfile
+
+    from jupyter_client.kernelspec import KernelSpecManager
+    from jupyter_client.manager import KernelManager
+    from nbclient import NotebookClient
+
+    with tempfile.TemporaryDirectory() as kernels:
+        (Path(kernels) / "icub-drake").mkdir()
+        (Path(kernels) / "icub-drake" / "kernel.json").write_text(json.dumps(
+            {"argv": [sys.executable, "-m", "ipykernel_launcher", "-f", "{connection_file}"],
+             "display_name": "icub_drake", "language": "python"}))
+        km = KernelManager(kernel_name="icub-drake", kernel_spec_manager=KernelSpecManager(kernel_dirs=[kernels]))
+        NotebookClient(nb, km=km, timeout=timeout_s, resources={"metadata": {"path": str(workdir)}}).execute()
+    nb.metadata["kernelspec"] = KERNELSPEC
+    return nb
+
+
 def main(argv: list[str] | None = None) -> int:
-    check = "--check" in (sys.argv[1:] if argv is None else argv)
+    args = sys.argv[1:] if argv is None else argv
+    check = "--check" in args
+    names = [a for a in args if not a.startswith("--")] or list(NOTEBOOKS)
+    unknown = sorted(set(names) - set(NOTEBOOKS))
+    if unknown:
+        print(f"no notebook named {', '.join(unknown)}; expected one of {', '.join(NOTEBOOKS)}", file=sys.stderr)
+        return 2
     stale = []
-    for name in NOTEBOOKS:
+    for name in names:
         path = HERE / f"{name}.ipynb"
         if check:
-            if not path.exists() or path.read_text() != text(name):
+            if not path.exists() or cells_only(nbformat.read(path, as_version=4)) != text(name):
                 stale.append(path.name)
-        else:
-            path.write_text(text(name))
-            print(f"wrote {path}")
+            continue
+        start = time.perf_counter()
+        nb = execute(build(name), HERE)
+        tmp = path.with_name(f".{path.name}.tmp")
+        tmp.write_text(nbformat.writes(nb) + "\n")
+        tmp.replace(path)
+        print(f"wrote {path} (ran in {time.perf_counter() - start:.0f} s)")
     if stale:
         print(f"out of date with notebooks/make_notebooks.py: {', '.join(stale)}", file=sys.stderr)
         return 1

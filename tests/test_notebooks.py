@@ -1,5 +1,5 @@
 """The notebooks run top to bottom with quick parameters, in a kernel of this virtualenv; they are committed
-without outputs and match their source, notebooks/make_notebooks.py.
+with the outputs of a full run, and their cells match their source, notebooks/make_notebooks.py.
 
 Each notebook runs as papermill would: a cell after the one tagged ``parameters`` sets ``FAST = True``
 (the notebook's smoke preset), points its outputs into a temporary folder and takes the code paths a
@@ -87,13 +87,17 @@ def run_notebook(name: str, tmp_path: Path, kernel_dirs: list[str]) -> str:
 
 
 @pytest.mark.parametrize("name", sorted(FAST_PARAMETERS))
-def test_notebook_is_committed_without_outputs_with_a_parameters_cell(name):
+def test_notebook_is_stored_run_with_its_pictures_and_a_parameters_cell(name):
     nb = nbformat.read(NOTEBOOKS / f"{name}.ipynb", as_version=4)
     nbformat.validate(nb)
     code = [c for c in nb.cells if c.cell_type == "code"]
     assert code[0].metadata.get("tags") == ["parameters"], "the first code cell must be tagged 'parameters'"
     assert "FAST = False" in code[0].source
-    assert all(not c.outputs and c.execution_count is None for c in code), "stored outputs: clear them"
+    hint = " (run .venv/bin/python notebooks/make_notebooks.py)"
+    assert [c.execution_count for c in code] == list(range(1, len(code) + 1)), "not run top to bottom in one go" + hint
+    assert not [o for c in code for o in c.outputs if o.output_type == "error"], "stored with an error" + hint
+    pictures = [k for c in code for o in c.outputs for k in o.get("data", {}) if k.startswith("image/")]
+    assert pictures, "stored without a figure" + hint
 
 
 def test_notebooks_match_their_source(capsys):

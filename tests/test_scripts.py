@@ -1,4 +1,4 @@
-"""Every script under benchmarks/ and experiments/ still starts against the package as it is: its imports
+"""Every script under benchmarks/, experiments/ and docs/figures/ still starts against the package as it is: its imports
 resolve and its options parse (`--help`). What they measure is in their results files."""
 
 import subprocess
@@ -9,7 +9,7 @@ import pytest
 
 from icub_drake.config import REPO_ROOT
 
-SCRIPTS = sorted([*REPO_ROOT.glob("benchmarks/*.py"), *REPO_ROOT.glob("experiments/*/*.py")])
+SCRIPTS = sorted([*REPO_ROOT.glob("benchmarks/*.py"), *REPO_ROOT.glob("experiments/*/*.py"), *REPO_ROOT.glob("docs/figures/*.py")])
 
 
 def test_the_scripts_are_found():

@@ -71,7 +71,8 @@ def _size(n: int) -> str:
 
 def _pictures(folder) -> list:
     """(path, what it shows) of an episode folder's pictures and videos that exist."""
-    shown = [("episode.mp4", "the overview camera, H.264 video"), ("replay.html", "Meshcat replay, open in a browser")]
+    shown = [("episode.mp4", "the eye with its plan beside the overview, H.264 video"),
+             ("replay.html", "Meshcat replay with the dirt, open in a browser")]
     shown += [(p.name, f"look {p.stem.split('_')[1]} with the predicted frames and path")
               for p in sorted(folder.glob("pass_*.png"))]
     return [(folder / name, what) for name, what in shown if (folder / name).is_file()]
