@@ -106,6 +106,46 @@ class PlacementConfig:
 
 
 @dataclass
+class LightConfig:
+    """A light of the cameras' renderer: `type` "directional" (shining along `direction`) or "point" (at
+    `position`, m), both in `frame` ("world", the root frame, or "camera": x right, y down, z along the
+    optical axis, moving with each camera); `intensity` (1 = the default headlight's), `color` (r, g, b in [0, 1])."""
+
+    type: str = "directional"
+    frame: str = "world"
+    direction: list[float] = field(default_factory=lambda: [0.0, 0.0, -1.0])
+    position: list[float] = field(default_factory=lambda: [0.0, 0.0, 1.0])
+    intensity: float = 1.0
+    color: list[float] = field(default_factory=lambda: [1.0, 1.0, 1.0])
+
+
+@dataclass
+class DistractorConfig:
+    """An everyday object standing on the table, seen and not touched: `kind` (one of
+    `appearance.DISTRACTORS`), its centre `xy` on the table (m, root frame), its turn `yaw_deg`."""
+
+    kind: str = "cup"
+    xy: list[float] = field(default_factory=lambda: [-0.32, -0.06])
+    yaw_deg: float = 0.0
+
+
+@dataclass
+class AppearanceConfig:
+    """How the scene looks to the cameras; every default is the plain table of the paper.
+
+    `table_texture`: "" (the model's white), a built-in name (`appearance.TEXTURES`) or the path of an RGB
+    image, tiled over the table top in squares of `texture_size_m`; `table_color`: (r, g, b) in [0, 1] that
+    the top (or its texture) is multiplied by, empty for none; `lights`: the renderer's lights, empty for
+    its default headlight; `distractors`: objects on the table, outside where the arm reaches."""
+
+    table_texture: str = ""
+    texture_size_m: float = 0.2
+    table_color: list[float] = field(default_factory=list)
+    lights: list[LightConfig] = field(default_factory=list)
+    distractors: list[DistractorConfig] = field(default_factory=list)
+
+
+@dataclass
 class Scenario:
     """A station: the robot, its fixed pose, the scene and the contact model."""
 
@@ -124,6 +164,7 @@ class Scenario:
     # The tool is welded to r_hand_dh_frame as its URDF frame says, so it has a model and no placement.
     tool_model: str = "models/urdf/sponge_tool.urdf"
     lentil_model: str = "models/urdf/lentil.urdf"
+    appearance: AppearanceConfig = field(default_factory=AppearanceConfig)
 
     def model_path(self, relative: str) -> Path:
         path = Path(relative)
@@ -250,6 +291,9 @@ def validate(scenario: Scenario) -> Scenario:
                      ("tool_model", scenario.tool_model), ("lentil_model", scenario.lentil_model)):
         if not scenario.model_path(rel).is_file():
             raise ScenarioError(f"{key}: model file {rel!r} not found (looked in {scenario.model_path(rel)})")
+    from icub_drake.appearance import check_appearance
+
+    check_appearance(scenario)
     return scenario
 
 

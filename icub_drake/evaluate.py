@@ -62,6 +62,7 @@ class CampaignConfig:
     episode_timeout: float = 900.0
     retry_failed: bool = False
     task_per_look: bool = False  # a network's task from each look alone (default: from the episode's looks)
+    appearance: str = "plain"  # or "random" / families: each episode's scene drawn from its seed (appearance.episode_scene)
 
 
 @dataclass
@@ -154,6 +155,7 @@ def campaign_settings(config: CampaignConfig, table_z: float, scenario_yaml: str
     settings = {"passes": config.passes, "timing": {"name": config.timing, **timing_dict(config.timing)},
                 "scenario": {"name": config.scenario, "sha256": hashlib.sha256(scenario_yaml.encode()).hexdigest()},
                 "tpgmm": {"path": str(config.tpgmm), "sha256": sha256_file(config.tpgmm)}, "conditions": conditions}
+    settings["appearance"] = config.appearance
     if "sweep" in config.tasks:  # a seed's lentils depend on the layouts the sampler draws from
         from icub_drake.dirt.sampling import LENTIL_LAYOUTS
 
@@ -198,7 +200,8 @@ def plan_jobs(config: CampaignConfig, settings: dict) -> list[EpisodeJob]:
                 frames = settings["conditions"]["blind"]["frames"][task] if c == "blind" else None
                 jobs.append(EpisodeJob(task, c, seed, config.passes, str(config.tpgmm), config.scenario,
                                        config.timing, None if checkpoint is None else str(checkpoint),
-                                       None if frames is None else tuple(map(tuple, frames)), config.task_per_look))
+                                       None if frames is None else tuple(map(tuple, frames)), config.task_per_look,
+                                       config.appearance))
     return jobs
 
 
@@ -274,6 +277,8 @@ def _previous_campaign(out: Path, settings: dict) -> dict | None:
         recorded = previous.get("settings", {}).get("conditions", {}).get(network)
         if isinstance(recorded, dict) and "path" in recorded:
             recorded.setdefault("task", "per look")
+    if "settings" in previous:  # campaigns from before the key showed the scenario's own look
+        previous["settings"].setdefault("appearance", "plain")
     found = conflicts(previous.get("settings", {}), settings)
     if previous.get("format") != FORMAT or found:
         why = "; ".join(found) or f"format {previous.get('format')!r}, expected {FORMAT!r}"

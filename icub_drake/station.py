@@ -27,7 +27,7 @@ from pydrake.geometry import (
     MakeRenderEngineVtk,
     ProximityProperties,
     RenderCameraCore,
-    RenderEngineVtkParams,
+
     Role,
     RoleAssign,
 )
@@ -50,6 +50,7 @@ from pydrake.systems.primitives import (
 )
 from pydrake.systems.sensors import CameraInfo, RgbdSensor
 
+from icub_drake.appearance import add_appearance, renderer_params
 from icub_drake.config import Scenario
 from icub_drake.robot.eye_camera import required_margin, right_eye_pose
 from icub_drake.robot.icub import (
@@ -193,11 +194,11 @@ def look_at(eye: np.ndarray, target: np.ndarray) -> RigidTransform:
     return RigidTransform(RotationMatrix(np.column_stack([x, y, z])), eye)
 
 
-def _add_overview_camera(builder: DiagramBuilder, scene_graph, dirt, table_z: float):
+def _add_overview_camera(builder: DiagramBuilder, scene_graph, dirt, scenario: Scenario):
     """A colour camera that sees the whole scene (head included), for episode videos, with the table's ink
     drawn into it as into the eye's image (the same grid: it fades where the sponge wipes); returns the
     system whose ``rgb_image`` is the picture."""
-    scene_graph.AddRenderer(OVERVIEW_RENDERER, MakeRenderEngineVtk(RenderEngineVtkParams()))
+    scene_graph.AddRenderer(OVERVIEW_RENDERER, MakeRenderEngineVtk(renderer_params(scenario)))
     w, h = OVERVIEW_SIZE
     info = CameraInfo(w, h, np.deg2rad(50.0))
     core = RenderCameraCore(OVERVIEW_RENDERER, info, ClippingRange(0.05, 5.0), RigidTransform())
@@ -208,7 +209,7 @@ def _add_overview_camera(builder: DiagramBuilder, scene_graph, dirt, table_z: fl
                    DepthRenderCamera(core, DepthRange(0.05, 5.0))),
     )
     builder.Connect(scene_graph.get_query_output_port(), sensor.query_object_input_port())
-    ink = builder.AddNamedSystem("overview_ink_compositor", InkCompositor(info, X_WC, table_z))
+    ink = builder.AddNamedSystem("overview_ink_compositor", InkCompositor(info, X_WC, scenario.table.xyz[2]))
     builder.Connect(sensor.color_image_output_port(), ink.GetInputPort("rgb_image_rendered"))
     builder.Connect(sensor.depth_image_32F_output_port(), ink.GetInputPort("depth_image_rendered"))
     builder.Connect(dirt.GetOutputPort("ink"), ink.GetInputPort("ink"))
@@ -289,6 +290,7 @@ def build_station(scenario: Scenario, *, camera: bool = True, feedforward_input:
     scene_graph.set_name("scene_graph")
     robot = add_icub(plant, Parser(plant), scenario)
     _add_scene(plant, scene_graph, scenario, robot)
+    add_appearance(plant, scenario)
     filter_robot_self_collisions(plant, scene_graph, robot)
     lentil_bodies = _add_lentils(plant, scenario, lentils)
     plant.Finalize()
@@ -318,7 +320,7 @@ def build_station(scenario: Scenario, *, camera: bool = True, feedforward_input:
 
     X_WC = camera_pose(scenario)
     if camera:
-        scene_graph.AddRenderer(EYE_RENDERER, MakeRenderEngineVtk(RenderEngineVtkParams()))
+        scene_graph.AddRenderer(EYE_RENDERER, MakeRenderEngineVtk(renderer_params(scenario)))
         cam = _add_camera(builder, scene_graph, scenario, X_WC)
         builder.Connect(scene_graph.get_query_output_port(), cam.GetInputPort("query_object"))
         builder.Connect(dirt.GetOutputPort("ink"), cam.GetInputPort("ink"))
@@ -327,7 +329,7 @@ def build_station(scenario: Scenario, *, camera: bool = True, feedforward_input:
         builder.ExportOutput(cam.GetOutputPort("label_image"), "camera.label_image")
 
     if overview:
-        picture = _add_overview_camera(builder, scene_graph, dirt, scenario.table.xyz[2])
+        picture = _add_overview_camera(builder, scene_graph, dirt, scenario)
         builder.ExportOutput(picture.GetOutputPort("rgb_image"), "overview_camera.rgb_image")
 
     builder.ExportOutput(plant.get_state_output_port(), "plant.state")

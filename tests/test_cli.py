@@ -318,3 +318,16 @@ def test_demo_says_where_each_picture_and_video_of_an_episode_is(tmp_path):
     from icub_drake.commands.demo import _size
 
     assert (_size(45_000), _size(17_000_000)) == ("45 kB", "17.0 MB")
+
+
+def test_simulate_with_a_random_appearance_writes_the_drawn_scene(tmp_path, capsys):
+    import yaml
+
+    out = tmp_path / "run"
+    assert main(["simulate", "--task", "wipe", "--seed", "4", "--passes", "1", "--frames", "truth", "--appearance",
+                 "random", "--no-video", "--no-replay", "--no-progress", "--out", str(out)]) == 0
+    scene = yaml.safe_load((out / "scenario.yaml").read_text())
+    assert scene["appearance"]["lights"] and scene["fixed_joints_deg"]["neck_pitch"] != -35.0
+    assert json.loads((out / "metrics.json").read_text())["status"] == "complete"
+    assert main(["simulate", "--task", "wipe", "--appearance", "height", "--out", str(tmp_path / "x")]) == 2
+    assert "--appearance height: the table's height is not randomised yet" in capsys.readouterr().err

@@ -59,6 +59,7 @@ class EpisodeJob:
     checkpoint: str | None = None
     blind_frames: tuple[tuple[float, float, float], ...] | None = None
     task_per_look: bool = False
+    appearance: str = "plain"  # see appearance.episode_scene
 
     @property
     def key(self) -> tuple[str, str, int]:
@@ -76,7 +77,9 @@ def run_episode(job: EpisodeJob) -> dict:
         from icub_drake.dirt.sampling import sample_dirt
         from icub_drake.simulate import load_models, simulate_episode
 
-        scenario = load_scenario(job.scenario)
+        from icub_drake.appearance import episode_scene
+
+        scenario = episode_scene(load_scenario(job.scenario), job.appearance, job.seed)
         estimator, uses_dirt = make_estimator(job.condition, job.task, scenario, job.seed, job.checkpoint,
                                               fixed_frames=job.blind_frames, task_per_look=job.task_per_look)
         spec = sample_dirt(np.random.default_rng(job.seed), job.task)

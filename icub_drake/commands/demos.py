@@ -19,6 +19,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--workers", type=int, default=2, help="worker processes (default 2)")
     parser.add_argument("--scenario", default="default", help="scenario name (default: default)")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    parser.add_argument("--randomize", default="", metavar="FAMILIES",
+                        help="draw per demonstration, from documented ranges, the scene's look: comma-separated among "
+                             "texture, light, distractors, pose (the head), appearance (the first three), all "
+                             "(default: none, the plain table)")
     parser.add_argument("--fig4", type=Path, metavar="FILE", help="instead: export the dataset's 500/200 split as the "
                         "npz `icub-drake tpgmm-study --dataset` reads")
     parser.add_argument("--task", default="wipe", choices=("wipe", "sweep", "both"), help="task of the --fig4 export (default wipe)")
@@ -43,13 +47,17 @@ def run(args) -> int:
         raise ValueError(f"--workers {args.workers}: expected at least 1")
     if args.out.exists() and not args.out.is_dir():
         raise ValueError(f"--out {args.out}: is a file; expected a dataset folder (new, or one to complete)")
+    from icub_drake.appearance import parse_families
     from icub_drake.demonstrations.dataset import generate
 
+    families = parse_families(args.randomize) if args.randomize else ()
     start = time.perf_counter()
-    result = generate(args.out, args.count, args.seed, args.workers, args.scenario, progress=not args.no_progress)
+    result = generate(args.out, args.count, args.seed, args.workers, args.scenario, progress=not args.no_progress,
+                      randomize=families)
     wall = time.perf_counter() - start
     provenance = {
-        "command": f"icub-drake demos --count {args.count} --seed {args.seed} --out {args.out} --workers {args.workers}",
+        "command": f"icub-drake demos --count {args.count} --seed {args.seed} --out {args.out} --workers {args.workers}"
+                   + (f" --randomize {','.join(families)}" if families else ""),
         "created": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
         "machine": platform.platform(), "processor": platform.processor(), "python": platform.python_version(),
         "package_version": icub_drake.__version__, "wall_time_s": round(wall, 2), **result,

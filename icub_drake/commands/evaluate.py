@@ -42,6 +42,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--timing", choices=("default", "short"), default="default",
                         help="pass timing (default default); 'short' (5.7 s passes) is for smoke runs, not comparable figures")
     parser.add_argument("--scenario", default="default", help="scenario name or YAML path (default: default)")
+    parser.add_argument("--appearance", default="plain", metavar="plain|random|FAMILIES",
+                        help="each episode's look: the scenario's own (plain), or drawn from its seed: random (texture, "
+                             "light, distractors and the head's pose) or the families named (default: plain)")
     parser.add_argument("--episode-timeout", type=float, default=900.0,
                         help="seconds before a running episode is killed and recorded as failed (default 900)")
     parser.add_argument("--retry-failed", action="store_true",
@@ -64,6 +67,8 @@ def command_line(args) -> str:
         parts += ["--timing", args.timing]
     if args.scenario != "default":
         parts += ["--scenario", args.scenario]
+    if args.appearance != "plain":
+        parts += ["--appearance", args.appearance]
     parts += ["--workers", str(args.workers), "--out", args.out]
     return shlex.join(parts)
 
@@ -77,7 +82,11 @@ def run(args) -> int:
         passes=args.passes, workers=args.workers, ray=args.ray, checkpoint=args.ckpt or str(DEFAULT_CHECKPOINT),
         paper_checkpoint=args.paper_ckpt, tpgmm=args.tpgmm or str(DEFAULT_TPGMM), scenario=args.scenario,
         timing=args.timing, episode_timeout=args.episode_timeout, retry_failed=args.retry_failed,
-        task_per_look=args.task_per_look)
+        task_per_look=args.task_per_look, appearance=args.appearance)
+    if args.appearance != "plain":
+        from icub_drake.appearance import parse_families
+
+        parse_families("all" if args.appearance == "random" else args.appearance, "--appearance")  # before any work
     result = run_campaign(config, args.out, command=command_line(args), progress=not args.no_progress)
     print(f"{result.ran} episodes ran, {result.skipped} of {result.planned} were already in {args.out}/episodes.csv"
           + ("; interrupted" if result.interrupted else ""))

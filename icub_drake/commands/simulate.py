@@ -24,6 +24,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--task-per-look", action="store_true",
                         help="a network reads each look's task alone, as the paper does (default: the task under all the episode's looks so far)")
     parser.add_argument("--scenario", default="default", help="scenario name or YAML path (default: default)")
+    parser.add_argument("--appearance", default="plain", metavar="plain|random|FAMILIES",
+                        help="the scene's look: the scenario's own (plain), or drawn from --seed: random (texture, "
+                             "light, distractors and the head's pose) or the families named, comma-separated (default: plain)")
     parser.add_argument("--no-video", action="store_true", help="skip the overview video")
     parser.add_argument("--no-replay", action="store_true", help="skip the Meshcat replay")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -47,13 +50,14 @@ def check_out(out: Path, overwrite: bool) -> list[Path]:
 
 
 def run(args) -> int:
+    from icub_drake.appearance import episode_scene
     from icub_drake.config import load_scenario
     from icub_drake.dirt.sampling import episode_dirt
     from icub_drake.estimators import make_estimator
     from icub_drake.simulate import DEFAULT_CHECKPOINT, DEFAULT_TPGMM, load_models, simulate_episode
 
     earlier_run = check_out(Path(args.out), args.overwrite)
-    scenario = load_scenario(args.scenario)
+    scenario = episode_scene(load_scenario(args.scenario), args.appearance, args.seed)
     spec = episode_dirt(args.task, args.dirt, args.seed, name=f"--dirt {args.dirt}", task_name="--task")
     models = load_models(args.tpgmm or DEFAULT_TPGMM)
     estimator, uses_dirt = make_estimator(args.frames, args.task, scenario, args.seed, args.checkpoint or DEFAULT_CHECKPOINT,

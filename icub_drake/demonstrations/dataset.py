@@ -72,15 +72,17 @@ def _r(a, digits=6):
 
 
 class DemoMaker:
-    """Makes demos in one process: a Recorder and an EyeView, built once."""
+    """Makes demos in one process: a Recorder and an EyeView, built once; with `randomize` (families of
+    `appearance.randomize`) an EyeView per demo, of a scene drawn for it."""
 
-    def __init__(self, scenario):
+    def __init__(self, scenario, randomize: tuple[str, ...] = ()):
         from icub_drake.demonstrations.recording import Recorder
         from icub_drake.eye_view import EyeView
 
         self.scenario = scenario
+        self.randomize = tuple(randomize)
         self.recorder = Recorder(scenario)
-        self.view = EyeView(scenario)
+        self.view = None if self.randomize else EyeView(scenario)
 
     def make(self, out: Path, entry: dict, seed: int) -> dict:
         """Record and write demo `entry` into out/demos/<id>/; returns its summary."""
@@ -110,7 +112,18 @@ class DemoMaker:
         else:
             raise RuntimeError(f"demo {entry['id']}: no executable demonstration in {MAX_ATTEMPTS} attempts: {failures}")
         folder = out / "demos" / entry["id"]
-        image = self.view.render(spec)
+        scene = None
+        if self.randomize:
+            from icub_drake.appearance import randomize, scene_record
+            from icub_drake.eye_view import EyeView
+
+            # A stream of its own: demo i's dirt and trajectory are those of the plain data set's demo i.
+            scene = randomize(self.scenario, np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(entry["index"], 1))),
+                              self.randomize)
+            pool = sum(0 if part is None else len(part) for part in (spec.lentils, spec.binned))
+            image = EyeView(scene, lentil_pool=pool).render(spec)
+        else:
+            image = self.view.render(spec)
         write_png(folder / "image.png", image)
         save_npz(folder / "trajectory.npz", rec.arrays())
         save_dirt_spec(spec, folder / "dirt.json")
@@ -128,6 +141,8 @@ class DemoMaker:
                         for k, v in plan.params.items()},
             "files": {name: sha256_file(folder / name) for name in ("image.png", "trajectory.npz", "dirt.json")},
         }
+        if scene is not None:
+            record["scene"] = scene_record(scene, self.randomize)
         write_atomic(folder / "demo.json", json.dumps(record, indent=1) + "\n")
         return summary(record)
 
@@ -182,11 +197,14 @@ def is_done(folder: Path) -> bool:
 _WORKER: DemoMaker | None = None
 
 
-def _init_worker(scenario_name: str) -> None:
+RECYCLE_AFTER = 25  # randomised demos per worker process (see `generate`)
+
+
+def _init_worker(scenario_name: str, randomize: tuple[str, ...] = ()) -> None:
     global _WORKER
     from icub_drake.config import load_scenario
 
-    _WORKER = DemoMaker(load_scenario(scenario_name))
+    _WORKER = DemoMaker(load_scenario(scenario_name), randomize)
 
 
 def _work(job):
@@ -199,23 +217,27 @@ def manifest_bytes(meta: dict, entries: list[dict], summaries: dict) -> bytes:
     return (json.dumps(dict(meta, complete=all(d["done"] for d in demos), demos=demos), indent=1) + "\n").encode()
 
 
-def generate(out, count: int, seed: int, workers: int = 1, scenario_name: str = "default", progress: bool = True) -> dict:
-    """Write (or complete) the dataset in `out`; returns {'made', 'skipped', 'attempts'}."""
+def generate(out, count: int, seed: int, workers: int = 1, scenario_name: str = "default", progress: bool = True,
+             randomize: tuple[str, ...] = ()) -> dict:
+    """Write (or complete) the dataset in `out`; returns {'made', 'skipped', 'attempts'}. `randomize`: the
+    families of `appearance.randomize` drawn per demonstration (recorded in its demo.json as ``scene``)."""
     import multiprocessing as mp
 
     from tqdm import tqdm
 
     out = Path(out)
     entries = dataset_plan(count, seed)
-    meta = {"format": FORMAT, "seed": seed, "count": count, "scenario": scenario_name,
+    randomize = tuple(randomize)
+    meta = {"format": FORMAT, "seed": seed, "count": count, "scenario": scenario_name, **({"randomize": list(randomize)} if randomize else {}),
             "splits": {"train": sum(e["split"] == "train" for e in entries), "test": sum(e["split"] == "test" for e in entries),
                        "fit": sum(e["fig4"] == "fit" for e in entries), "val": sum(e["fig4"] == "val" for e in entries)}}
     old = out / "manifest.json"
     if old.exists():
         prev = json.loads(old.read_text())
-        if (prev.get("seed"), prev.get("count"), prev.get("scenario")) != (seed, count, scenario_name):
+        if (prev.get("seed"), prev.get("count"), prev.get("scenario"), prev.get("randomize", [])) != (seed, count, scenario_name, list(randomize)):
             raise ValueError(f"{out} holds a dataset with seed {prev.get('seed')}, count {prev.get('count')}, scenario "
-                             f"{prev.get('scenario')!r}; expected seed {seed}, count {count}, {scenario_name!r}: use another --out")
+                             f"{prev.get('scenario')!r}, randomize {prev.get('randomize', [])}; expected seed {seed}, count "
+                             f"{count}, {scenario_name!r}, randomize {list(randomize)}: use another --out")
     summaries = {}
     for e in entries:
         folder = out / "demos" / e["id"]
@@ -227,14 +249,18 @@ def generate(out, count: int, seed: int, workers: int = 1, scenario_name: str = 
     jobs = [(str(out), e, seed) for e in todo]
     bar = tqdm(total=count, initial=skipped, desc="demos", unit="demo", disable=not progress)
     try:
-        if workers <= 1:
-            _init_worker(scenario_name)
+        if workers <= 1 and not randomize:
+            _init_worker(scenario_name, randomize)
             results = map(_work, jobs)
             for s in results:
                 summaries[s["id"]] = s
                 bar.update()
         else:
-            with mp.get_context("spawn").Pool(workers, initializer=_init_worker, initargs=(scenario_name,)) as pool:
+            # A randomised demo builds a station of its own, and each build keeps ~35 MB that no collection
+            # frees (Drake's VTK renderer, measured): its worker is replaced every RECYCLE_AFTER demos.
+            recycle = RECYCLE_AFTER if randomize else None
+            with mp.get_context("spawn").Pool(max(workers, 1), initializer=_init_worker, initargs=(scenario_name, randomize),
+                                              maxtasksperchild=recycle) as pool:
                 for s in pool.imap_unordered(_work, jobs):
                     summaries[s["id"]] = s
                     bar.update()

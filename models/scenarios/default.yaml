@@ -86,3 +86,16 @@ bin:
   xyz: [-0.12, 0.18, -0.04]
 tool_model: models/urdf/sponge_tool.urdf
 lentil_model: models/urdf/lentil.urdf
+
+# How the scene looks to the cameras (icub_drake.appearance); everything below is the paper's plain table.
+# table_texture: "" (the model's white), wood, cloth, perlin, or the path of an RGB image (from the working
+# directory), tiled in squares of texture_size_m; table_color: (r, g, b) in [0, 1] multiplying the top;
+# lights: the renderer's lights (none: its headlight), e.g. {type: directional, frame: camera,
+# direction: [0.3, 0, 1], intensity: 1.2, color: [1, 0.9, 0.8]}; distractors: objects on the table where
+# the arm never goes, e.g. {kind: cup, xy: [-0.32, -0.08], yaw_deg: 0}. `--appearance random` draws them.
+appearance:
+  table_texture: ""
+  texture_size_m: 0.2
+  table_color: []
+  lights: []
+  distractors: []

@@ -108,3 +108,22 @@ def test_demos_stats_tabulates_the_data_set(tiny, capsys):
     out = capsys.readouterr().out
     assert "| demonstrations | 2 | 2 | 4 |" in out and "| initial |" in out
     assert main(["demos-stats", "--dataset", str(tiny / "nowhere")]) == 2
+
+
+def test_randomised_demos_keep_the_plain_ones_dirt_and_trajectory_and_record_their_scene(tiny, tmp_path, capsys):
+    r = tmp_path / "r"
+    assert main(["demos", "--count", "4", "--seed", "7", "--out", str(r), "--workers", "1", "--no-progress",
+                 "--randomize", "all"]) == 0
+    plain, randomised = load_dataset(tiny), load_dataset(r)
+    for a, b in zip(plain, randomised):
+        assert a["trajectory"] == b["trajectory"] and a["frames"] == b["frames"]
+        assert (a["folder"] / "dirt.json").read_bytes() == (b["folder"] / "dirt.json").read_bytes()
+        assert b["scene"]["families"] == ["texture", "light", "distractors", "pose"] and "scene" not in a
+        assert (a["folder"] / "image.png").read_bytes() != (b["folder"] / "image.png").read_bytes()
+    assert json.loads((r / "manifest.json").read_text())["randomize"] == ["texture", "light", "distractors", "pose"]
+    assert "--randomize texture,light,distractors,pose" in json.loads((r / "provenance.json").read_text())["command"]
+    # Resuming with other families is refused, naming both.
+    assert main(["demos", "--count", "4", "--seed", "7", "--out", str(r), "--no-progress", "--randomize", "light"]) == 2
+    assert "randomize ['texture', 'light', 'distractors', 'pose']; expected" in capsys.readouterr().err
+    assert main(["demos", "--count", "4", "--seed", "7", "--out", str(tmp_path / "x"), "--randomize", "height"]) == 2
+    assert "not randomised yet" in capsys.readouterr().err

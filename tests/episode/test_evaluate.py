@@ -508,3 +508,21 @@ def test_the_csv_is_read_with_its_own_header_when_asked(tmp_path):
     assert row["pass6"] == 0.9 and row["pass4"] is None
     with pytest.raises(results.ResultsError, match="expected"):
         results.read_episodes(path, results.columns(3))
+
+
+# --- appearance -----------------------------------------------------------------------------------------
+
+def test_a_campaign_with_random_appearance_draws_each_episodes_scene_and_refuses_a_plain_rerun(tmp_path, tiny, capsys):
+    out = tmp_path / "a"
+    config = dataclasses.replace(tiny, conditions=("truth",), episodes=1, appearance="texture,light")
+    result = run_campaign(config, out, progress=False)
+    assert (result.ran, result.interrupted) == (1, False)
+    assert json.loads((out / "campaign.json").read_text())["settings"]["appearance"] == "texture,light"
+    (row,) = results.read_episodes(out / "episodes.csv", results.columns(1))
+    assert row["status"] == "complete"
+    code = main(["evaluate", "--task", "wipe", "--episodes", "1", "--conditions", "truth", "--passes", "1",
+                 "--timing", "short", "--tpgmm", tiny.tpgmm, "--out", str(out)])
+    assert code == 2 and "appearance" in capsys.readouterr().err
+    assert main(["evaluate", "--task", "wipe", "--episodes", "1", "--conditions", "truth", "--appearance", "sky",
+                 "--out", str(tmp_path / "b")]) == 2
+    assert "--appearance 'sky': expected families among" in capsys.readouterr().err

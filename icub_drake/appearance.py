@@ -1,0 +1,359 @@
+"""What the cameras see beyond the paper's plain white table: table textures and colours, lights, objects
+standing on the table, and the draws of all of them (with the head's pose) that randomise a scene.
+
+The scenario's ``appearance`` (`config.AppearanceConfig`) says what to show; `add_appearance` puts it into
+a plant before it is finalised and `renderer_params` gives the cameras' renderer its lights. A texture is
+drawn on a visual-only quad 0.2 mm above the table top, with texture coordinates that repeat it every
+`texture_size_m`, so contact is untouched and the ink (drawn onto the rendered image where the depth says
+the table is) lies on whatever the table shows, as a marker on that surface. Distractors are visual-only
+too, so they must stand where the arm never goes (`check_appearance` refuses them elsewhere).
+
+`random_appearance` / `randomize` draw a scene from the ranges of `RANDOM_RANGES`, seeded.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+import hashlib
+from pathlib import Path
+
+import numpy as np
+
+from icub_drake.config import AppearanceConfig, DistractorConfig, LightConfig, Scenario, ScenarioError
+
+TEXTURES = ("wood", "cloth", "perlin")
+TEXTURE_PIXELS = 512
+# Kind: (shape, size in m, rgba). Cup: a cylinder (radius, height); pen: a cylinder lying along its yaw
+# (radius, length); book: a box (length, width, thickness). Colours far from the marker's red and the
+# lentils' brown, which the estimator and the clean check look for.
+DISTRACTORS = {
+    "cup": ("cylinder", (0.04, 0.09), (0.20, 0.35, 0.75, 1.0)),
+    "pen": ("cylinder", (0.005, 0.14), (0.10, 0.10, 0.12, 1.0)),
+    "book": ("box", (0.21, 0.15, 0.025), (0.15, 0.45, 0.30, 1.0)),
+}
+# Where a distractor may not stand (root frame, m): the dirt workspace, the arm's reach on the table and
+# the edge where sweeps slide, with a margin, and the bin's gap in front of the table.
+KEEP_OUT_X, KEEP_OUT_Y = (-0.31, 0.0), (-0.01, 0.33)
+# The ranges `random_appearance` and `randomize` draw from (documented in docs/system.md).
+RANDOM_RANGES = {
+    "texture": ("", *TEXTURES),
+    "texture_size_m": (0.1, 0.4),
+    "table_color_jitter": 0.1,  # each channel × U(1 − j, 1)
+    "light_tilt_deg": 45.0,  # the light's direction within this of the eye's optical axis
+    "light_intensity": (0.5, 1.5),
+    "light_kelvin": (3000.0, 7500.0),
+    "distractors": (0, 2),
+    "neck_deg": 3.0,  # neck pitch and yaw each ± this
+    "eye_tilt_deg": 2.0,
+}
+FAMILIES = ("texture", "light", "distractors", "pose")
+
+
+def _footprint(d: DistractorConfig) -> float:
+    """The radius (m) of the circle the distractor stands in."""
+    shape, size, _ = DISTRACTORS[d.kind]
+    return size[0] if d.kind == "cup" else float(np.hypot(*size[:2]) / 2 if shape == "box" else size[1] / 2)
+
+
+def check_appearance(scenario: Scenario) -> None:
+    """Raise ScenarioError naming the first bad ``appearance`` value and what was expected."""
+    a = scenario.appearance
+    if a.table_texture and a.table_texture not in TEXTURES and not Path(a.table_texture).is_file():
+        raise ScenarioError(f"appearance.table_texture: {a.table_texture!r} is neither a built-in texture "
+                            f"({', '.join(TEXTURES)}) nor an image file")
+    if not 0.01 <= a.texture_size_m <= 2.0:
+        raise ScenarioError(f"appearance.texture_size_m: {a.texture_size_m!r} is out of range; expected a tile size "
+                            f"in m in [0.01, 2]")
+    if a.table_color and (len(a.table_color) != 3 or not all(0.0 <= c <= 1.0 for c in a.table_color)):
+        raise ScenarioError(f"appearance.table_color: {a.table_color}; expected 3 values (r, g, b) in [0, 1], or none")
+    for i, light in enumerate(a.lights):
+        where = f"appearance.lights[{i}]"
+        if light.type not in ("directional", "point"):
+            raise ScenarioError(f"{where}.type: {light.type!r}; expected directional or point")
+        if light.frame not in ("world", "camera"):
+            raise ScenarioError(f"{where}.frame: {light.frame!r}; expected world or camera")
+        if len(light.direction) != 3 or not np.linalg.norm(light.direction) > 0:
+            raise ScenarioError(f"{where}.direction: {light.direction}; expected 3 values, not all zero")
+        if len(light.position) != 3:
+            raise ScenarioError(f"{where}.position: {light.position}; expected 3 values (m)")
+        if not 0.0 <= light.intensity <= 10.0:
+            raise ScenarioError(f"{where}.intensity: {light.intensity!r}; expected a value in [0, 10] (1: the default light)")
+        if len(light.color) != 3 or not all(0.0 <= c <= 1.0 for c in light.color):
+            raise ScenarioError(f"{where}.color: {light.color}; expected 3 values (r, g, b) in [0, 1]")
+    x_edge, _, _ = scenario.table.xyz
+    for i, d in enumerate(a.distractors):
+        where = f"appearance.distractors[{i}]"
+        if d.kind not in DISTRACTORS:
+            raise ScenarioError(f"{where}.kind: {d.kind!r}; expected one of {', '.join(DISTRACTORS)}")
+        if len(d.xy) != 2:
+            raise ScenarioError(f"{where}.xy: {d.xy}; expected 2 values (x, y in m)")
+        r, (x, y) = _footprint(d), d.xy
+        if not (x_edge - 0.70 + r <= x <= x_edge - r and -0.60 + r <= y <= 0.60 - r):
+            raise ScenarioError(f"{where}.xy: {d.xy} puts the {d.kind} (radius {r:.2f} m) off the table top "
+                                f"(x in [{x_edge - 0.70:.2f}, {x_edge:.2f}], y in [-0.60, 0.60])")
+        dx = max(KEEP_OUT_X[0] - x, 0.0, x - KEEP_OUT_X[1])
+        dy = max(KEEP_OUT_Y[0] - y, 0.0, y - KEEP_OUT_Y[1])
+        if np.hypot(dx, dy) < r:
+            raise ScenarioError(f"{where}.xy: {d.xy} puts the {d.kind} (radius {r:.2f} m) where the arm works "
+                                f"(x in [{KEEP_OUT_X[0]}, {KEEP_OUT_X[1]}], y in [{KEEP_OUT_Y[0]}, {KEEP_OUT_Y[1]}]); "
+                                f"it would stand in the sponge's way")
+
+
+# ---------------------------------------------------------------------------------------------- textures
+
+def perlin_noise(size: int, period: int, rng: np.random.Generator) -> np.ndarray:
+    """(size, size) float in about [-1, 1]: Perlin gradient noise on a `period` × `period` lattice that
+    wraps around, so the image tiles without a seam."""
+    angles = rng.uniform(0, 2 * np.pi, (period, period))
+    grad = np.stack([np.cos(angles), np.sin(angles)], -1)
+    u = np.arange(size) * period / size
+    x, y = np.meshgrid(u, u)
+    x0, y0 = np.floor(x).astype(int), np.floor(y).astype(int)
+    fx, fy = x - x0, y - y0
+
+    def corner(dx, dy):
+        g = grad[(y0 + dy) % period, (x0 + dx) % period]
+        return g[..., 0] * (fx - dx) + g[..., 1] * (fy - dy)
+
+    fade = lambda t: t * t * t * (t * (t * 6 - 15) + 10)  # noqa: E731
+    sx, sy = fade(fx), fade(fy)
+    top = corner(0, 0) * (1 - sx) + corner(1, 0) * sx
+    bottom = corner(0, 1) * (1 - sx) + corner(1, 1) * sx
+    return np.sqrt(2) * (top * (1 - sy) + bottom * sy)
+
+
+def fractal_noise(size: int, rng: np.random.Generator, base: int = 4, octaves: int = 5) -> np.ndarray:
+    """Octaves of `perlin_noise`, each twice as fine and half as strong; (size, size) in [0, 1]."""
+    total = sum(0.5 ** k * perlin_noise(size, base * 2 ** k, rng) for k in range(octaves))
+    return (total - total.min()) / max(np.ptp(total), 1e-9)
+
+
+def texture_image(texture: str, seed: int = 0) -> np.ndarray:
+    """The (TEXTURE_PIXELS, TEXTURE_PIXELS, 3) uint8 RGB image of a built-in texture (drawn from `seed`),
+    or the image file `texture` (any size, read as RGB)."""
+    if texture not in TEXTURES:
+        import cv2
+
+        image = cv2.imread(str(texture), cv2.IMREAD_COLOR)
+        if image is None:
+            raise ScenarioError(f"appearance.table_texture: {texture!r} cannot be read as an image")
+        return cv2.cvtColor(image, cv2.COLOR_BGR2RGB)
+    rng = np.random.default_rng(seed)
+    n = TEXTURE_PIXELS
+    if texture == "perlin":
+        noise = fractal_noise(n, rng, base=8, octaves=4)
+        light, dark = np.array([248, 246, 240]), np.array([170, 168, 172])
+        return (dark + noise[..., None] * (light - dark)).astype(np.uint8)
+    if texture == "wood":
+        warp = fractal_noise(n, rng, base=2, octaves=4)
+        grain = fractal_noise(n, rng, base=16, octaves=3)
+        y = np.arange(n)[:, None] / n
+        rings = 0.5 + 0.5 * np.sin(2 * np.pi * (8 * y + 1.5 * warp))  # boards' rings run along the image's x
+        t = np.clip(0.65 * rings + 0.35 * grain, 0, 1)[..., None]
+        light, dark = np.array([226, 196, 156]), np.array([170, 128, 86])  # a light oak
+        return (dark + t * (light - dark)).astype(np.uint8)
+    # cloth: a blue gingham, woven threads and a little unevenness
+    u = np.arange(n) / n
+    checks = 8
+    band = np.floor(u * checks * 2 + 0.5) % 2  # the tile's edge in the middle of a band: no seam where tiles meet
+    bx, by = band[None, :], band[:, None]
+    tone = (bx + by) / 2  # 0 white, 0.5 one band, 1 both bands
+    weave = 0.5 + 0.5 * np.sin(2 * np.pi * u * 160)[None, :] * np.sin(2 * np.pi * u * 160)[:, None]
+    white, blue = np.array([238, 240, 244]), np.array([70, 100, 170])
+    colour = white + tone[..., None] * (blue - white)
+    shade = 0.92 + 0.05 * weave[..., None] + 0.03 * fractal_noise(n, rng, base=8, octaves=2)[..., None]
+    return np.clip(colour * shade, 0, 255).astype(np.uint8)
+
+
+def _table_surface(scenario: Scenario) -> Path:
+    """An OBJ quad over the table top with the texture's repeat in its texture coordinates, and its PNG
+    beside it (same name), in the cache; both named by their content, so a run reuses them."""
+    from icub_drake.io import write_atomic
+    from icub_drake.robot.mesh_cache import default_cache_dir
+
+    a = scenario.appearance
+    image = texture_image(a.table_texture)
+    if a.table_color:
+        image = np.clip(image * np.asarray(a.table_color)[None, None, :], 0, 255).astype(np.uint8)
+    import cv2
+
+    ok, png = cv2.imencode(".png", cv2.cvtColor(image, cv2.COLOR_RGB2BGR))
+    assert ok
+    # The quad in the table body's frame (its model frame: the front edge's centre on the top surface).
+    lx, ly, lift = 0.70, 1.20, 0.0002
+    reps = (lx / a.texture_size_m, ly / a.texture_size_m)
+    obj = "\n".join([
+        f"v {-lx:.6f} {-ly / 2:.6f} {lift}", f"v 0 {-ly / 2:.6f} {lift}", f"v 0 {ly / 2:.6f} {lift}", f"v {-lx:.6f} {ly / 2:.6f} {lift}",
+        f"vt 0 0", f"vt {reps[0]:.6f} 0", f"vt {reps[0]:.6f} {reps[1]:.6f}", f"vt 0 {reps[1]:.6f}",
+        "vn 0 0 1", "f 1/1/1 2/2/1 3/3/1", "f 1/1/1 3/3/1 4/4/1", ""])
+    digest = hashlib.sha256(png.tobytes() + obj.encode()).hexdigest()[:16]
+    folder = default_cache_dir() / "textures"
+    folder.mkdir(parents=True, exist_ok=True)
+    mesh = folder / f"table_{digest}.obj"
+    if not mesh.with_suffix(".png").is_file():
+        write_atomic(mesh.with_suffix(".png"), png.tobytes())
+    if not mesh.is_file():
+        write_atomic(mesh, obj)
+    return mesh
+
+
+def add_appearance(plant, scenario: Scenario) -> None:
+    """Register the scenario's table texture or colour and its distractors as visual geometry (illustration
+    and perception) of the table body of the (not yet finalised) `plant`, whose table model is loaded."""
+    from pydrake.geometry import Box, Cylinder, GeometryInstance, IllustrationProperties, Mesh, PerceptionProperties, Rgba
+    from pydrake.math import RigidTransform, RollPitchYaw
+
+    a = scenario.appearance
+    table = plant.GetBodyByName("table_top")
+
+    def register(X_TG, shape, name, rgba, texture=None):
+        instance = GeometryInstance(X_TG, shape, name)
+        for props in (IllustrationProperties(), PerceptionProperties()):
+            props.AddProperty("phong", "diffuse", Rgba(*rgba))
+            if texture is not None and isinstance(props, PerceptionProperties):  # Meshcat draws no texture
+                props.AddProperty("phong", "diffuse_map", str(texture))
+            if isinstance(props, IllustrationProperties):
+                instance.set_illustration_properties(props)
+            else:
+                instance.set_perception_properties(props)
+        plant.RegisterVisualGeometry(table, instance)
+
+    if a.table_texture:
+        mesh = _table_surface(scenario)
+        register(RigidTransform(), Mesh(str(mesh)), "table_surface", (1.0, 1.0, 1.0, 1.0), mesh.with_suffix(".png"))
+    elif a.table_color:
+        # The model's white (0.96, 0.96, 0.94) times the colour.
+        register(RigidTransform([-0.35, 0.0, 0.0002]), Box(0.70, 1.20, 0.0004), "table_surface",
+                 (*(0.96 * np.asarray(a.table_color)), 1.0))
+    for i, d in enumerate(a.distractors):
+        _, size, rgba = DISTRACTORS[d.kind]
+        yaw = np.deg2rad(d.yaw_deg)
+        if d.kind == "cup":
+            shape, lift, rpy = Cylinder(size[0], size[1]), size[1] / 2, RollPitchYaw(0, 0, yaw)
+        elif d.kind == "pen":
+            shape, lift, rpy = Cylinder(size[0], size[1]), size[0], RollPitchYaw(0, np.pi / 2, yaw)
+        else:
+            shape, lift, rpy = Box(*size), size[2] / 2, RollPitchYaw(0, 0, yaw)
+        p_T = np.array([d.xy[0], d.xy[1], scenario.table.xyz[2] + lift]) - np.asarray(scenario.table.xyz)
+        register(RigidTransform(rpy, p_T), shape, f"distractor_{i}_{d.kind}", rgba)
+
+
+def renderer_params(scenario: Scenario):
+    """RenderEngineVtkParams with the scenario's lights (none given: VTK's default headlight)."""
+    from pydrake.geometry import LightParameter, RenderEngineVtkParams, Rgba
+
+    params = RenderEngineVtkParams()
+    lights = []
+    for light in scenario.appearance.lights:
+        direction = np.asarray(light.direction, float)
+        lights.append(LightParameter(type=light.type, color=Rgba(*light.color, 1.0), frame=light.frame,
+                                     intensity=light.intensity, direction=direction / np.linalg.norm(direction),
+                                     position=np.asarray(light.position, float)))
+    params.lights = lights
+    return params
+
+
+# ---------------------------------------------------------------------------------------------- draws
+
+def kelvin_rgb(kelvin: float) -> list[float]:
+    """The (r, g, b) in [0, 1] of a black body at `kelvin` (1000–40000 K), normalised to its largest channel
+    (Tanner Helland's fit of Mitchell Charity's table)."""
+    t = np.clip(kelvin, 1000.0, 40000.0) / 100.0
+    r = 255.0 if t <= 66 else 329.698727446 * (t - 60) ** -0.1332047592
+    g = 99.4708025861 * np.log(t) - 161.1195681661 if t <= 66 else 288.1221695283 * (t - 60) ** -0.0755148492
+    b = 255.0 if t >= 66 else (0.0 if t <= 19 else 138.5177312231 * np.log(t - 10) - 305.0447927307)
+    rgb = np.clip([r, g, b], 0, 255) / 255.0
+    return [float(c) for c in rgb / rgb.max()]
+
+
+def random_appearance(rng: np.random.Generator, families=("texture", "light", "distractors")) -> AppearanceConfig:
+    """An AppearanceConfig drawn from `RANDOM_RANGES` for the named families (the others left plain)."""
+    R = RANDOM_RANGES
+    a = AppearanceConfig()
+    if "texture" in families:
+        a.table_texture = str(rng.choice(R["texture"]))
+        a.texture_size_m = float(rng.uniform(*R["texture_size_m"]))
+        j = R["table_color_jitter"]
+        a.table_color = [float(c) for c in rng.uniform(1 - j, 1.0, 3)]
+    if "light" in families:
+        tilt, azimuth = np.deg2rad(rng.uniform(0, R["light_tilt_deg"])), rng.uniform(0, 2 * np.pi)
+        direction = [float(np.sin(tilt) * np.cos(azimuth)), float(np.sin(tilt) * np.sin(azimuth)), float(np.cos(tilt))]
+        a.lights = [LightConfig(type="directional", frame="camera", direction=direction,
+                                intensity=float(rng.uniform(*R["light_intensity"])),
+                                color=kelvin_rgb(float(rng.uniform(*R["light_kelvin"]))))]
+    if "distractors" in families:
+        for _ in range(int(rng.integers(R["distractors"][0], R["distractors"][1] + 1))):
+            kind = str(rng.choice(list(DISTRACTORS)))
+            for _attempt in range(100):
+                # The table's left part and its far end, both in the eye's view.
+                xy = [float(rng.uniform(-0.42, -0.18)), float(rng.uniform(-0.22, -0.04))] if rng.random() < 0.7 else \
+                     [float(rng.uniform(-0.46, -0.40)), float(rng.uniform(-0.05, 0.30))]
+                d = DistractorConfig(kind=kind, xy=xy, yaw_deg=float(rng.uniform(0, 180)))
+                try:
+                    check_appearance(dataclasses.replace(_plain(), appearance=AppearanceConfig(distractors=[*a.distractors, d])))
+                except ScenarioError:
+                    continue
+                a.distractors.append(d)
+                break
+    return a
+
+
+def scene_record(scene: Scenario, families) -> dict:
+    """What a randomised scene drew, as plain data: its families, appearance and the head's pose."""
+    return {"families": list(families), "appearance": dataclasses.asdict(scene.appearance),
+            "neck_pitch_deg": scene.fixed_joints_deg.get("neck_pitch", 0.0),
+            "neck_yaw_deg": scene.fixed_joints_deg.get("neck_yaw", 0.0), "eyes_tilt_deg": scene.camera.eyes_tilt_deg}
+
+
+def parse_families(text: str, flag: str = "--randomize") -> tuple[str, ...]:
+    """The families named in `text` (comma-separated; "appearance" is texture, light and distractors;
+    "all" every family), or ValueError naming the unknown one (and the option `flag` it came with)."""
+    names = []
+    for word in (w.strip() for w in text.split(",") if w.strip()):
+        if word == "all":
+            names += FAMILIES
+        elif word == "appearance":
+            names += ["texture", "light", "distractors"]
+        elif word in FAMILIES:
+            names.append(word)
+        elif word == "height":
+            raise ValueError(f"{flag} height: the table's height is not randomised yet; expected texture, light, "
+                             "distractors, pose, appearance or all")
+        else:
+            raise ValueError(f"{flag} {word!r}: expected families among {', '.join(FAMILIES)}, appearance or all")
+    if not names:
+        raise ValueError(f"{flag} {text!r}: expected at least one family ({', '.join(FAMILIES)}, appearance or all)")
+    return tuple(f for f in FAMILIES if f in names)
+
+
+def episode_scene(scenario: Scenario, appearance: str, seed: int) -> Scenario:
+    """The scenario of an episode: `scenario` itself for "plain"; else drawn from the episode's `seed` (a
+    stream of its own, so the dirt is that of the plain episode) for "random" (every family) or the
+    families named (see `parse_families`)."""
+    if appearance == "plain":
+        return scenario
+    families = parse_families("all" if appearance == "random" else appearance, "--appearance")
+    return randomize(scenario, np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(0xA99E,))), families)
+
+
+def _plain() -> Scenario:
+    return Scenario()
+
+
+def randomize(scenario: Scenario, rng: np.random.Generator, families=FAMILIES) -> Scenario:
+    """A copy of `scenario` with its appearance (texture, light, distractors) and the head's pose ("pose":
+    neck pitch and yaw, eye tilt) drawn from `RANDOM_RANGES`; `families` names which."""
+    unknown = sorted(set(families) - set(FAMILIES))
+    if unknown:
+        raise ValueError(f"randomize: {unknown[0]!r}; expected families among {', '.join(FAMILIES)}")
+    out = copy.deepcopy(scenario)
+    out.appearance = random_appearance(rng, families)
+    if "pose" in families:
+        R = RANDOM_RANGES
+        for joint in ("neck_pitch", "neck_yaw"):
+            out.fixed_joints_deg[joint] = scenario.fixed_joints_deg.get(joint, 0.0) + float(rng.uniform(-R["neck_deg"], R["neck_deg"]))
+        out.camera.eyes_tilt_deg = scenario.camera.eyes_tilt_deg + float(rng.uniform(-R["eye_tilt_deg"], R["eye_tilt_deg"]))
+    from icub_drake.config import validate
+
+    return validate(out)

@@ -1,0 +1,120 @@
+"""Scenario appearance (textures, colours, lights, distractors) and the draws that randomise a scene:
+checked like the rest of a scenario, rendered into the eye's image, seeded."""
+
+import copy
+import dataclasses
+
+import numpy as np
+import pytest
+
+from icub_drake.appearance import (DISTRACTORS, FAMILIES, RANDOM_RANGES, TEXTURES, episode_scene, kelvin_rgb,
+                                   parse_families, randomize, texture_image)
+from icub_drake.config import ScenarioError, scenario_from_dict, scenario_to_dict
+from icub_drake.dirt.spec import DirtSpec, Scribble
+
+
+def with_appearance(scenario, **appearance):
+    data = scenario_to_dict(scenario)
+    data["appearance"] = {**data["appearance"], **appearance}
+    return scenario_from_dict(data)
+
+
+@pytest.mark.parametrize("appearance, words", [
+    ({"table_texture": "marble"}, "neither a built-in texture"),
+    ({"texture_size_m": 0.0}, "appearance.texture_size_m: 0.0 is out of range"),
+    ({"table_color": [1.0, 0.5]}, "expected 3 values (r, g, b)"),
+    ({"lights": [{"type": "spot"}]}, "appearance.lights[0].type: 'spot'; expected directional or point"),
+    ({"lights": [{"intensity": 20.0}]}, "appearance.lights[0].intensity: 20.0"),
+    ({"lights": [{"direction": [0, 0, 0]}]}, "not all zero"),
+    ({"distractors": [{"kind": "vase"}]}, "appearance.distractors[0].kind: 'vase'; expected one of cup, pen, book"),
+    ({"distractors": [{"kind": "cup", "xy": [-0.22, 0.12]}]}, "where the arm works"),
+    ({"distractors": [{"kind": "book", "xy": [-0.30, -0.55]}]}, "off the table top"),
+    ({"shadows": True}, "unknown key appearance.'shadows'"),
+])
+def test_bad_appearance_is_refused_naming_the_value(scenario, appearance, words):
+    with pytest.raises(ScenarioError) as info:
+        with_appearance(scenario, **appearance)
+    assert words in str(info.value)
+
+
+@pytest.mark.parametrize("name", TEXTURES)
+def test_built_in_textures_tile_without_a_seam_and_repeat_with_their_seed(name):
+    image = texture_image(name, seed=3).astype(float)
+    assert image.shape == (512, 512, 3) and image.std() > 3
+    inner = np.abs(np.diff(image, axis=1)).mean()  # between neighbouring columns inside the image
+    seam = np.abs(image[:, 0] - image[:, -1]).mean()  # across the edge where two tiles meet
+    seam_y = np.abs(image[0] - image[-1]).mean()
+    assert seam < 3 * inner + 2 and seam_y < 3 * np.abs(np.diff(image, axis=0)).mean() + 2, (seam, seam_y, inner)
+    assert np.array_equal(texture_image(name, seed=3), texture_image(name, seed=3))
+
+
+def test_draws_repeat_with_their_seed_stay_in_their_ranges_and_keep_to_their_families(scenario):
+    a, b = randomize(scenario, np.random.default_rng(5)), randomize(scenario, np.random.default_rng(5))
+    assert scenario_to_dict(a) == scenario_to_dict(b)
+    for seed in range(30):
+        scene = randomize(scenario, np.random.default_rng(seed))
+        assert abs(scene.fixed_joints_deg["neck_pitch"] - scenario.fixed_joints_deg["neck_pitch"]) <= RANDOM_RANGES["neck_deg"]
+        assert abs(scene.camera.eyes_tilt_deg - scenario.camera.eyes_tilt_deg) <= RANDOM_RANGES["eye_tilt_deg"]
+        (light,) = scene.appearance.lights
+        assert 0.5 <= light.intensity <= 1.5 and np.degrees(np.arccos(light.direction[2])) <= 45 + 1e-9
+        assert len(scene.appearance.distractors) <= 2
+    only_light = randomize(scenario, np.random.default_rng(1), ("light",))
+    assert only_light.appearance.lights and not only_light.appearance.table_texture
+    assert only_light.fixed_joints_deg == scenario.fixed_joints_deg and not only_light.appearance.distractors
+    assert scenario.appearance == type(scenario.appearance)()  # the scenario itself untouched
+
+
+def test_families_and_the_episode_scene(scenario):
+    assert parse_families("appearance") == ("texture", "light", "distractors")
+    assert parse_families("pose,texture") == ("texture", "pose") and parse_families("all") == FAMILIES
+    for text, words in (("colour", "expected families among"), ("height", "not randomised yet"), (",", "at least one")):
+        with pytest.raises(ValueError, match=words):
+            parse_families(text)
+    assert episode_scene(scenario, "plain", 3) is scenario
+    assert scenario_to_dict(episode_scene(scenario, "random", 3)) == scenario_to_dict(episode_scene(scenario, "random", 3))
+    assert scenario_to_dict(episode_scene(scenario, "random", 3)) != scenario_to_dict(episode_scene(scenario, "random", 4))
+
+
+def test_warm_light_is_red_and_daylight_white():
+    warm, day = kelvin_rgb(3000), kelvin_rgb(6600)
+    assert warm[0] == 1.0 and warm[2] < 0.7 and min(day) > 0.95
+
+
+def red_pixels(rgb):
+    r, g, b = (rgb[..., i].astype(int) for i in range(3))
+    return int(((r > g + 60) & (r > b + 60)).sum())
+
+
+def eye(scenario, spec=None):
+    from icub_drake.eye_view import EyeView
+
+    return EyeView(scenario, lentil_pool=0).render(spec)
+
+
+def test_the_eye_sees_the_texture_the_distractors_and_the_ink_on_them(scenario, tmp_path):
+    import cv2
+
+    scribble = DirtSpec("wipe", scribble=Scribble((np.array([[-0.25, 0.08], [-0.22, 0.12], [-0.20, 0.18]]),), 0.006))
+    plain = eye(scenario).astype(int)
+    # A user's own picture (a check of 2 cm squares, blue and yellow), given by path.
+    check = ((np.indices((200, 200)).sum(0) // 20) % 2).astype(bool)
+    picture = np.where(check[..., None], [40, 200, 230], [200, 120, 40]).astype(np.uint8)  # BGR
+    cv2.imwrite(str(tmp_path / "check.png"), picture)
+    textured = with_appearance(scenario, table_texture=str(tmp_path / "check.png"), texture_size_m=0.04)
+    seen = eye(textured).astype(int)
+    table = plain.sum(-1) > 600  # the white top in the plain image
+    assert np.abs(seen - plain)[table].mean() > 40  # the top shows the picture
+    assert seen[table][:, 2].std() > 40  # both colours of the check
+    assert red_pixels(eye(textured, scribble)) > red_pixels(seen) + 100  # the marker shows on the picture
+    with_cup = with_appearance(scenario, distractors=[{"kind": "cup", "xy": [-0.32, -0.08]}])
+    assert np.abs(eye(with_cup).astype(int) - plain).sum(-1).astype(bool).sum() > 300
+    lit = with_appearance(scenario, lights=[{"type": "directional", "frame": "camera", "direction": [0, 0, 1],
+                                            "intensity": 0.5, "color": [1.0, 1.0, 1.0]}])
+    assert eye(lit)[table].mean() < plain[table].mean() - 20  # half the light: a darker table
+
+
+def test_scenario_yaml_round_trips_an_appearance(scenario):
+    scene = randomize(scenario, np.random.default_rng(2))
+    again = scenario_from_dict(copy.deepcopy(scenario_to_dict(scene)))
+    assert dataclasses.asdict(again) == dataclasses.asdict(scene)
+    assert set(DISTRACTORS) == {"cup", "pen", "book"}
