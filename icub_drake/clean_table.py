@@ -10,6 +10,10 @@ of its ink still shows (measured: tests/test_clean_table.py). That is far fainte
 can tell from the white table. (Stopping at 0.2 left a median 1 % of the ink in faint traces; stopping at
 0.06, 32 of 50 wipes skipped their last pass and one ended at 97.5 % with its whole scribble faded to a
 few per cent, which its second and third passes took to 99.2 %.)
+
+A table that is not plain white (a texture, a colour or coloured lights in the scenario's `appearance`)
+has chroma of its own. There the check compares the image with the robot's picture of its clean table,
+rendered once for the scenario: a pixel is dirt where a channel differs from it by more than `CHROMA`.
 """
 
 from __future__ import annotations
@@ -48,11 +52,20 @@ class CleanTableCheck:
         self.mask = np.zeros((c.height, c.width), np.uint8)
         cv2.fillPoly(self.mask, [pixels.reshape(-1, 1, 2)], 1)
         self.mask = self.mask.astype(bool)
+        a = scenario.appearance
+        self.reference = None  # the clean table's image, where the table is not white under white light
+        if a.table_texture or a.table_color or any(light.color != [1.0, 1.0, 1.0] for light in a.lights):
+            from icub_drake.eye_view import EyeView
+
+            self.reference = EyeView(scenario, lentil_pool=0).render(None).astype(np.int16)
 
     def dirt_pixels(self, image: np.ndarray) -> int:
         image = np.asarray(image)
         if image.shape != (*self.mask.shape, 3):
             raise ValueError(f"image has shape {image.shape}; expected {(*self.mask.shape, 3)} RGB")
+        if self.reference is not None:
+            differs = np.abs(image.astype(np.int16) - self.reference).max(axis=2) > CHROMA
+            return int(np.count_nonzero(differs & self.mask))
         chroma = image.max(axis=2).astype(np.int16) - image.min(axis=2).astype(np.int16)
         return int(np.count_nonzero((chroma > CHROMA) & self.mask))
 

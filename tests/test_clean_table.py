@@ -47,3 +47,17 @@ def test_lentils_in_the_bin_do_not_count(view, check):
 def test_an_image_of_the_wrong_shape_is_refused(check):
     with pytest.raises(ValueError, match=r"image has shape \(10, 10, 3\)"):
         check(np.zeros((10, 10, 3), np.uint8))
+
+
+@pytest.mark.parametrize("families", [("texture",), ("light",), ("texture", "light", "distractors", "pose")])
+def test_on_a_textured_or_coloured_table_a_clean_top_is_clean_and_one_lentil_is_not(scenario, families):
+    from icub_drake.appearance import randomize
+    from icub_drake.eye_view import EyeView
+
+    for seed in (0, 3):
+        scene = randomize(scenario, np.random.default_rng(seed), families)
+        check, view = CleanTableCheck(scene), EyeView(scene, lentil_pool=1)
+        assert check.reference is not None
+        assert check(view.render(None)), f"seed {seed}: a clean {scene.appearance.table_texture or 'plain'} table"
+        one = DirtSpec("sweep", lentils=np.array([[-0.22, 0.15]]))
+        assert not check(view.render(one)), f"seed {seed}: one lentil"
