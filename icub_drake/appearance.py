@@ -98,6 +98,10 @@ def check_appearance(scenario: Scenario) -> None:
             raise ScenarioError(f"{where}.xy: {d.xy} puts the {d.kind} (radius {r:.2f} m) where the arm works "
                                 f"(x in [{KEEP_OUT_X[0]}, {KEEP_OUT_X[1]}], y in [{KEEP_OUT_Y[0]}, {KEEP_OUT_Y[1]}]); "
                                 f"it would stand in the sponge's way")
+        for j, other in enumerate(a.distractors[:i]):
+            if np.hypot(x - other.xy[0], y - other.xy[1]) < r + _footprint(other):
+                raise ScenarioError(f"{where}.xy: {d.xy} puts the {d.kind} into the {other.kind} of "
+                                    f"appearance.distractors[{j}] at {other.xy}")
 
 
 # ---------------------------------------------------------------------------------------------- textures
@@ -267,9 +271,12 @@ def kelvin_rgb(kelvin: float) -> list[float]:
     return [float(c) for c in rgb / rgb.max()]
 
 
-def random_appearance(rng: np.random.Generator, families=("texture", "light", "distractors")) -> AppearanceConfig:
-    """An AppearanceConfig drawn from `RANDOM_RANGES` for the named families (the others left plain)."""
+def random_appearance(rng: np.random.Generator, families=("texture", "light", "distractors"),
+                      scenario: Scenario | None = None) -> AppearanceConfig:
+    """An AppearanceConfig drawn from `RANDOM_RANGES` for the named families (the others left plain), its
+    distractors placed where `check_appearance` allows them on `scenario`'s table (default: the default one)."""
     R = RANDOM_RANGES
+    scenario = Scenario() if scenario is None else scenario
     a = AppearanceConfig()
     if "texture" in families:
         a.table_texture = str(rng.choice(R["texture"]))
@@ -291,7 +298,7 @@ def random_appearance(rng: np.random.Generator, families=("texture", "light", "d
                      [float(rng.uniform(-0.46, -0.40)), float(rng.uniform(-0.05, 0.30))]
                 d = DistractorConfig(kind=kind, xy=xy, yaw_deg=float(rng.uniform(0, 180)))
                 try:
-                    check_appearance(dataclasses.replace(_plain(), appearance=AppearanceConfig(distractors=[*a.distractors, d])))
+                    check_appearance(dataclasses.replace(scenario, appearance=AppearanceConfig(distractors=[*a.distractors, d])))
                 except ScenarioError:
                     continue
                 a.distractors.append(d)
@@ -337,10 +344,6 @@ def episode_scene(scenario: Scenario, appearance: str, seed: int) -> Scenario:
     return randomize(scenario, np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(0xA99E,))), families)
 
 
-def _plain() -> Scenario:
-    return Scenario()
-
-
 def randomize(scenario: Scenario, rng: np.random.Generator, families=FAMILIES) -> Scenario:
     """A copy of `scenario` with its appearance (texture, light, distractors) and the head's pose ("pose":
     neck pitch and yaw, eye tilt) drawn from `RANDOM_RANGES`; `families` names which."""
@@ -348,7 +351,7 @@ def randomize(scenario: Scenario, rng: np.random.Generator, families=FAMILIES) -
     if unknown:
         raise ValueError(f"randomize: {unknown[0]!r}; expected families among {', '.join(FAMILIES)}")
     out = copy.deepcopy(scenario)
-    out.appearance = random_appearance(rng, families)
+    out.appearance = random_appearance(rng, families, scenario)
     if "pose" in families:
         R = RANDOM_RANGES
         for joint in ("neck_pitch", "neck_yaw"):

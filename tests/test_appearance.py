@@ -29,6 +29,8 @@ def with_appearance(scenario, **appearance):
     ({"distractors": [{"kind": "vase"}]}, "appearance.distractors[0].kind: 'vase'; expected one of cup, pen, book"),
     ({"distractors": [{"kind": "cup", "xy": [-0.22, 0.12]}]}, "where the arm works"),
     ({"distractors": [{"kind": "book", "xy": [-0.30, -0.55]}]}, "off the table top"),
+    ({"distractors": [{"kind": "cup", "xy": [-0.40, -0.10]}, {"kind": "pen", "xy": [-0.42, -0.12]}]},
+     "appearance.distractors[1].xy: [-0.42, -0.12] puts the pen into the cup"),
     ({"shadows": True}, "unknown key appearance.'shadows'"),
 ])
 def test_bad_appearance_is_refused_naming_the_value(scenario, appearance, words):
