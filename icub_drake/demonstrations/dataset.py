@@ -32,7 +32,10 @@ ARRAYS = {"times": 1, "X_hand": 7, "p_face": 3, "q": 7, "p_desired": 3, "phase":
 # Of the demos, this many start from a partly cleaned table (`dirt.partial`): the robot looks again before
 # passes 2 and 3 and must read what an earlier pass left.
 PARTLY_CLEANED = 0.3
-MAX_ATTEMPTS = 6  # per demo: plans tried (new dirt after every second failure)
+# Per demo: plans tried (new dirt after every second failure). A demo keeps its first success, so more
+# attempts change no demo that succeeded within fewer; with 6, demo 1944 of `--count 3000 --seed 0` failed
+# all (three draws of dirt the teacher could not execute).
+MAX_ATTEMPTS = 12
 SPEED_SCALES = (1.0, 0.7)
 
 
