@@ -3,8 +3,8 @@ standing on the table, and the draws of all of them (with the head's pose) that 
 
 The scenario's ``appearance`` (`config.AppearanceConfig`) says what to show; `add_appearance` puts it into
 a plant before it is finalised and `renderer_params` gives the cameras' renderer its lights. A texture is
-drawn on a visual-only quad 0.2 mm above the table top, with texture coordinates that repeat it every
-`texture_size_m`, so contact is untouched and the ink (drawn onto the rendered image where the depth says
+drawn on a visual-only quad 0.2 mm above the table top, repeated every `texture_size_m` in its image, so
+contact is untouched and the ink (drawn onto the rendered image where the depth says
 the table is) lies on whatever the table shows, as a marker on that surface. Distractors are visual-only
 too, so they must stand where the arm never goes (`check_appearance` refuses them elsewhere).
 
@@ -170,27 +170,35 @@ def texture_image(texture: str, seed: int = 0) -> np.ndarray:
     return np.clip(colour * shade, 0, 255).astype(np.uint8)
 
 
+# Texture pixels per metre of table: 1 per mm, finer than the eye resolves (a millimetre at the table's
+# near edge is ~0.4 of its pixels).
+TABLE_PIXELS_PER_M = 1000
+
+
 def _table_surface(scenario: Scenario) -> Path:
-    """An OBJ quad over the table top with the texture's repeat in its texture coordinates, and its PNG
-    beside it (same name), in the cache; both named by their content, so a run reuses them."""
+    """An OBJ quad over the table top and its PNG beside it (same name) in the cache, the texture repeated
+    every `texture_size_m` in the image itself (the renderer clamps texture coordinates beyond 0–1 to the
+    edge instead of repeating); both named by their content, so a run reuses them."""
+    import cv2
+
     from icub_drake.io import write_atomic
     from icub_drake.robot.mesh_cache import default_cache_dir
 
     a = scenario.appearance
-    image = texture_image(a.table_texture)
+    lx, ly, lift = 0.70, 1.20, 0.0002  # the top's size (m) and the quad's height above it
+    tile = max(2, round(a.texture_size_m * TABLE_PIXELS_PER_M))
+    one = cv2.resize(texture_image(a.table_texture), (tile, tile), interpolation=cv2.INTER_AREA)
+    h, w = round(lx * TABLE_PIXELS_PER_M), round(ly * TABLE_PIXELS_PER_M)  # image rows along x, columns along y
+    image = np.tile(one, (-(-h // tile), -(-w // tile), 1))[:h, :w]
     if a.table_color:
         image = np.clip(image * np.asarray(a.table_color)[None, None, :], 0, 255).astype(np.uint8)
-    import cv2
-
-    ok, png = cv2.imencode(".png", cv2.cvtColor(image, cv2.COLOR_RGB2BGR))
+    ok, png = cv2.imencode(".png", cv2.cvtColor(np.ascontiguousarray(image), cv2.COLOR_RGB2BGR))
     assert ok
-    # The quad in the table body's frame (its model frame: the front edge's centre on the top surface).
-    lx, ly, lift = 0.70, 1.20, 0.0002
-    reps = (lx / a.texture_size_m, ly / a.texture_size_m)
+    # The quad in the table body's frame (its model frame: the front edge's centre on the top surface);
+    # texture u along y, v along x (the image's first row at the front edge).
     obj = "\n".join([
         f"v {-lx:.6f} {-ly / 2:.6f} {lift}", f"v 0 {-ly / 2:.6f} {lift}", f"v 0 {ly / 2:.6f} {lift}", f"v {-lx:.6f} {ly / 2:.6f} {lift}",
-        f"vt 0 0", f"vt {reps[0]:.6f} 0", f"vt {reps[0]:.6f} {reps[1]:.6f}", f"vt 0 {reps[1]:.6f}",
-        "vn 0 0 1", "f 1/1/1 2/2/1 3/3/1", "f 1/1/1 3/3/1 4/4/1", ""])
+        "vt 0 0", "vt 0 1", "vt 1 1", "vt 1 0", "vn 0 0 1", "f 1/1/1 2/2/1 3/3/1", "f 1/1/1 3/3/1 4/4/1", ""])
     digest = hashlib.sha256(png.tobytes() + obj.encode()).hexdigest()[:16]
     folder = default_cache_dir() / "textures"
     folder.mkdir(parents=True, exist_ok=True)
