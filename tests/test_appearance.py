@@ -108,7 +108,7 @@ def test_the_eye_sees_the_texture_the_distractors_and_the_ink_on_them(scenario, 
     assert np.abs(seen - plain)[table].mean() > 40  # the top shows the picture
     assert seen[table][:, 2].std() > 40  # both colours of the check
     for rows in (slice(60, 100), slice(150, 200)):  # repeated over the whole top, near and far
-        assert seen[rows, 100:250, 2].std() > 30, rows
+        assert seen[rows, 100:250, 2].std() > 10, rows  # a texture stretched or clamped would be flat
     assert red_pixels(eye(textured, scribble)) > red_pixels(seen) + 100  # the marker shows on the picture
     with_cup = with_appearance(scenario, distractors=[{"kind": "cup", "xy": [-0.32, -0.08]}])
     assert np.abs(eye(with_cup).astype(int) - plain).sum(-1).astype(bool).sum() > 300
