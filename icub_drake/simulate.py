@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import datetime
 import json
+import math
 import platform
 import time
 from pathlib import Path
@@ -129,7 +130,7 @@ def video_frame(episode: Episode, context, scenario: Scenario) -> np.ndarray:
     eye = cv2.resize(eye, (round(eye.shape[1] * h / eye.shape[0]), h), interpolation=cv2.INTER_LINEAR)
     frame = np.ascontiguousarray(np.hstack([eye, overview]))
     t = context.get_time()
-    k = min(int(t // episode.timing.period) + 1, 99)
+    k = max(1, math.ceil(t / episode.timing.period - 1e-9))  # a pass's last frame still says that pass
     for text, x in ((f"right eye, pass {k}: frames and path", 8), (f"overview  t = {t:5.1f} s", eye.shape[1] + 8)):
         cv2.putText(frame, text, (x, 20), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (20, 20, 20), 1, cv2.LINE_AA)
     return frame
