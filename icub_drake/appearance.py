@@ -16,6 +16,7 @@ from __future__ import annotations
 import copy
 import dataclasses
 import hashlib
+import json
 from pathlib import Path
 
 import numpy as np
@@ -52,8 +53,12 @@ FAMILIES = ("texture", "light", "distractors", "pose")
 
 def _footprint(d: DistractorConfig) -> float:
     """The radius (m) of the circle the distractor stands in."""
-    shape, size, _ = DISTRACTORS[d.kind]
-    return size[0] if d.kind == "cup" else float(np.hypot(*size[:2]) / 2 if shape == "box" else size[1] / 2)
+    _, size, _ = DISTRACTORS[d.kind]
+    if d.kind == "cup":
+        return size[0]
+    if d.kind == "pen":
+        return size[1] / 2  # lying down: half its length
+    return float(np.hypot(size[0], size[1]) / 2)
 
 
 def check_appearance(scenario: Scenario) -> None:
@@ -175,16 +180,27 @@ def texture_image(texture: str, seed: int = 0) -> np.ndarray:
 TABLE_PIXELS_PER_M = 1000
 
 
+# Bump when the built-in textures or the quad change, so that surfaces cached before are made anew.
+SURFACE_FORMAT = 1
+
+
 def _table_surface(scenario: Scenario) -> Path:
     """An OBJ quad over the table top and its PNG beside it (same name) in the cache, the texture repeated
     every `texture_size_m` in the image itself (the renderer clamps texture coordinates beyond 0–1 to the
-    edge instead of repeating); both named by their content, so a run reuses them."""
+    edge instead of repeating). Both are named by what they are made from (the texture's name or its
+    file's sha256, the tile size, the colour), so a later station build finds them made."""
     import cv2
 
-    from icub_drake.io import write_atomic
+    from icub_drake.io import sha256_file, write_atomic
     from icub_drake.robot.mesh_cache import default_cache_dir
 
     a = scenario.appearance
+    source = a.table_texture if a.table_texture in TEXTURES else sha256_file(a.table_texture)
+    key = json.dumps([SURFACE_FORMAT, TABLE_PIXELS_PER_M, source, a.texture_size_m, a.table_color])
+    folder = default_cache_dir() / "textures"
+    mesh = folder / f"table_{hashlib.sha256(key.encode()).hexdigest()[:16]}.obj"
+    if mesh.is_file() and mesh.with_suffix(".png").is_file():
+        return mesh
     lx, ly, lift = 0.70, 1.20, 0.0002  # the top's size (m) and the quad's height above it
     tile = max(2, round(a.texture_size_m * TABLE_PIXELS_PER_M))
     one = cv2.resize(texture_image(a.table_texture), (tile, tile), interpolation=cv2.INTER_AREA)
@@ -199,14 +215,9 @@ def _table_surface(scenario: Scenario) -> Path:
     obj = "\n".join([
         f"v {-lx:.6f} {-ly / 2:.6f} {lift}", f"v 0 {-ly / 2:.6f} {lift}", f"v 0 {ly / 2:.6f} {lift}", f"v {-lx:.6f} {ly / 2:.6f} {lift}",
         "vt 0 0", "vt 0 1", "vt 1 1", "vt 1 0", "vn 0 0 1", "f 1/1/1 2/2/1 3/3/1", "f 1/1/1 3/3/1 4/4/1", ""])
-    digest = hashlib.sha256(png.tobytes() + obj.encode()).hexdigest()[:16]
-    folder = default_cache_dir() / "textures"
     folder.mkdir(parents=True, exist_ok=True)
-    mesh = folder / f"table_{digest}.obj"
-    if not mesh.with_suffix(".png").is_file():
-        write_atomic(mesh.with_suffix(".png"), png.tobytes())
-    if not mesh.is_file():
-        write_atomic(mesh, obj)
+    write_atomic(mesh.with_suffix(".png"), png.tobytes())  # the image first: the mesh says both are there
+    write_atomic(mesh, obj)
     return mesh
 
 
@@ -220,15 +231,14 @@ def add_appearance(plant, scenario: Scenario) -> None:
     table = plant.GetBodyByName("table_top")
 
     def register(X_TG, shape, name, rgba, texture=None):
-        instance = GeometryInstance(X_TG, shape, name)
-        for props in (IllustrationProperties(), PerceptionProperties()):
+        illustration, perception = IllustrationProperties(), PerceptionProperties()
+        for props in (illustration, perception):
             props.AddProperty("phong", "diffuse", Rgba(*rgba))
-            if texture is not None and isinstance(props, PerceptionProperties):  # Meshcat draws no texture
-                props.AddProperty("phong", "diffuse_map", str(texture))
-            if isinstance(props, IllustrationProperties):
-                instance.set_illustration_properties(props)
-            else:
-                instance.set_perception_properties(props)
+        if texture is not None:  # the cameras' renderer only: Meshcat draws no texture
+            perception.AddProperty("phong", "diffuse_map", str(texture))
+        instance = GeometryInstance(X_TG, shape, name)
+        instance.set_illustration_properties(illustration)
+        instance.set_perception_properties(perception)
         plant.RegisterVisualGeometry(table, instance)
 
     if a.table_texture:
@@ -247,8 +257,8 @@ def add_appearance(plant, scenario: Scenario) -> None:
             shape, lift, rpy = Cylinder(size[0], size[1]), size[0], RollPitchYaw(0, np.pi / 2, yaw)
         else:
             shape, lift, rpy = Box(*size), size[2] / 2, RollPitchYaw(0, 0, yaw)
-        p_T = np.array([d.xy[0], d.xy[1], scenario.table.xyz[2] + lift]) - np.asarray(scenario.table.xyz)
-        register(RigidTransform(rpy, p_T), shape, f"distractor_{i}_{d.kind}", rgba)
+        x_T, y_T, _ = scenario.table.xyz  # the table body's frame is on its top surface
+        register(RigidTransform(rpy, [d.xy[0] - x_T, d.xy[1] - y_T, lift]), shape, f"distractor_{i}_{d.kind}", rgba)
 
 
 def renderer_params(scenario: Scenario):
@@ -342,13 +352,20 @@ def parse_families(text: str, flag: str = "--randomize") -> tuple[str, ...]:
     return tuple(f for f in FAMILIES if f in names)
 
 
-def episode_scene(scenario: Scenario, appearance: str, seed: int) -> Scenario:
-    """The scenario of an episode: `scenario` itself for "plain"; else drawn from the episode's `seed` (a
-    stream of its own, so the dirt is that of the plain episode) for "random" (every family) or the
-    families named (see `parse_families`)."""
+def appearance_families(appearance: str) -> tuple[str, ...]:
+    """The families an ``--appearance`` value draws: none for "plain", every one for "random", else those
+    named (see `parse_families`)."""
     if appearance == "plain":
+        return ()
+    return parse_families("all" if appearance == "random" else appearance, "--appearance")
+
+
+def episode_scene(scenario: Scenario, appearance: str, seed: int) -> Scenario:
+    """The scenario of an episode: `scenario` itself for "plain"; else the `appearance_families` drawn from
+    the episode's `seed` (a stream of its own, so the dirt is that of the plain episode)."""
+    families = appearance_families(appearance)
+    if not families:
         return scenario
-    families = parse_families("all" if appearance == "random" else appearance, "--appearance")
     return randomize(scenario, np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(0xA99E,))), families)
 
 

@@ -154,8 +154,8 @@ def campaign_settings(config: CampaignConfig, table_z: float, scenario_yaml: str
             conditions[c] = {}
     settings = {"passes": config.passes, "timing": {"name": config.timing, **timing_dict(config.timing)},
                 "scenario": {"name": config.scenario, "sha256": hashlib.sha256(scenario_yaml.encode()).hexdigest()},
-                "tpgmm": {"path": str(config.tpgmm), "sha256": sha256_file(config.tpgmm)}, "conditions": conditions}
-    settings["appearance"] = config.appearance
+                "tpgmm": {"path": str(config.tpgmm), "sha256": sha256_file(config.tpgmm)}, "conditions": conditions,
+                "appearance": config.appearance}
     if "sweep" in config.tasks:  # a seed's lentils depend on the layouts the sampler draws from
         from icub_drake.dirt.sampling import LENTIL_LAYOUTS
 

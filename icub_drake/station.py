@@ -27,7 +27,6 @@ from pydrake.geometry import (
     MakeRenderEngineVtk,
     ProximityProperties,
     RenderCameraCore,
-
     Role,
     RoleAssign,
 )

@@ -651,7 +651,8 @@ def cells_only(nb: nbformat.NotebookNode) -> str:
 
 
 def execute(nb: nbformat.NotebookNode, workdir: Path, timeout_s: int = 1800) -> nbformat.NotebookNode:
-    """Run `nb` in place, in a kernel of this interpreter (whatever kernels the machine has), from `workdir`."""
+    """Run `nb` in place, in a kernel of this interpreter (whatever kernels the machine has), from `workdir`,
+    each cell within `timeout_s` (nbclient's CellExecutionError names a failing one)."""
     import json
     import tempfile
 

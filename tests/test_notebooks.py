@@ -11,19 +11,14 @@ from __future__ import annotations
 import importlib.util
 import json
 import re
-import sys
 from pathlib import Path
 
 import nbformat
 import pytest
-from jupyter_client.kernelspec import KernelSpecManager
-from jupyter_client.manager import KernelManager
-from nbclient import NotebookClient
 from nbclient.exceptions import CellExecutionError
 
 REPO = Path(__file__).resolve().parents[1]
 NOTEBOOKS = REPO / "notebooks"
-KERNEL = "icub-drake-tests"
 CELL_TIMEOUT_S = 600
 ANSI = re.compile(r"\x1b\[[0-9;]*[A-Za-z]")
 
@@ -43,29 +38,17 @@ def _generator():
     return module
 
 
-@pytest.fixture(scope="session")
-def kernel_dirs(tmp_path_factory) -> list[str]:
-    """A kernelspec that runs this interpreter (the .venv's), whatever kernels the machine has installed."""
-    root = tmp_path_factory.mktemp("kernels")
-    (root / KERNEL).mkdir()
-    spec = {"argv": [sys.executable, "-m", "ipykernel_launcher", "-f", "{connection_file}"],
-            "display_name": "icub_drake tests", "language": "python"}
-    (root / KERNEL / "kernel.json").write_text(json.dumps(spec))
-    return [str(root)]
-
-
-def execute(path: Path, parameters: dict, workdir: Path, kernel_dirs: list[str]) -> nbformat.NotebookNode:
-    """Run the notebook at `path` with `parameters` injected after its parameters cell; fail naming the cell."""
+def execute(path: Path, parameters: dict, workdir: Path) -> nbformat.NotebookNode:
+    """Run the notebook at `path` with `parameters` injected after its parameters cell, as
+    make_notebooks.py runs one; fail naming the cell."""
     nb = nbformat.read(path, as_version=4)
     (index,) = [i for i, c in enumerate(nb.cells) if "parameters" in c.metadata.get("tags", [])]
     source = "# Injected by tests/test_notebooks.py\n" + "\n".join(f"{k} = {v!r}" for k, v in parameters.items())
     injected = nbformat.v4.new_code_cell(source, id="injected-parameters")
     injected.metadata["tags"] = ["injected-parameters"]
     nb.cells.insert(index + 1, injected)
-    km = KernelManager(kernel_name=KERNEL, kernel_spec_manager=KernelSpecManager(kernel_dirs=kernel_dirs))
-    client = NotebookClient(nb, km=km, timeout=CELL_TIMEOUT_S, resources={"metadata": {"path": str(workdir)}})
     try:
-        client.execute()
+        _generator().execute(nb, workdir, CELL_TIMEOUT_S)
     except CellExecutionError as exc:
         failed = next((i for i, c in enumerate(nb.cells) if c.cell_type == "code"
                        and any(o.get("output_type") == "error" for o in c.get("outputs", []))), None)
@@ -74,10 +57,10 @@ def execute(path: Path, parameters: dict, workdir: Path, kernel_dirs: list[str])
     return nb
 
 
-def run_notebook(name: str, tmp_path: Path, kernel_dirs: list[str]) -> str:
+def run_notebook(name: str, tmp_path: Path) -> str:
     """Run notebooks/<name>.ipynb with its FAST_PARAMETERS; -> its printed text and Markdown, for checks."""
     parameters = {k: (v.replace("<tmp>", str(tmp_path)) if isinstance(v, str) else v) for k, v in FAST_PARAMETERS[name].items()}
-    nb = execute(NOTEBOOKS / f"{name}.ipynb", parameters, tmp_path, kernel_dirs)
+    nb = execute(NOTEBOOKS / f"{name}.ipynb", parameters, tmp_path)
     out = []
     for cell in nb.cells:
         for o in cell.get("outputs", []):
@@ -106,24 +89,24 @@ def test_notebooks_match_their_source(capsys):
     assert generator.main(["--check"]) == 0, capsys.readouterr().err + " (run .venv/bin/python notebooks/make_notebooks.py)"
 
 
-def test_01_episode_diagram(tmp_path, kernel_dirs):
-    text = run_notebook("01_episode_diagram", tmp_path, kernel_dirs)
+def test_01_episode_diagram(tmp_path):
+    text = run_notebook("01_episode_diagram", tmp_path)
     assert "`trajectory_source` | TpGmrTrajectorySource" in text and "mm from the target" in text
     assert (tmp_path / "out" / "episode.svg").exists() or "Graphviz 'dot' not found" in text
 
 
-def test_02_tp_gmm(tmp_path, kernel_dirs):
-    text = run_notebook("02_tp_gmm", tmp_path, kernel_dirs)
+def test_02_tp_gmm(tmp_path):
+    text = run_notebook("02_tp_gmm", tmp_path)
     assert "teacher plans" in text and "trajectory AME over all 6 validation demos" in text
 
 
-def test_03_perception(tmp_path, kernel_dirs):
-    text = run_notebook("03_perception", tmp_path, kernel_dirs)
+def test_03_perception(tmp_path):
+    text = run_notebook("03_perception", tmp_path)
     assert "generated 12 demonstrations" in text and "position AME (m)" in text
 
 
-def test_04_episode(tmp_path, kernel_dirs):
-    text = run_notebook("04_episode", tmp_path, kernel_dirs)
+def test_04_episode(tmp_path):
+    text = run_notebook("04_episode", tmp_path)
     run = tmp_path / "run"
     metrics = json.loads((run / "metrics.json").read_text())
     assert metrics["status"] == "complete" and len(metrics["passes"]) == 2
@@ -132,10 +115,10 @@ def test_04_episode(tmp_path, kernel_dirs):
     assert "status complete" in text
 
 
-def test_a_failing_cell_fails_the_test_with_its_traceback(tmp_path, kernel_dirs):
+def test_a_failing_cell_fails_the_test_with_its_traceback(tmp_path):
     nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell("X = 1", id="p"),
                                          nbformat.v4.new_code_cell("raise ValueError(f'bad X = {X}')", id="f")])
     nb.cells[0].metadata["tags"] = ["parameters"]
     nbformat.write(nb, tmp_path / "bad.ipynb")
     with pytest.raises(pytest.fail.Exception, match=r"(?s)bad.ipynb: cell 2 .*failed.*ValueError: bad X = 7"):
-        execute(tmp_path / "bad.ipynb", {"X": 7}, tmp_path, kernel_dirs)
+        execute(tmp_path / "bad.ipynb", {"X": 7}, tmp_path)

@@ -83,10 +83,9 @@ def run(args) -> int:
         paper_checkpoint=args.paper_ckpt, tpgmm=args.tpgmm or str(DEFAULT_TPGMM), scenario=args.scenario,
         timing=args.timing, episode_timeout=args.episode_timeout, retry_failed=args.retry_failed,
         task_per_look=args.task_per_look, appearance=args.appearance)
-    if args.appearance != "plain":
-        from icub_drake.appearance import parse_families
+    from icub_drake.appearance import appearance_families
 
-        parse_families("all" if args.appearance == "random" else args.appearance, "--appearance")  # before any work
+    appearance_families(args.appearance)  # a bad value refused before any work
     result = run_campaign(config, args.out, command=command_line(args), progress=not args.no_progress)
     print(f"{result.ran} episodes ran, {result.skipped} of {result.planned} were already in {args.out}/episodes.csv"
           + ("; interrupted" if result.interrupted else ""))

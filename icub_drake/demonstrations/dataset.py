@@ -253,7 +253,7 @@ def generate(out, count: int, seed: int, workers: int = 1, scenario_name: str = 
     bar = tqdm(total=count, initial=skipped, desc="demos", unit="demo", disable=not progress)
     try:
         if workers <= 1 and not randomize:
-            _init_worker(scenario_name, randomize)
+            _init_worker(scenario_name)
             results = map(_work, jobs)
             for s in results:
                 summaries[s["id"]] = s
