@@ -61,7 +61,7 @@ def _estimator(frames, task: str, scenario, seed: int, checkpoint, task_per_look
 
 def run_episode(task: str, *, seed: int = 0, dirt=None, frames="cnn", passes=3, scenario="default", out=None,
                 checkpoint=None, tpgmm=None, video: bool = True, replay: bool = True, overwrite: bool = False,
-                progress: bool = False, task_per_look: bool = False) -> EpisodeResult:
+                progress: bool = False, task_per_look: bool = False, appearance: str = "plain") -> EpisodeResult:
     """Simulate one cleaning episode: look, predict, execute, `passes` times (or "auto": until clean, at most 6).
 
     task: "wipe" or "sweep"; seed: the dirt's draw (when `dirt` is None) and the teacher's; dirt: a DirtSpec,
@@ -69,8 +69,11 @@ def run_episode(task: str, *, seed: int = 0, dirt=None, frames="cnn", passes=3, 
     image → (task, frames); scenario: a name in models/scenarios or a YAML path; out: a run folder to write (metrics.json,
     the looks, with `video` the overview video and with `replay` the Meshcat replay), refused if it holds an
     earlier run unless `overwrite`; checkpoint, tpgmm: other model files than the shipped ones; task_per_look:
-    a network reads each look's task alone (default: the task under all the episode's looks, `EpisodeTask`).
+    a network reads each look's task alone (default: the task under all the episode's looks, `EpisodeTask`);
+    appearance: "plain" (the scenario's own look), "random" or families such as "texture,light", drawn from
+    `seed` as `icub-drake simulate --appearance` draws them (the run folder's scenario.yaml records the draw).
     """
+    from icub_drake.appearance import episode_scene
     from icub_drake.commands.simulate import check_out
     from icub_drake.config import load_scenario
     from icub_drake.dirt.sampling import episode_dirt
@@ -78,7 +81,7 @@ def run_episode(task: str, *, seed: int = 0, dirt=None, frames="cnn", passes=3, 
 
     if task not in TASKS:
         raise ValueError(f"task = {task!r}; expected one of {', '.join(TASKS)}")
-    scenario = load_scenario(scenario)
+    scenario = episode_scene(load_scenario(scenario), appearance, seed)
     spec = episode_dirt(task, dirt, seed)
     out = None if out is None else Path(out)
     earlier = check_out(out, overwrite) if out is not None else []

@@ -14,7 +14,10 @@ differential-IK controller, the physics. Reward: the gain in the cleaned fractio
 lentils in the bin) over the pass. Terminated when the eye's image shows a clean table (the episodes'
 clean check, `clean_table.CleanTableCheck`) or the physics diverged (``info["status"]``); truncated after
 `max_passes` passes. ``reset(seed=S)`` draws the dirt as ``icub-drake simulate --task T --seed S`` does
-(with a fixed task); ``options={"dirt": spec}`` gives it instead (a DirtSpec, a dict or a path).
+(with a fixed task); ``options={"dirt": spec}`` gives it instead (a DirtSpec, a dict or a path). With
+``appearance="random"`` (or families such as ``"texture,light"``) each reset draws the table's look and the
+head's pose as ``--appearance`` does, from the reset's seed (or, without one, from the environment's
+generator); ``env.scenario`` is the episode's drawn scenario.
 
 A policy is any function image → action; `cnn_policy` wraps the shipped estimator as one.
 """
@@ -36,13 +39,15 @@ class CleanTableEnv(gym.Env):
 
     task: "wipe", "sweep", or "any" (each reset draws one); max_passes: the pass limit (the paper's 3);
     scenario: a scenario name or YAML path; tpgmm: TP-GMMs npz (default: the shipped ones); timing: a
-    `robot.pass_plan.PassTiming` (default: the episodes' own).
+    `robot.pass_plan.PassTiming` (default: the episodes' own); appearance: "plain" (the scenario's own
+    look), "random" or families (`appearance.FAMILIES`), drawn at each reset.
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 1}
 
     def __init__(self, task: str = "any", *, max_passes: int = 3, scenario="default", tpgmm=None, timing=None,
-                 render_mode: str | None = None):
+                 render_mode: str | None = None, appearance: str = "plain"):
+        from icub_drake.appearance import appearance_families
         from icub_drake.clean_table import CleanTableCheck
         from icub_drake.config import load_scenario
         from icub_drake.robot.pass_plan import PassTiming
@@ -55,7 +60,9 @@ class CleanTableEnv(gym.Env):
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode = {render_mode!r}; expected None or 'rgb_array'")
         self.task, self.max_passes, self.render_mode = task, int(max_passes), render_mode
-        self.scenario = load_scenario(scenario)
+        self._families = appearance_families(appearance)
+        self.appearance = appearance
+        self._base = self.scenario = load_scenario(scenario)
         self._models = load_models(DEFAULT_TPGMM if tpgmm is None else tpgmm)
         self._timing = PassTiming() if timing is None else timing
         self._clean = CleanTableCheck(self.scenario)
@@ -80,6 +87,8 @@ class CleanTableEnv(gym.Env):
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         from pydrake.systems.analysis import Simulator
 
+        from icub_drake.appearance import episode_scene
+        from icub_drake.clean_table import CleanTableCheck
         from icub_drake.dirt.sampling import as_dirt_spec, sample_dirt
         from icub_drake.episode import build_episode, watch_for_divergence
 
@@ -95,6 +104,10 @@ class CleanTableEnv(gym.Env):
         else:
             task = self.task if self.task != "any" else TASKS[int(self.np_random.integers(len(TASKS)))]
             spec = sample_dirt(self.np_random, task)
+        if self._families:  # the clean check compares with a picture of this scene's clean table
+            scene_seed = seed if seed is not None else int(self.np_random.integers(2**31))
+            self.scenario = episode_scene(self._base, self.appearance, scene_seed)
+            self._clean = CleanTableCheck(self.scenario)
         self._episode = build_episode(self.scenario, spec, self._look, self._models, uses_dirt=False,
                                       timing=self._timing, skip_clean=False)
         self._simulator = Simulator(self._episode.diagram, self._episode.context)

@@ -61,7 +61,7 @@ def build_episode(scenario: Scenario, spec: DirtSpec, estimator, models: dict, *
     """The episode diagram for the dirt `spec`.
 
     estimator: image → (task, frames (3, 3)) (with ``uses_dirt``: (image, remaining DirtSpec) → ...);
-    models: {"wipe": TP-GMM, "sweep": TP-GMM}; `overview` adds the overview camera (videos); `meshcat`
+    models: {"wipe": TP-GMM, "sweep": TP-GMM}; `overview` adds the video cameras (overview and close-up); `meshcat`
     a MeshcatVisualizer (replays); `skip_clean`: a look whose image shows nothing left to clean skips its
     pass (`CleanTableCheck`; off for an estimator that must not see the image, the blind baseline);
     `rest_lentils`: lock the lentils lying still away from the sponge between samples (`LentilRest`).
@@ -112,7 +112,8 @@ def build_episode(scenario: Scenario, spec: DirtSpec, estimator, models: dict, *
                  "right_arm.position_measured", "camera.rgb_image"):
         builder.ExportOutput(sub.GetOutputPort(name), name)
     if overview:
-        builder.ExportOutput(sub.GetOutputPort("overview_camera.rgb_image"), "overview_camera.rgb_image")
+        for name in ("overview_camera.rgb_image", "closeup_camera.rgb_image"):
+            builder.ExportOutput(sub.GetOutputPort(name), name)
     builder.ExportOutput(source.GetOutputPort("X_WE_desired"), "trajectory_source.X_WE_desired")
     builder.ExportOutput(source.GetOutputPort("planned_path"), "trajectory_source.planned_path")
     builder.ExportOutput(look.GetOutputPort("task_frames"), "frame_estimator.task_frames")

@@ -9,7 +9,8 @@ The run folder (every file written atomically):
   path drawn on it (the paper's Fig. 7), 2× upscaled; ``look_<k>.png`` — the same image as the estimator
   got it (320×240, nothing drawn), to probe an estimator with.
 - ``episode.mp4`` — 10 frames per simulated second, H.264 (with ``video``): the eye's image with the
-  frames and path it planned (Fig. 7 as a video) beside the overview camera, where the ink fades.
+  frames and path it planned (Fig. 7 as a video), the overview camera (the robot and the table) and the
+  close-up (the sponge on the workspace and the bin's inside); the ink fades in all three.
 - ``replay.html`` — a self-contained Meshcat replay (with ``replay``): the robot, the lentils, and the ink
   as patches that fade where the sponge wipes (`MeshcatInkVisualizer`).
 - ``scenario.yaml``, ``dirt.json`` — the resolved inputs.
@@ -119,20 +120,22 @@ def _pass_images(episode: Episode, context, scenario: Scenario) -> tuple[np.ndar
 
 
 def video_frame(episode: Episode, context, scenario: Scenario) -> np.ndarray:
-    """One frame of the episode video (360, 960, 3) uint8: on the left the right eye's image with the
-    latched frames and the planned path (scaled to the overview's height), on the right the overview
-    camera; captioned with the simulated time and the pass."""
+    """One frame of the episode video (360, 1440, 3) uint8: the right eye's image with the latched frames and
+    the planned path (scaled to the cameras' height), the overview camera and the close-up, side by side;
+    captioned with the simulated time and the pass."""
     import cv2
 
-    overview = np.asarray(episode.diagram.GetOutputPort("overview_camera.rgb_image").Eval(context).data[:, :, :3])
+    views = [np.asarray(episode.diagram.GetOutputPort(f"{name}_camera.rgb_image").Eval(context).data[:, :, :3])
+             for name in ("overview", "closeup")]
     _, eye = eye_with_plan(episode, context, scenario)
-    h = overview.shape[0]
+    h = views[0].shape[0]
     eye = cv2.resize(eye, (round(eye.shape[1] * h / eye.shape[0]), h), interpolation=cv2.INTER_LINEAR)
-    frame = np.ascontiguousarray(np.hstack([eye, overview]))
+    frame = np.ascontiguousarray(np.hstack([eye, *views]))
     t = context.get_time()
     k = max(1, math.ceil(t / episode.timing.period - 1e-9))  # a pass's last frame still says that pass
-    for text, x in ((f"right eye, pass {k}: frames and path", 8), (f"overview  t = {t:5.1f} s", eye.shape[1] + 8)):
-        cv2.putText(frame, text, (x, 20), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (20, 20, 20), 1, cv2.LINE_AA)
+    captions = (f"right eye, pass {k}: frames and path", f"overview  t = {t:5.1f} s", "close-up: workspace and bin")
+    for x, text in zip(np.cumsum([0, eye.shape[1], views[0].shape[1]]), captions):
+        cv2.putText(frame, text, (int(x) + 8, 20), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (20, 20, 20), 1, cv2.LINE_AA)
     return frame
 
 

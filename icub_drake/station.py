@@ -178,8 +178,15 @@ def _add_camera(builder: DiagramBuilder, scene_graph, scenario: Scenario, X_WC: 
 
 
 OVERVIEW_SIZE = (480, 360)
-# In front of the robot and to its right, above the table, looking at the workspace and the robot.
-OVERVIEW_EYE, OVERVIEW_TARGET = np.array([-0.70, 0.55, 0.60]), np.array([-0.20, 0.12, -0.03])
+# (eye, target) of the video's cameras, root frame (m). The overview: in front of the robot and to its
+# right, above the table, the whole robot and the table. The close-up: from the robot's left, low over
+# the gap, looking along it: the workspace large, the sponge on it, and down into the bin, whose 15 cm
+# deep, 6 cm wide inside is hidden from anywhere far from the gap's line (from over the table the near
+# wall hides its bottom); from the left, since the arm's home is raised on the right.
+VIDEO_VIEWS = {
+    "overview": (np.array([-0.70, 0.55, 0.60]), np.array([-0.20, 0.12, -0.03])),
+    "closeup": (np.array([-0.22, -0.30, 0.50]), np.array([-0.16, 0.14, -0.06])),
+}
 
 
 def look_at(eye: np.ndarray, target: np.ndarray) -> RigidTransform:
@@ -193,22 +200,21 @@ def look_at(eye: np.ndarray, target: np.ndarray) -> RigidTransform:
     return RigidTransform(RotationMatrix(np.column_stack([x, y, z])), eye)
 
 
-def _add_overview_camera(builder: DiagramBuilder, scene_graph, dirt, scenario: Scenario):
-    """A colour camera that sees the whole scene (head included), for episode videos, with the table's ink
-    drawn into it as into the eye's image (the same grid: it fades where the sponge wipes); returns the
-    system whose ``rgb_image`` is the picture."""
-    scene_graph.AddRenderer(OVERVIEW_RENDERER, MakeRenderEngineVtk(renderer_params(scenario)))
+def _add_video_camera(builder: DiagramBuilder, scene_graph, dirt, scenario: Scenario, name: str):
+    """A colour camera of `VIDEO_VIEWS[name]` for episode videos (the eye's hidden links drawn: it renders with
+    the overview renderer), with the table's ink drawn into it as into the eye's image (the same grid: it
+    fades where the sponge wipes); returns the system whose ``rgb_image`` is the picture."""
     w, h = OVERVIEW_SIZE
     info = CameraInfo(w, h, np.deg2rad(50.0))
     core = RenderCameraCore(OVERVIEW_RENDERER, info, ClippingRange(0.05, 5.0), RigidTransform())
-    X_WC = look_at(OVERVIEW_EYE, OVERVIEW_TARGET)
+    X_WC = look_at(*VIDEO_VIEWS[name])
     sensor = builder.AddNamedSystem(
-        "overview_camera",
+        f"{name}_camera",
         RgbdSensor(scene_graph.world_frame_id(), X_WC, ColorRenderCamera(core, False),
                    DepthRenderCamera(core, DepthRange(0.05, 5.0))),
     )
     builder.Connect(scene_graph.get_query_output_port(), sensor.query_object_input_port())
-    ink = builder.AddNamedSystem("overview_ink_compositor", InkCompositor(info, X_WC, scenario.table.xyz[2]))
+    ink = builder.AddNamedSystem(f"{name}_ink_compositor", InkCompositor(info, X_WC, scenario.table.xyz[2]))
     builder.Connect(sensor.color_image_output_port(), ink.GetInputPort("rgb_image_rendered"))
     builder.Connect(sensor.depth_image_32F_output_port(), ink.GetInputPort("depth_image_rendered"))
     builder.Connect(dirt.GetOutputPort("ink"), ink.GetInputPort("ink"))
@@ -275,7 +281,8 @@ def build_station(scenario: Scenario, *, camera: bool = True, feedforward_input:
 
     `lentils` free lentil bodies are added (parked out of view until `set_dirt` places them); with
     `camera=False` there is no right-eye camera (faster, for control and contact work); `overview` adds
-    a camera on the whole scene, exported as ``overview_camera.rgb_image``.
+    the video's cameras (`VIDEO_VIEWS`), exported as ``overview_camera.rgb_image`` (the whole scene) and
+    ``closeup_camera.rgb_image`` (the workspace and the bin).
     """
     builder = DiagramBuilder()
     c = scenario.contact
@@ -328,8 +335,10 @@ def build_station(scenario: Scenario, *, camera: bool = True, feedforward_input:
         builder.ExportOutput(cam.GetOutputPort("label_image"), "camera.label_image")
 
     if overview:
-        picture = _add_overview_camera(builder, scene_graph, dirt, scenario)
-        builder.ExportOutput(picture.GetOutputPort("rgb_image"), "overview_camera.rgb_image")
+        scene_graph.AddRenderer(OVERVIEW_RENDERER, MakeRenderEngineVtk(renderer_params(scenario)))
+        for name in VIDEO_VIEWS:
+            picture = _add_video_camera(builder, scene_graph, dirt, scenario, name)
+            builder.ExportOutput(picture.GetOutputPort("rgb_image"), f"{name}_camera.rgb_image")
 
     builder.ExportOutput(plant.get_state_output_port(), "plant.state")
     builder.ExportOutput(plant.get_contact_results_output_port(), "plant.contact_results")

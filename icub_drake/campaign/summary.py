@@ -147,7 +147,8 @@ def summary_markdown(summaries: list[dict], passes: int, command: str, note: str
 
 def cleaned_vs_pass_png(rows: list[dict], passes: int) -> bytes:
     """PNG: cleaned fraction vs pass, the median over complete episodes with its interquartile band, one
-    line per condition, one panel per task."""
+    line per condition (labelled with its seeds: rows may come from several campaigns), one panel per
+    task."""
     from matplotlib.figure import Figure  # no pyplot: no global backend state
 
     groups = _order(rows)
@@ -166,8 +167,9 @@ def cleaned_vs_pass_png(rows: list[dict], passes: int) -> bytes:
                 continue
             median, q25, q75 = (np.array([v[q] for v in s]) for q in ("median", "q25", "q75"))
             colour = f"C{conditions.index(condition)}"
+            seeds = [r["seed"] for r in complete]
             ax.errorbar(x, median, yerr=[median - q25, q75 - median], fmt="o-", color=colour, capsize=3,
-                        label=f"{condition} (n = {len(complete)})")
+                        label=f"{condition}, seeds {min(seeds)}–{max(seeds)} (n = {len(complete)})")
             ax.fill_between(x, q25, q75, color=colour, alpha=0.2, lw=0)
             lowest = min(lowest, float(q25.min()))
         threshold = SUCCESS_THRESHOLD[task]

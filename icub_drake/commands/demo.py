@@ -71,7 +71,7 @@ def _size(n: int) -> str:
 
 def _pictures(folder) -> list:
     """(path, what it shows) of an episode folder's pictures and videos that exist."""
-    shown = [("episode.mp4", "the eye with its plan beside the overview, H.264 video"),
+    shown = [("episode.mp4", "the eye with its plan, the overview and the close-up, H.264 video"),
              ("replay.html", "Meshcat replay with the dirt, open in a browser")]
     shown += [(p.name, f"look {p.stem.split('_')[1]} with the predicted frames and path")
               for p in sorted(folder.glob("pass_*.png"))]

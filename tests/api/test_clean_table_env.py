@@ -53,6 +53,19 @@ def test_a_reset_seed_draws_the_dirt_as_simulate_does():
     assert np.array_equal(env._episode.spec.lentils, expected)
 
 
+def test_a_random_appearance_is_drawn_from_the_reset_seed_as_simulate_draws_it():
+    from icub_drake.appearance import episode_scene
+    from icub_drake.config import load_scenario
+
+    env = icub_drake.CleanTableEnv(task="wipe", timing=SHORT, appearance="texture")
+    image, _ = env.reset(seed=0, options={"dirt": SCRIBBLE})
+    assert env.scenario == episode_scene(load_scenario("default"), "texture", 0)
+    assert env.scenario.appearance.table_texture == "wood"  # seed 0's draw
+    plain, _ = icub_drake.CleanTableEnv(task="wipe", timing=SHORT).reset(seed=0, options={"dirt": SCRIBBLE})
+    assert np.abs(image.astype(float) - plain).mean() > 10  # the wood is what the eye sees
+    assert not env._clean(image)  # and its clean check still sees the ink on it
+
+
 @pytest.mark.parametrize("action, message", [
     ({"task": 2, "frames": np.zeros((3, 3))}, r"action\['task'\] = 2"),
     ({"task": 0, "frames": np.zeros((2, 3))}, r"action\['frames'\] has shape \(2, 3\)"),
@@ -69,3 +82,5 @@ def test_bad_settings_are_refused():
         icub_drake.CleanTableEnv(task="mop")
     with pytest.raises(ValueError, match="max_passes = 0"):
         icub_drake.CleanTableEnv(max_passes=0)
+    with pytest.raises(ValueError, match="marble"):
+        icub_drake.CleanTableEnv(appearance="marble")

@@ -43,12 +43,25 @@ def test_any_callable_reads_the_image_and_the_run_folder_is_written_only_when_as
         icub_drake.run_episode("wipe", dirt=small_scribble(), frames=fixed_stroke, passes=1, out=out)
 
 
+def test_an_appearance_drawn_from_the_seed_is_what_the_eye_sees():
+    def look(appearance):
+        result = icub_drake.run_episode("wipe", dirt=small_scribble(), frames=lambda image: ("none", np.zeros((3, 3))),
+                                        passes=1, video=False, replay=False, appearance=appearance, seed=0)
+        return result.looks[0].astype(float)
+
+    plain, textured = look("plain"), look("texture")  # seed 0 draws the wood texture
+    table = plain.min(axis=2) > 200  # the plain top is near white; the drawn texture is not
+    assert table.mean() > 0.2
+    assert np.abs(textured - plain)[table].mean() > 20, np.abs(textured - plain)[table].mean()
+
+
 @pytest.mark.parametrize("kwargs, message", [
     ({"task": "mop"}, r"task = 'mop'; expected one of wipe, sweep"),
     ({"task": "wipe", "frames": "magic"}, r"frames = 'magic'; expected one of cnn, truth, blind, paper or a callable"),
     ({"task": "sweep", "dirt": small_scribble()}, r"dirt holds a 'wipe' spec but task is 'sweep'"),
     ({"task": "wipe", "dirt": 3}, r"dirt = 3; expected a DirtSpec, a dict"),
     ({"task": "wipe", "passes": 0}, r"passes = 0"),
+    ({"task": "wipe", "appearance": "marble"}, r"marble"),
 ])
 def test_bad_arguments_are_refused_with_what_was_expected(kwargs, message):
     task = kwargs.pop("task")

@@ -56,14 +56,15 @@ def test_a_short_wipe_episode_removes_ink_and_writes_a_complete_run(tmp_path, sc
     assert meta["codec"] == "h264" and meta["fps"] == 10.0, meta  # plays in browsers and notebooks
     frames = [np.frombuffer(f, np.uint8).reshape(meta["size"][1], meta["size"][0], 3) for f in reader]
     assert len(frames) == pytest.approx(10 * SHORT.period, abs=1.5) and frames[-1].std() > 10
-    assert meta["size"] == (960, 360)  # the eye with its plan (480 × 360) beside the overview (480 × 360)
+    assert meta["size"] == (1440, 360)  # the eye with its plan, the overview, the close-up: 480 × 360 each
 
-    def ink_pixels(rgb):  # the red marker on the grey table, as the overview camera shows it (the right half)
-        r, g, b = (rgb[:, 480:, i].astype(int) for i in range(3))
+    def ink_pixels(rgb, panel):  # the red marker on the grey table, as a video camera shows it
+        r, g, b = (rgb[:, 480 * panel:480 * (panel + 1), i].astype(int) for i in range(3))
         return int(((r > g + 40) & (r > b + 40)).sum())
 
-    first, last = ink_pixels(frames[0]), ink_pixels(frames[-1])
-    assert first > 20 and last < 0.8 * first, (first, last)  # the ink shows in the overview, and fades
+    for panel, least in ((1, 10), (2, 40)):  # the ink shows in the overview and larger in the close-up, and fades
+        first, last = ink_pixels(frames[0], panel), ink_pixels(frames[-1], panel)
+        assert first > least and last < 0.5 * first, (panel, first, last)
     eye = frames[len(frames) // 2][:, :480].astype(int)
     assert ((eye[..., 2] > 200) & (eye[..., 0] < 60) & (eye[..., 1] < 60)).sum() > 10  # the final frame's blue circle
     from meshcat_replay import animated_property, shown_at
