@@ -47,8 +47,14 @@ RANDOM_RANGES = {
     "distractors": (0, 2),
     "neck_deg": 3.0,  # neck pitch and yaw each ± this
     "eye_tilt_deg": 2.0,
+    # The table top (and the bin with it) moved by U(lo, hi) m. Not ±3 cm: on a table more than ~1 cm
+    # higher the elbow reaches its 106° limit before the sponge reaches the front edge (a sweep's stroke
+    # there lags by 2-3 cm; measured with the teacher's frames), so the arm cannot sweep it.
+    "table_dz_m": (-0.03, 0.01),
 }
-FAMILIES = ("texture", "light", "distractors", "pose")
+FAMILIES = ("texture", "light", "distractors", "pose", "height")
+# What `--appearance random` draws: the look and the head's pose (the table's height only when named).
+RANDOM = ("texture", "light", "distractors", "pose")
 
 
 def _footprint(d: DistractorConfig) -> float:
@@ -325,39 +331,41 @@ def random_appearance(rng: np.random.Generator, families=("texture", "light", "d
 
 
 def scene_record(scene: Scenario, families) -> dict:
-    """What a randomised scene drew, as plain data: its families, appearance and the head's pose."""
+    """What a randomised scene drew, as plain data: its families, appearance, the head's pose and the
+    table top's height."""
     return {"families": list(families), "appearance": dataclasses.asdict(scene.appearance),
             "neck_pitch_deg": scene.fixed_joints_deg.get("neck_pitch", 0.0),
-            "neck_yaw_deg": scene.fixed_joints_deg.get("neck_yaw", 0.0), "eyes_tilt_deg": scene.camera.eyes_tilt_deg}
+            "neck_yaw_deg": scene.fixed_joints_deg.get("neck_yaw", 0.0), "eyes_tilt_deg": scene.camera.eyes_tilt_deg,
+            "table_z_m": scene.table.xyz[2]}
 
 
 def parse_families(text: str, flag: str = "--randomize") -> tuple[str, ...]:
     """The families named in `text` (comma-separated; "appearance" is texture, light and distractors;
-    "all" every family), or ValueError naming the unknown one (and the option `flag` it came with)."""
+    "random" those and the head's pose; "all" every family), or ValueError naming the unknown one (and the
+    option `flag` it came with)."""
     names = []
     for word in (w.strip() for w in text.split(",") if w.strip()):
         if word == "all":
             names += FAMILIES
+        elif word == "random":
+            names += RANDOM
         elif word == "appearance":
             names += ["texture", "light", "distractors"]
         elif word in FAMILIES:
             names.append(word)
-        elif word == "height":
-            raise ValueError(f"{flag} height: the table's height is not randomised yet; expected texture, light, "
-                             "distractors, pose, appearance or all")
         else:
-            raise ValueError(f"{flag} {word!r}: expected families among {', '.join(FAMILIES)}, appearance or all")
+            raise ValueError(f"{flag} {word!r}: expected families among {', '.join(FAMILIES)}, appearance, random or all")
     if not names:
-        raise ValueError(f"{flag} {text!r}: expected at least one family ({', '.join(FAMILIES)}, appearance or all)")
+        raise ValueError(f"{flag} {text!r}: expected at least one family ({', '.join(FAMILIES)}, appearance, random or all)")
     return tuple(f for f in FAMILIES if f in names)
 
 
 def appearance_families(appearance: str) -> tuple[str, ...]:
-    """The families an ``--appearance`` value draws: none for "plain", every one for "random", else those
+    """The families an ``--appearance`` value draws: none for "plain", `RANDOM` for "random", else those
     named (see `parse_families`)."""
     if appearance == "plain":
         return ()
-    return parse_families("all" if appearance == "random" else appearance, "--appearance")
+    return parse_families(appearance, "--appearance")
 
 
 def episode_scene(scenario: Scenario, appearance: str, seed: int) -> Scenario:
@@ -369,9 +377,11 @@ def episode_scene(scenario: Scenario, appearance: str, seed: int) -> Scenario:
     return randomize(scenario, np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(0xA99E,))), families)
 
 
-def randomize(scenario: Scenario, rng: np.random.Generator, families=FAMILIES) -> Scenario:
-    """A copy of `scenario` with its appearance (texture, light, distractors) and the head's pose ("pose":
-    neck pitch and yaw, eye tilt) drawn from `RANDOM_RANGES`; `families` names which."""
+def randomize(scenario: Scenario, rng: np.random.Generator, families=RANDOM) -> Scenario:
+    """A copy of `scenario` with its appearance (texture, light, distractors), the head's pose ("pose":
+    neck pitch and yaw, eye tilt) and the table's height ("height": the top and the bin moved together;
+    the dirt, the frames and the paths lie on the table wherever it is) drawn from `RANDOM_RANGES`;
+    `families` names which."""
     unknown = sorted(set(families) - set(FAMILIES))
     if unknown:
         raise ValueError(f"randomize: {unknown[0]!r}; expected families among {', '.join(FAMILIES)}")
@@ -382,6 +392,10 @@ def randomize(scenario: Scenario, rng: np.random.Generator, families=FAMILIES) -
         for joint in ("neck_pitch", "neck_yaw"):
             out.fixed_joints_deg[joint] = scenario.fixed_joints_deg.get(joint, 0.0) + float(rng.uniform(-R["neck_deg"], R["neck_deg"]))
         out.camera.eyes_tilt_deg = scenario.camera.eyes_tilt_deg + float(rng.uniform(-R["eye_tilt_deg"], R["eye_tilt_deg"]))
+    if "height" in families:
+        dz = float(rng.uniform(*RANDOM_RANGES["table_dz_m"]))
+        out.table.xyz = [*scenario.table.xyz[:2], scenario.table.xyz[2] + dz]
+        out.bin.xyz = [*scenario.bin.xyz[:2], scenario.bin.xyz[2] + dz]
     from icub_drake.config import validate
 
     return validate(out)

@@ -46,6 +46,10 @@ RIGHT_ARM_JOINTS = (
 )
 
 
+# The table top's height (m, root frame) of the default scenario, where the shipped demonstrations were
+# made: the height their TP-GMMs' root frame knows (`TpGmrTrajectorySource`'s `demo_table_z`).
+DEFAULT_TABLE_Z = -0.03
+
 class ScenarioError(ValueError):
     """A scenario file or dict that does not describe a valid station."""
 
@@ -159,7 +163,7 @@ class Scenario:
     arm: ArmConfig = field(default_factory=ArmConfig)
     camera: CameraConfig = field(default_factory=CameraConfig)
     contact: ContactConfig = field(default_factory=ContactConfig)
-    table: PlacementConfig = field(default_factory=lambda: PlacementConfig("models/urdf/table.urdf", [-0.15, 0.0, -0.03]))
+    table: PlacementConfig = field(default_factory=lambda: PlacementConfig("models/urdf/table.urdf", [-0.15, 0.0, DEFAULT_TABLE_Z]))
     bin: PlacementConfig = field(default_factory=lambda: PlacementConfig("models/urdf/bin.urdf", [-0.12, 0.18, -0.04]))
     # The tool is welded to r_hand_dh_frame as its URDF frame says, so it has a model and no placement.
     tool_model: str = "models/urdf/sponge_tool.urdf"

@@ -69,12 +69,28 @@ def test_draws_repeat_with_their_seed_stay_in_their_ranges_and_keep_to_their_fam
 def test_families_and_the_episode_scene(scenario):
     assert parse_families("appearance") == ("texture", "light", "distractors")
     assert parse_families("pose,texture") == ("texture", "pose") and parse_families("all") == FAMILIES
-    for text, words in (("colour", "expected families among"), ("height", "not randomised yet"), (",", "at least one")):
+    assert parse_families("random") == ("texture", "light", "distractors", "pose") and "height" in FAMILIES
+    for text, words in (("colour", "expected families among"), ("heights", "expected families among"), (",", "at least one")):
         with pytest.raises(ValueError, match=words):
             parse_families(text)
     assert episode_scene(scenario, "plain", 3) is scenario
     assert scenario_to_dict(episode_scene(scenario, "random", 3)) == scenario_to_dict(episode_scene(scenario, "random", 3))
     assert scenario_to_dict(episode_scene(scenario, "random", 3)) != scenario_to_dict(episode_scene(scenario, "random", 4))
+
+
+def test_the_table_height_moves_the_top_and_the_bin_together_and_the_other_families_draw_as_before(scenario):
+    lo, hi = RANDOM_RANGES["table_dz_m"]
+    drops = []
+    for seed in range(30):
+        scene = randomize(scenario, np.random.default_rng(seed), ("pose", "height"))
+        dz = scene.table.xyz[2] - scenario.table.xyz[2]
+        assert lo <= dz <= hi and scene.bin.xyz[2] - scenario.bin.xyz[2] == pytest.approx(dz)
+        assert scene.table.xyz[:2] == scenario.table.xyz[:2] and scene.bin.xyz[:2] == scenario.bin.xyz[:2]
+        # The height is drawn after the rest: a seed's other draws are those without it.
+        assert scene.fixed_joints_deg == randomize(scenario, np.random.default_rng(seed), ("pose",)).fixed_joints_deg
+        drops.append(dz)
+    assert min(drops) < -0.02 and max(drops) > 0.0
+    assert randomize(scenario, np.random.default_rng(0), ("pose",)).table.xyz == scenario.table.xyz
 
 
 def test_warm_light_is_red_and_daylight_white():

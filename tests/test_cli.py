@@ -329,5 +329,5 @@ def test_simulate_with_a_random_appearance_writes_the_drawn_scene(tmp_path, caps
     scene = yaml.safe_load((out / "scenario.yaml").read_text())
     assert scene["appearance"]["lights"] and scene["fixed_joints_deg"]["neck_pitch"] != -35.0
     assert json.loads((out / "metrics.json").read_text())["status"] == "complete"
-    assert main(["simulate", "--task", "wipe", "--appearance", "height", "--out", str(tmp_path / "x")]) == 2
-    assert "--appearance height: the table's height is not randomised yet" in capsys.readouterr().err
+    assert main(["simulate", "--task", "wipe", "--appearance", "marble", "--out", str(tmp_path / "x")]) == 2
+    assert "--appearance 'marble': expected families among" in capsys.readouterr().err

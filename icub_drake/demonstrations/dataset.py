@@ -89,7 +89,7 @@ class DemoMaker:
 
     def make(self, out: Path, entry: dict, seed: int) -> dict:
         """Record and write demo `entry` into out/demos/<id>/; returns its summary."""
-        from icub_drake.demonstrations.recording import RecordingError, postprocess
+        from icub_drake.demonstrations.recording import Recorder, RecordingError, postprocess
         from icub_drake.demonstrations.teacher import Teacher
         from icub_drake.dirt.partial import partly_cleaned
         from icub_drake.dirt.sampling import sample_dirt
@@ -97,7 +97,16 @@ class DemoMaker:
 
         ss = np.random.SeedSequence(seed, spawn_key=(entry["index"],))  # = SeedSequence(seed).spawn(n)[index]
         rng = np.random.default_rng(ss)
-        z = self.recorder.table_z
+        scene, recorder = None, self.recorder
+        if self.randomize:
+            from icub_drake.appearance import randomize
+
+            # A stream of its own: demo i's dirt and trajectory are those of the plain data set's demo i.
+            scene = randomize(self.scenario, np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(entry["index"], 1))),
+                              self.randomize)
+            if scene.table.xyz != self.scenario.table.xyz:  # the teacher demonstrates on the table where it is
+                recorder = Recorder(scene)
+        z = recorder.table_z
         failures: list[str] = []
         for attempt in range(MAX_ATTEMPTS):
             if attempt % len(SPEED_SCALES) == 0:
@@ -107,7 +116,7 @@ class DemoMaker:
             scale = SPEED_SCALES[attempt % len(SPEED_SCALES)]
             try:
                 plan = Teacher(z, scale).plan(spec, rng)
-                rec = self.recorder.record(plan)
+                rec = recorder.record(plan)
                 X, poses = postprocess(rec, z)
                 break
             except (RecordingError, ValueError) as exc:
@@ -115,14 +124,9 @@ class DemoMaker:
         else:
             raise RuntimeError(f"demo {entry['id']}: no executable demonstration in {MAX_ATTEMPTS} attempts: {failures}")
         folder = out / "demos" / entry["id"]
-        scene = None
-        if self.randomize:
-            from icub_drake.appearance import randomize, scene_record
+        if scene is not None:
             from icub_drake.eye_view import EyeView
 
-            # A stream of its own: demo i's dirt and trajectory are those of the plain data set's demo i.
-            scene = randomize(self.scenario, np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(entry["index"], 1))),
-                              self.randomize)
             pool = sum(0 if part is None else len(part) for part in (spec.lentils, spec.binned))
             image = EyeView(scene, lentil_pool=pool).render(spec)
         else:
@@ -145,6 +149,8 @@ class DemoMaker:
             "files": {name: sha256_file(folder / name) for name in ("image.png", "trajectory.npz", "dirt.json")},
         }
         if scene is not None:
+            from icub_drake.appearance import scene_record
+
             record["scene"] = scene_record(scene, self.randomize)
         write_atomic(folder / "demo.json", json.dumps(record, indent=1) + "\n")
         return summary(record)

@@ -17,6 +17,7 @@ from pydrake.common.value import AbstractValue, Value
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
+from icub_drake.config import DEFAULT_TABLE_Z
 from icub_drake.reach import clip_to_contact
 from icub_drake.dirt.spec import Workspace
 from icub_drake.learning.postprocess import phase_time
@@ -68,20 +69,25 @@ class TpGmrTrajectorySource(LeafSystem):
 
     models: {"wipe": TaskParameterizedGMM, "sweep": ...} fitted on data [t, x, y, z] with frames root +
     3 poses; ik: p_W (3,) → arm angles (7,); q_home (7,); table_z; press_N: {"wipe": N, "sweep": N};
-    modulus: the sponge's; timing: a PassTiming; passes start every ``timing.period`` s from t = 0.
+    modulus: the sponge's; timing: a PassTiming; passes start every ``timing.period`` s from t = 0;
+    demo_table_z: the table height of the demonstrations the TP-GMMs were fitted on. Their root frame knows
+    that height, so on a table at another height the GMR would pull the path towards the old top (7.5 mm
+    above a table 3 cm lower): the path is reproduced for the frames at `demo_table_z` and moved with the
+    table, as a path on the table plane.
     Outputs: ``X_WE_desired`` RigidTransform, ``q_desired`` (7,), ``cartesian`` (1,), ``press_force``
     (1,) N, ``planned_path`` (600,) the (200, 3) contact path row-major.
     """
 
     def __init__(self, models: dict, ik, q_home, table_z: float, press_N: dict, modulus: float,
-                 timing: PassTiming = PassTiming(), method: str = "product-then-gmr"):
+                 timing: PassTiming = PassTiming(), method: str = "product-then-gmr",
+                 demo_table_z: float = DEFAULT_TABLE_Z):
         super().__init__()
         missing = sorted({"wipe", "sweep"} - set(models))
         if missing:
             raise ValueError(f"models lack a TP-GMM for task {missing[0]!r}; expected one for 'wipe' and 'sweep'")
         self._models, self._ik, self._q_home = models, ik, np.asarray(q_home, float)
         self._table_z, self._press, self._modulus = table_z, press_N, modulus
-        self._timing, self._method = timing, method
+        self._timing, self._method, self._demo_z = timing, method, float(demo_table_z)
         self._t = phase_time(N_PATH)
         self._frames = self.DeclareVectorInputPort("task_frames", BasicVector(TASK_FRAMES_SIZE))
         self._plan = self.DeclareCacheEntry(
@@ -107,8 +113,10 @@ class TpGmrTrajectorySource(LeafSystem):
 
     def path_for(self, task: str, frames: np.ndarray) -> np.ndarray:
         """The GMR path (200, 3) for frames (3, 3) rows (x, y, θ), before clipping."""
-        A, b = frames_to_tp(np.asarray(frames, float)[None], z=self._table_z)
+        A, b = frames_to_tp(np.asarray(frames, float)[None], z=self._demo_z)
         mean, _ = self._models[task].reproduce(self._t, A[0], b[0], method=self._method)
+        if self._table_z != self._demo_z:
+            mean[:, 2] += self._table_z - self._demo_z
         return mean
 
     def _calc_plan(self, context, value):

@@ -113,7 +113,7 @@ def test_demos_stats_tabulates_the_data_set(tiny, capsys):
 def test_randomised_demos_keep_the_plain_ones_dirt_and_trajectory_and_record_their_scene(tiny, tmp_path, capsys):
     r = tmp_path / "r"
     assert main(["demos", "--count", "4", "--seed", "7", "--out", str(r), "--workers", "1", "--no-progress",
-                 "--randomize", "all"]) == 0
+                 "--randomize", "random"]) == 0
     plain, randomised = load_dataset(tiny), load_dataset(r)
     for a, b in zip(plain, randomised):
         assert a["trajectory"] == b["trajectory"] and a["frames"] == b["frames"]
@@ -125,5 +125,21 @@ def test_randomised_demos_keep_the_plain_ones_dirt_and_trajectory_and_record_the
     # Resuming with other families is refused, naming both.
     assert main(["demos", "--count", "4", "--seed", "7", "--out", str(r), "--no-progress", "--randomize", "light"]) == 2
     assert "randomize ['texture', 'light', 'distractors', 'pose']; expected" in capsys.readouterr().err
-    assert main(["demos", "--count", "4", "--seed", "7", "--out", str(tmp_path / "x"), "--randomize", "height"]) == 2
-    assert "not randomised yet" in capsys.readouterr().err
+    assert main(["demos", "--count", "4", "--seed", "7", "--out", str(tmp_path / "x"), "--randomize", "heights"]) == 2
+    assert "--randomize 'heights': expected families among" in capsys.readouterr().err
+
+
+def test_a_demonstration_on_a_table_of_another_height_is_made_on_that_table(tiny, tmp_path):
+    r = tmp_path / "h"
+    assert main(["demos", "--count", "4", "--seed", "7", "--out", str(r), "--workers", "1", "--no-progress",
+                 "--randomize", "height"]) == 0
+    paired = 0
+    for a, b in zip(load_dataset(tiny), load_dataset(r)):
+        z = b["scene"]["table_z_m"]
+        if a["attempts"] == b["attempts"] == 1:  # else a failed attempt drew other dirt in one of them
+            assert z != -0.03 and a["teacher"] == b["teacher"]  # the same plan, made on the table where it stands
+            assert np.allclose(np.array(a["frames"])[:, :2], np.array(b["frames"])[:, :2], atol=2e-3)  # contact starts a little earlier or later
+            paired += 1
+        on_table = np.array(b["trajectory"])[:, 3]
+        assert abs(np.median(on_table) - z) < 0.003, (np.median(on_table), z)  # the sponge on that top
+    assert paired >= 2
