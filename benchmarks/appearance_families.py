@@ -4,10 +4,10 @@ split's position and angle AME and task accuracy, against the plain table's, for
     .venv/bin/python benchmarks/appearance_families.py [--count 200] [--seed 11] [--ckpt A.safetensors --ckpt B.safetensors]
         [--data runs/appearance_families] [--out benchmarks/appearance_families.md]
 
-For each family (plain, texture, light, distractors, pose, all) it generates `count` demonstrations with
-`icub-drake demos --seed SEED [--randomize FAMILY]` into `data` (kept, so a rerun with another checkpoint
-reuses them; one seed gives every family the same dirt and trajectories, so the families differ in their
-look alone), then scores each checkpoint with `icub-drake evaluate-estimator --split test` and writes the
+For each family (plain, texture, light, distractors, pose, height, all) it generates `count` demonstrations
+with `icub-drake demos --seed SEED [--randomize FAMILY]` into `data` (kept, so a rerun with another
+checkpoint reuses them; one seed gives every family the same dirt and plans, so the families differ in
+their look alone, and with the table's height in where the plan was made), then scores each checkpoint with `icub-drake evaluate-estimator --split test` and writes the
 table: each figure with its ratio to the plain table's (the target: within 1.25×).
 """
 
@@ -20,7 +20,7 @@ import platform
 import sys
 from pathlib import Path
 
-FAMILIES = ("plain", "texture", "light", "distractors", "pose", "all")
+FAMILIES = ("plain", "texture", "light", "distractors", "pose", "height", "all")
 
 
 def _cli(argv: list[str]) -> None:

@@ -69,11 +69,13 @@ class Shadow:
 
 
 def record_looks(seed: int, task: str, checkpoint: str | Path, out: str | Path | None, redraws: int = 8,
-                 scenario: str = "default", timing: str = "default", passes: int = 3) -> tuple[list[dict], str]:
-    """Run the `task` episode of `seed` (its sampled dirt) driven by the network of `checkpoint`, and
-    write its look files to `out` (None: none). Returns (one row per look: seed, look, n on the table,
+                 scenario: str = "default", timing: str = "default", passes: int = 3,
+                 appearance: str = "plain") -> tuple[list[dict], str]:
+    """Run the `task` episode of `seed` (its sampled dirt, on the scene `appearance.episode_scene` draws
+    for it) driven by the network of `checkpoint`, and write its look files to `out` (None: none). Returns (one row per look: seed, look, n on the table,
     task, plans, and against the teacher's first plan and the closest of its redraws pos_one, ang_one,
     pos_best, ang_best, and in_bin_after for sweeps; the episode's status)."""
+    from icub_drake.appearance import episode_scene
     from icub_drake.campaign.episode import TIMINGS
     from icub_drake.config import load_scenario
     from icub_drake.demonstrations.overlay import draw_overlay, table_to_pixels
@@ -83,7 +85,7 @@ def record_looks(seed: int, task: str, checkpoint: str | Path, out: str | Path |
 
     if redraws < 1:
         raise ValueError(f"redraws = {redraws}; expected at least 1")
-    scene = load_scenario(scenario)
+    scene = episode_scene(load_scenario(scenario), appearance, seed)
     reader, _ = make_estimator("cnn", task, scene, seed, checkpoint=checkpoint)
     shadow = Shadow(reader, scene.table.xyz[2], seed, redraws)
     spec = sample_dirt(np.random.default_rng(seed), task)

@@ -16,8 +16,13 @@ pytestmark = pytest.mark.skipif(not DEFAULT_CHECKPOINT.is_file(), reason="the sh
 def looks(tmp_path_factory):
     out = tmp_path_factory.mktemp("looks")
     assert main(["dagger-looks", "--task", "wipe", "--seeds", "3", "--timing", "short", "--redraws", "2",
-                 "--workers", "1", "--out", str(out)]) == 0
+                 "--workers", "1", "--appearance", "light", "--out", str(out)]) == 0
     return out
+
+
+def test_a_bad_appearance_is_refused_before_any_episode(tmp_path, capsys):
+    assert main(["dagger-looks", "--task", "wipe", "--seeds", "3", "--appearance", "marble", "--out", str(tmp_path)]) == 2
+    assert "--appearance 'marble'" in capsys.readouterr().err
 
 
 @pytest.fixture(scope="module")

@@ -19,6 +19,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="teacher plans per look: the first labels it, the closest scores it (default 8)")
     parser.add_argument("--timing", choices=("default", "short"), default="default",
                         help="pass timing (default default; short is for smoke runs)")
+    parser.add_argument("--appearance", default="plain", metavar="plain|random|FAMILIES",
+                        help="each episode's scene, drawn from its seed as `evaluate --appearance` draws it (default: plain)")
     parser.add_argument("--workers", type=int, default=2, help="episodes at once (default 2)")
     parser.add_argument("--out", required=True, help="folder for the look files (seed<S>_look<k>.json, _raw.png, .png)")
 
@@ -37,11 +39,15 @@ def run(args) -> int:
         raise ValueError(f"--redraws {args.redraws}, --workers {args.workers}: expected at least 1 each")
     if not args.seeds:
         raise ValueError("--seeds: expected at least one seed")
+    from icub_drake.appearance import appearance_families
+
+    appearance_families(args.appearance)  # a bad value refused before any episode
     Path(args.out).mkdir(parents=True, exist_ok=True)
     rows, failed = [], 0
     # Spawned, not forked: the parent may hold Drake's and torch's threads.
     with ProcessPoolExecutor(max_workers=args.workers, mp_context=multiprocessing.get_context("spawn")) as pool:
-        futures = [pool.submit(record_looks, s, args.task, checkpoint, args.out, args.redraws, timing=args.timing)
+        futures = [pool.submit(record_looks, s, args.task, checkpoint, args.out, args.redraws, timing=args.timing,
+                               appearance=args.appearance)
                    for s in args.seeds]
         for seed, future in zip(args.seeds, futures):
             try:

@@ -145,3 +145,18 @@ def test_nothing_to_clean_rests_at_home_for_the_whole_pass(source):
         assert system.GetOutputPort("press_force").Eval(context)[0] == 0.0
         np.testing.assert_allclose(system.GetOutputPort("q_desired").Eval(context), station.home_positions)
     assert np.isnan(system.GetOutputPort("planned_path").Eval(context)).all()  # no path
+
+
+def test_on_a_lower_table_the_path_lies_on_that_table_not_above_it(source, scenario):
+    """The TP-GMM's root frame knows the demonstrations' table height; the path follows the table."""
+    system, station = source
+    lower = TABLE_Z - 0.03
+    moved = TpGmrTrajectorySource(system._models, system._ik, station.home_positions, lower, {"wipe": 6.0, "sweep": 3.0},
+                                  scenario.contact.sponge_hydroelastic_modulus, demo_table_z=TABLE_Z)
+    here, there = system.path_for("wipe", FRAMES), moved.path_for("wipe", FRAMES)
+    np.testing.assert_allclose(there[:, :2], here[:, :2], atol=1e-12)
+    np.testing.assert_allclose(there[:, 2] - lower, here[:, 2] - TABLE_Z, atol=1e-12)
+    # Without the demonstrations' height the GMR pulls the path towards the old table top.
+    naive = TpGmrTrajectorySource(system._models, system._ik, station.home_positions, lower, {"wipe": 6.0, "sweep": 3.0},
+                                  scenario.contact.sponge_hydroelastic_modulus, demo_table_z=lower)
+    assert np.median(naive.path_for("wipe", FRAMES)[:, 2] - lower) > 0.004
