@@ -24,7 +24,7 @@ def run(args) -> int:
     import icub_drake
     from icub_drake.campaign import results
     from icub_drake.cli import CommandError
-    from icub_drake.evaluate import write_summary
+    from icub_drake.evaluate import column_passes, write_summary
 
     record_path, csv_path = args.folder / "campaign.json", args.folder / "episodes.csv"
     for path in (record_path, csv_path):
@@ -32,7 +32,7 @@ def run(args) -> int:
             raise CommandError(f"{path}: not found; expected a campaign folder written by `icub-drake evaluate`")
     try:
         record = json.loads(record_path.read_text())
-        passes, command = int(record["settings"]["passes"]), str(record["command"])
+        passes, command = int(column_passes(record["settings"]["passes"])), str(record["command"])  # "auto": the most
     except (json.JSONDecodeError, KeyError, TypeError, ValueError) as exc:
         raise CommandError(f"{record_path}: not a campaign record ({type(exc).__name__}: {exc}); "
                            f"expected settings.passes and command") from None

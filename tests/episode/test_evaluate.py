@@ -464,6 +464,12 @@ def test_summarise_rewrites_a_folders_summary_from_its_episodes(tmp_path, capsys
     assert "not a campaign record" in capsys.readouterr().err
     assert main(["summarise", str(tmp_path / "none")]) == 2
     assert "campaign.json: not found" in capsys.readouterr().err
+    auto = tmp_path / "auto"  # a --passes auto campaign's rows hold the most passes an episode may make
+    auto.mkdir()
+    for row in synthetic_rows():
+        results.append_row(auto / "episodes.csv", row, results.columns(6))
+    (auto / "campaign.json").write_text(json.dumps({"settings": {"passes": "auto"}, "command": "icub-drake evaluate …"}))
+    assert main(["summarise", str(auto)]) == 0 and "cleaned after pass 6" in (auto / "summary.md").read_text()
 
 
 @pytest.mark.slow
