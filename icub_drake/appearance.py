@@ -47,10 +47,11 @@ RANDOM_RANGES = {
     "distractors": (0, 2),
     "neck_deg": 3.0,  # neck pitch and yaw each ± this
     "eye_tilt_deg": 2.0,
-    # The table top (and the bin with it) moved by U(lo, hi) m. Not ±3 cm: on a table more than ~1 cm
-    # higher the elbow reaches its 106° limit before the sponge reaches the front edge (a sweep's stroke
-    # there lags by 2-3 cm; measured with the teacher's frames), so the arm cannot sweep it.
-    "table_dz_m": (-0.03, 0.01),
+    # The table top (and the bin with it) moved by U(lo, hi) m: lower only. On a higher table the arm
+    # cannot put the flat sponge where a sweep ends at the front edge on the right: at +1 cm the teacher
+    # finds no flat posture there, at +2 and +3 cm the elbow reaches its 106° limit and the stroke lags
+    # its set-point by 18 and 31 mm (measured with the teacher's frames, docs/system.md).
+    "table_dz_m": (-0.03, 0.0),
 }
 FAMILIES = ("texture", "light", "distractors", "pose", "height")
 # What `--appearance random` draws: the look and the head's pose (the table's height only when named).

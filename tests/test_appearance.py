@@ -89,7 +89,7 @@ def test_the_table_height_moves_the_top_and_the_bin_together_and_the_other_famil
         # The height is drawn after the rest: a seed's other draws are those without it.
         assert scene.fixed_joints_deg == randomize(scenario, np.random.default_rng(seed), ("pose",)).fixed_joints_deg
         drops.append(dz)
-    assert min(drops) < -0.02 and max(drops) > 0.0
+    assert min(drops) < -0.025 and max(drops) > -0.005
     assert randomize(scenario, np.random.default_rng(0), ("pose",)).table.xyz == scenario.table.xyz
 
 

@@ -45,7 +45,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--appearance", default="plain", metavar="plain|random|FAMILIES",
                         help="each episode's look: the scenario's own (plain), or drawn from its seed: random (texture, "
                              "light, distractors and the head's pose) or the families named, among texture, light, distractors, pose, "
-                             "height (the table's, −3…+1 cm), appearance, all (default: plain)")
+                             "height (the table's, 0–3 cm lower), appearance, all (default: plain)")
     parser.add_argument("--episode-timeout", type=float, default=900.0,
                         help="seconds before a running episode is killed and recorded as failed (default 900)")
     parser.add_argument("--retry-failed", action="store_true",
