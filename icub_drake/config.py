@@ -50,6 +50,7 @@ RIGHT_ARM_JOINTS = (
 # made: the height their TP-GMMs' root frame knows (`TpGmrTrajectorySource`'s `demo_table_z`).
 DEFAULT_TABLE_Z = -0.03
 
+
 class ScenarioError(ValueError):
     """A scenario file or dict that does not describe a valid station."""
 

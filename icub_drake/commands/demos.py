@@ -21,8 +21,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     parser.add_argument("--randomize", default="", metavar="FAMILIES",
                         help="draw per demonstration, from documented ranges, the scene's look: comma-separated among "
-                             "texture, light, distractors, pose (the head), height (the table's, 0–3 cm lower), appearance (the first "
-                             "three), random (the first four), all (default: none, the plain table)")
+                             "texture, light, distractors, pose (the head), height (the table's, 0–3 cm lower), "
+                             "appearance (the first three), random (the first four), all (default: none, the plain table)")
     parser.add_argument("--fig4", type=Path, metavar="FILE", help="instead: export the dataset's 500/200 split as the "
                         "npz `icub-drake tpgmm-study --dataset` reads")
     parser.add_argument("--task", default="wipe", choices=("wipe", "sweep", "both"), help="task of the --fig4 export (default wipe)")

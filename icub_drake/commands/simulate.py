@@ -26,7 +26,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--scenario", default="default", help="scenario name or YAML path (default: default)")
     parser.add_argument("--appearance", default="plain", metavar="plain|random|FAMILIES",
                         help="the scene's look: the scenario's own (plain), or drawn from --seed: random (texture, "
-                             "light, distractors and the head's pose) or the families named, comma-separated, among texture, light, distractors, pose, height (the table's, 0–3 cm lower), appearance, all (default: plain)")
+                             "light, distractors and the head's pose) or the families named, comma-separated, among "
+                             "texture, light, distractors, pose, height (the table's, 0–3 cm lower), appearance, all "
+                             "(default: plain)")
     parser.add_argument("--no-video", action="store_true", help="skip the overview video")
     parser.add_argument("--no-replay", action="store_true", help="skip the Meshcat replay")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")

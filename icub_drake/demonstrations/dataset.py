@@ -102,8 +102,8 @@ class DemoMaker:
             from icub_drake.appearance import randomize
 
             # A stream of its own: demo i's dirt and trajectory are those of the plain data set's demo i.
-            scene = randomize(self.scenario, np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(entry["index"], 1))),
-                              self.randomize)
+            scene_rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(entry["index"], 1)))
+            scene = randomize(self.scenario, scene_rng, self.randomize)
             if scene.table.xyz != self.scenario.table.xyz:  # the teacher demonstrates on the table where it is
                 recorder = Recorder(scene)
         z = recorder.table_z
