@@ -7,8 +7,8 @@ split's position and angle AME and task accuracy, against the plain table's, for
 For each family (plain, texture, light, distractors, pose, height, all) it generates `count` demonstrations
 with `icub-drake demos --seed SEED [--randomize FAMILY]` into `data` (kept, so a rerun with another
 checkpoint reuses them; one seed gives every family the same dirt and plans, so the families differ in
-their look alone, and with the table's height in where the plan was made), then scores each checkpoint with `icub-drake evaluate-estimator --split test` and writes the
-table: each figure with its ratio to the plain table's (the target: within 1.25×).
+their look alone, and with the table's height in where the plan was made), then scores each checkpoint
+with `icub-drake evaluate-estimator --split test` and writes the table: each figure with its ratio to the plain table's (the target: within 1.25×).
 """
 
 from __future__ import annotations

@@ -19,7 +19,7 @@ from icub_drake.dirt.spec import DirtSpec, DirtSpecError
 from icub_drake.lentil_rest import LentilRest
 from icub_drake.robot.ik import sponge_ik
 from icub_drake.robot.pass_plan import PassTiming
-from icub_drake.station import BIN_HALF_INSIDE, Station, build_station, set_dirt, sponge_face_frame
+from icub_drake.station import BIN_HALF_INSIDE, VIDEO_VIEWS, Station, build_station, set_dirt, sponge_face_frame
 from icub_drake.systems.diff_ik_controller import DiffIkController
 from icub_drake.systems.frame_estimator import NOTHING, FrameEstimator, unpack_task_frames
 from icub_drake.systems.meshcat_ink_visualizer import MeshcatInkVisualizer
@@ -112,8 +112,8 @@ def build_episode(scenario: Scenario, spec: DirtSpec, estimator, models: dict, *
                  "right_arm.position_measured", "camera.rgb_image"):
         builder.ExportOutput(sub.GetOutputPort(name), name)
     if overview:
-        for name in ("overview_camera.rgb_image", "closeup_camera.rgb_image"):
-            builder.ExportOutput(sub.GetOutputPort(name), name)
+        for view in VIDEO_VIEWS:
+            builder.ExportOutput(sub.GetOutputPort(f"{view}_camera.rgb_image"), f"{view}_camera.rgb_image")
     builder.ExportOutput(source.GetOutputPort("X_WE_desired"), "trajectory_source.X_WE_desired")
     builder.ExportOutput(source.GetOutputPort("planned_path"), "trajectory_source.planned_path")
     builder.ExportOutput(look.GetOutputPort("task_frames"), "frame_estimator.task_frames")

@@ -35,6 +35,7 @@ from icub_drake.config import DEFAULT_CHECKPOINT, DEFAULT_TPGMM, Scenario, scena
 from icub_drake.dirt.spec import DirtSpec, save_dirt_spec
 from icub_drake.episode import NOT_FINITE, Episode, build_episode, eye_image, run_pass, watch_for_divergence
 from icub_drake.io import write_atomic, write_png
+from icub_drake.station import VIDEO_VIEWS
 from icub_drake.systems.press_feedforward import SimulationDiverged
 from icub_drake.tasks import CLEANED_KEY
 
@@ -126,7 +127,7 @@ def video_frame(episode: Episode, context, scenario: Scenario) -> np.ndarray:
     import cv2
 
     views = [np.asarray(episode.diagram.GetOutputPort(f"{name}_camera.rgb_image").Eval(context).data[:, :, :3])
-             for name in ("overview", "closeup")]
+             for name in VIDEO_VIEWS]
     _, eye = eye_with_plan(episode, context, scenario)
     h = views[0].shape[0]
     eye = cv2.resize(eye, (round(eye.shape[1] * h / eye.shape[0]), h), interpolation=cv2.INTER_LINEAR)
@@ -134,8 +135,10 @@ def video_frame(episode: Episode, context, scenario: Scenario) -> np.ndarray:
     t = context.get_time()
     k = max(1, math.ceil(t / episode.timing.period - 1e-9))  # a pass's last frame still says that pass
     captions = (f"right eye, pass {k}: frames and path", f"overview  t = {t:5.1f} s", "close-up: workspace and bin")
-    for x, text in zip(np.cumsum([0, eye.shape[1], views[0].shape[1]]), captions):
-        cv2.putText(frame, text, (int(x) + 8, 20), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (20, 20, 20), 1, cv2.LINE_AA)
+    x = 0
+    for panel, text in zip([eye, *views], captions):  # the views in VIDEO_VIEWS' order: overview, close-up
+        cv2.putText(frame, text, (x + 8, 20), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (20, 20, 20), 1, cv2.LINE_AA)
+        x += panel.shape[1]
     return frame
 
 

@@ -5,8 +5,9 @@
 A campaign folder (`icub-drake evaluate --out FOLDER`) holds the conditions it was run with; the README's
 sweep conditions come from three campaigns on different seeds (the network's, the teacher's frames', the
 blind baseline's), so this draws the rows of all the folders given, each (task, condition) from exactly one
-folder (`FOLDER:truth,blind` takes only those conditions of FOLDER), each line labelled with its seeds. The panels are those of `cleaned_vs_pass.png` in a campaign
-folder: the median over complete episodes with its interquartile band, the success threshold dotted.
+folder (`FOLDER:truth,blind` takes only those conditions of FOLDER), each line labelled with its seeds.
+The panels are those of `cleaned_vs_pass.png` in a campaign folder: the median over complete episodes
+with its interquartile band, the success threshold dotted.
 """
 
 from __future__ import annotations

@@ -32,7 +32,7 @@ def run(args) -> int:
             raise CommandError(f"{path}: not found; expected a campaign folder written by `icub-drake evaluate`")
     try:
         record = json.loads(record_path.read_text())
-        passes, command = int(column_passes(record["settings"]["passes"])), str(record["command"])  # "auto": the most
+        passes, command = int(column_passes(record["settings"]["passes"])), str(record["command"])  # auto: its most
     except (json.JSONDecodeError, KeyError, TypeError, ValueError) as exc:
         raise CommandError(f"{record_path}: not a campaign record ({type(exc).__name__}: {exc}); "
                            f"expected settings.passes and command") from None

@@ -115,8 +115,7 @@ class TpGmrTrajectorySource(LeafSystem):
         """The GMR path (200, 3) for frames (3, 3) rows (x, y, θ), before clipping."""
         A, b = frames_to_tp(np.asarray(frames, float)[None], z=self._demo_z)
         mean, _ = self._models[task].reproduce(self._t, A[0], b[0], method=self._method)
-        if self._table_z != self._demo_z:
-            mean[:, 2] += self._table_z - self._demo_z
+        mean[:, 2] += self._table_z - self._demo_z  # adds exactly 0.0 on the demonstrations' own table
         return mean
 
     def _calc_plan(self, context, value):
