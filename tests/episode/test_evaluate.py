@@ -532,3 +532,27 @@ def test_a_campaign_with_random_appearance_draws_each_episodes_scene_and_refuses
     assert main(["evaluate", "--task", "wipe", "--episodes", "1", "--conditions", "truth", "--appearance", "sky",
                  "--out", str(tmp_path / "b")]) == 2
     assert "--appearance 'sky': expected families among" in capsys.readouterr().err
+
+
+def test_the_campaign_figure_takes_each_condition_from_one_folder_and_names_a_clash(tmp_path):
+    import importlib.util
+
+    from icub_drake.config import REPO_ROOT
+
+    spec = importlib.util.spec_from_file_location("figure", REPO_ROOT / "docs" / "figures" / "make_campaign_figure.py")
+    figure = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(figure)
+    a, b = tmp_path / "a", tmp_path / "b"
+    for folder in (a, b):
+        folder.mkdir()
+        for row in synthetic_rows():
+            results.append_row(folder / "episodes.csv", row, results.columns(3))
+    with pytest.raises(SystemExit, match="sweep / blind is in both .* and .*b; expected each task and condition in one folder"):
+        figure.campaign_rows([str(a), str(b)])
+    with pytest.raises(SystemExit, match="no cnn episodes in"):
+        figure.campaign_rows([f"{a}:cnn"])
+    rows = figure.campaign_rows([f"{a}:truth", f"{b}:blind"])
+    assert {(r["task"], r["condition"]) for r in rows} == {("wipe", "truth"), ("sweep", "blind")} and len(rows) == 12
+    out = tmp_path / "fig.png"
+    assert figure.main([f"{a}:truth", f"{b}:blind", "--out", str(out)]) == 0
+    assert out.read_bytes()[:4] == b"\x89PNG" and not list(tmp_path.glob(".fig.png.*"))
