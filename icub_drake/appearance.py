@@ -56,6 +56,12 @@ RANDOM_RANGES = {
 FAMILIES = ("texture", "light", "distractors", "pose", "height")
 # What `--appearance random` draws: the look and the head's pose (the table's height only when named).
 RANDOM = ("texture", "light", "distractors", "pose")
+# The families as the CLI's help texts name them.
+FAMILIES_HELP = (
+    "texture, light, distractors, pose (the head's), height (the table's, "
+    f"{abs(RANDOM_RANGES['table_dz_m'][1]) * 100:.0f}–{abs(RANDOM_RANGES['table_dz_m'][0]) * 100:.0f} cm lower), "
+    "appearance (the first three), random (the first four), all"
+)
 
 
 def _footprint(d: DistractorConfig) -> float:

@@ -11,6 +11,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from icub_drake.appearance import FAMILIES_HELP
+
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--count", type=int, default=1000, help="number of demonstrations, even (default 1000)")
@@ -21,8 +23,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     parser.add_argument("--randomize", default="", metavar="FAMILIES",
                         help="draw per demonstration, from documented ranges, the scene's look: comma-separated among "
-                             "texture, light, distractors, pose (the head), height (the table's, 0–3 cm lower), "
-                             "appearance (the first three), random (the first four), all (default: none, the plain table)")
+                             f"{FAMILIES_HELP} (default: none, the plain table)")
     parser.add_argument("--fig4", type=Path, metavar="FILE", help="instead: export the dataset's 500/200 split as the "
                         "npz `icub-drake tpgmm-study --dataset` reads")
     parser.add_argument("--task", default="wipe", choices=("wipe", "sweep", "both"), help="task of the --fig4 export (default wipe)")
@@ -55,13 +56,29 @@ def run(args) -> int:
     result = generate(args.out, args.count, args.seed, args.workers, args.scenario, progress=not args.no_progress,
                       randomize=families)
     wall = time.perf_counter() - start
+    # A resumed run adds its time to the earlier runs' (kept in provenance.json), so that the figure stays the
+    # data set's whole generation time.
+    earlier = _read_provenance(Path(args.out) / "provenance.json") if result["skipped"] else {}
+    wall_total = wall + float(earlier.get("wall_time_s", 0.0))
     provenance = {
         "command": f"icub-drake demos --count {args.count} --seed {args.seed} --out {args.out} --workers {args.workers}"
                    + (f" --randomize {','.join(families)}" if families else ""),
         "created": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
         "machine": platform.platform(), "processor": platform.processor(), "python": platform.python_version(),
-        "package_version": icub_drake.__version__, "wall_time_s": round(wall, 2), **result,
+        "package_version": icub_drake.__version__, "wall_time_s": round(wall_total, 2),
+        "runs": int(earlier.get("runs", 1)) + 1 if earlier else 1, **result,
     }
     write_atomic(Path(args.out) / "provenance.json", json.dumps(provenance, indent=1) + "\n")
     print(f"{result['made']} demos made, {result['skipped']} already done, in {wall:.1f} s; wrote {args.out}")
     return 0
+
+
+def _read_provenance(path: Path) -> dict:
+    """The provenance an earlier run wrote, or {} when there is none to read."""
+    import json
+
+    try:
+        earlier = json.loads(path.read_text())
+    except (OSError, ValueError):
+        return {}
+    return earlier if isinstance(earlier, dict) else {}

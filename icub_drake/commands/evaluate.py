@@ -13,6 +13,7 @@ import os
 import shlex
 from pathlib import Path
 
+from icub_drake.appearance import FAMILIES_HELP
 from icub_drake.commands.simulate import DIVERGED, passes_arg
 
 CONDITION_HELP = ("cnn: the shipped estimator (--ckpt); truth: the teacher's frames for the remaining dirt; "
@@ -43,9 +44,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="pass timing (default default); 'short' (5.7 s passes) is for smoke runs, not comparable figures")
     parser.add_argument("--scenario", default="default", help="scenario name or YAML path (default: default)")
     parser.add_argument("--appearance", default="plain", metavar="plain|random|FAMILIES",
-                        help="each episode's look: the scenario's own (plain), or drawn from its seed: random (texture, "
-                             "light, distractors and the head's pose) or the families named, among texture, light, distractors, pose, "
-                             "height (the table's, 0–3 cm lower), appearance, all (default: plain)")
+                        help="each episode's look: the scenario's own (plain), or drawn from its seed, the families "
+                             f"named, comma-separated, among {FAMILIES_HELP} (default: plain)")
     parser.add_argument("--episode-timeout", type=float, default=900.0,
                         help="seconds before a running episode is killed and recorded as failed (default 900)")
     parser.add_argument("--retry-failed", action="store_true",

@@ -6,6 +6,8 @@ import argparse
 import sys
 from pathlib import Path
 
+from icub_drake.appearance import FAMILIES_HELP
+
 DIVERGED = 3  # exit status: the episode ran, and its physics diverged (a defect to report, not a result)
 
 
@@ -25,10 +27,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="a network reads each look's task alone, as the paper does (default: the task under all the episode's looks so far)")
     parser.add_argument("--scenario", default="default", help="scenario name or YAML path (default: default)")
     parser.add_argument("--appearance", default="plain", metavar="plain|random|FAMILIES",
-                        help="the scene's look: the scenario's own (plain), or drawn from --seed: random (texture, "
-                             "light, distractors and the head's pose) or the families named, comma-separated, among "
-                             "texture, light, distractors, pose, height (the table's, 0–3 cm lower), appearance, all "
-                             "(default: plain)")
+                        help="the scene's look: the scenario's own (plain), or drawn from --seed, the families "
+                             f"named, comma-separated, among {FAMILIES_HELP} (default: plain)")
     parser.add_argument("--no-video", action="store_true", help="skip the overview video")
     parser.add_argument("--no-replay", action="store_true", help="skip the Meshcat replay")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")

@@ -57,8 +57,12 @@ def test_resume_after_interruption_and_corruption_is_named(tiny, tmp_path):
     (d / "demos" / "000002" / "demo.json").unlink()  # interrupted before the last file of demo 2
     with pytest.raises(ValueError, match="demo 000002: demo.json missing"):
         load_dataset(d)
+    first = json.loads((tiny / "provenance.json").read_text())
     assert main(["demos", "--count", "4", "--seed", "7", "--out", str(d), "--workers", "1", "--no-progress"]) == 0
-    assert json.loads((d / "provenance.json").read_text())["made"] == 1
+    resumed = json.loads((d / "provenance.json").read_text())
+    assert resumed["made"] == 1 and resumed["skipped"] == 3
+    # The resumed run's time adds to the first run's: the figure stays the data set's whole generation time.
+    assert resumed["runs"] == 2 and resumed["wall_time_s"] > first["wall_time_s"]
     assert (d / "manifest.json").read_bytes() == (tiny / "manifest.json").read_bytes()
     # Corrupt demo 1's trajectory: the loader names the record and the problem.
     (d / "demos" / "000001" / "trajectory.npz").write_bytes(b"garbage")
