@@ -65,7 +65,8 @@ class CleanTableEnv(gym.Env):
         self._base = self.scenario = load_scenario(scenario)
         self._models = load_models(DEFAULT_TPGMM if tpgmm is None else tpgmm)
         self._timing = PassTiming() if timing is None else timing
-        self._clean = CleanTableCheck(self.scenario)
+        # A drawn scene gets its own clean check at each reset.
+        self._clean = None if self._families else CleanTableCheck(self.scenario)
         cam = self.scenario.camera
         self.observation_space = spaces.Box(0, 255, (cam.height, cam.width, 3), np.uint8)
         low = np.array([[REACH.x[0], REACH.y[0], -np.pi]] * 3)
