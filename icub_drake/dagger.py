@@ -183,19 +183,18 @@ def looks_of_set(path: str | Path) -> tuple[list[np.ndarray], list[int], list[np
     return [earlier.images[i] for i in idx], [int(earlier.tasks[i]) for i in idx], [earlier.frames[i] for i in idx]
 
 
-def dagger_set(dataset: str | Path, out: str | Path, looks=(), looks_from=(), hold_out=(), repeat: int = 3) -> dict:
-    """Write to `out` (.npz, through a temporary file) the data set's demonstrations and the later looks of
-    the `looks` folders (`record_looks`; the `hold_out` seeds left out) and of the earlier sets
+def dagger_set(dataset, out: str | Path, looks=(), looks_from=(), hold_out=(), repeat: int = 3) -> dict:
+    """Write to `out` (.npz, through a temporary file) the demonstrations of the data set `dataset` (a
+    folder, or a list of folders whose splits are joined: fit with fit, test with test) and the later
+    looks of the `looks` folders (`record_looks`; the `hold_out` seeds left out) and of the earlier sets
     `looks_from` (as labelled then), each look `repeat` times in "fit". The npz is a dev set
     (`perception.data.load_npz`: images, tasks, frames, split_*; no trajectories). Returns counts."""
-    from icub_drake.perception.data import load_demonstrations
-
     out = Path(out)
     if repeat < 1:
         raise ValueError(f"repeat = {repeat}; expected at least 1")
     if out.suffix != ".npz":
         raise ValueError(f"out = {out}; expected a .npz path")
-    data = load_demonstrations(dataset)
+    data = _joined_demonstrations([dataset] if isinstance(dataset, (str, Path)) else list(dataset))
     images, tasks, frames, held, unlabelled = [], [], [], 0, 0
     for folder in looks:
         i, t, f, h, u = later_looks(folder, hold_out)
@@ -205,13 +204,13 @@ def dagger_set(dataset: str | Path, out: str | Path, looks=(), looks_from=(), ho
         images, tasks, frames = images + i, tasks + t, frames + f
     if not images:
         raise ValueError(f"no labelled later looks in {[str(f) for f in (*looks, *looks_from)]}")
-    n = len(data)
+    n = len(data["tasks"])
     added = np.arange(n, n + len(images))
-    splits = dict(data.splits)
+    splits = dict(data["splits"])
     splits["fit"] = np.concatenate([splits["fit"], np.repeat(added, repeat)])
-    arrays = {"images": np.concatenate([data.images, np.stack(images)]),
-              "tasks": np.concatenate([data.tasks, tasks]),
-              "frames": np.concatenate([data.frames, np.stack(frames)]),
+    arrays = {"images": np.concatenate([data["images"], np.stack(images)]),
+              "tasks": np.concatenate([data["tasks"], tasks]),
+              "frames": np.concatenate([data["frames"], np.stack(frames)]),
               **{f"split_{k}": v for k, v in splits.items()}}
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = out.with_name(f".{out.stem}.tmp.npz")
@@ -221,6 +220,28 @@ def dagger_set(dataset: str | Path, out: str | Path, looks=(), looks_from=(), ho
         print(f"{unlabelled} later looks without a teacher plan at any look of their episode left out", file=sys.stderr)
     return {"demonstrations": n, "later_looks": len(images), "fit": len(splits["fit"]), "held_out": held,
             "unlabelled": unlabelled}
+
+
+def _joined_demonstrations(folders: list) -> dict:
+    """images (N, H, W, 3), tasks (N,), frames (N, 3, 3) and splits of the data sets `folders`, one after
+    the other: each one's split indices moved by the demonstrations before it."""
+    from icub_drake.perception.data import load_demonstrations
+
+    if not folders:
+        raise ValueError("no data set given; expected at least one `icub-drake demos` folder")
+    parts = [load_demonstrations(f) for f in folders]
+    shapes = {p.images.shape[1:] for p in parts}
+    if len(shapes) > 1:
+        raise ValueError(f"data sets {[str(f) for f in folders]}: images of shapes {sorted(shapes)}; expected one shape")
+    names = set(parts[0].splits)
+    for folder, p in zip(folders, parts):
+        if set(p.splits) != names:
+            raise ValueError(f"data set {folder}: splits {sorted(p.splits)}; expected those of {folders[0]}, {sorted(names)}")
+    offsets = np.cumsum([0] + [len(p) for p in parts[:-1]])
+    return {"images": np.concatenate([p.images for p in parts]),
+            "tasks": np.concatenate([p.tasks for p in parts]),
+            "frames": np.concatenate([p.frames for p in parts]),
+            "splits": {k: np.concatenate([p.splits[k] + o for p, o in zip(parts, offsets)]) for k in names}}
 
 
 def score_looks(folder: str | Path, estimators: dict) -> str:

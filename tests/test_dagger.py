@@ -59,3 +59,19 @@ def test_the_later_looks_enter_the_fit_split_repeat_times_and_a_held_out_seed_st
                  "--out", str(tmp_path / "none.npz")]) == 2
     assert "no labelled later looks" in capsys.readouterr().err and not (tmp_path / "none.npz").exists()
     assert main(["dagger-set", "--dataset", str(dataset), "--out", str(tmp_path / "x.npz")]) == 2
+
+
+def test_two_data_sets_are_joined_split_by_split(looks, dataset, tmp_path):
+    from icub_drake.perception.data import load_demonstrations, load_npz
+
+    one = load_demonstrations(dataset)
+    out = tmp_path / "two.npz"
+    assert main(["dagger-set", "--dataset", str(dataset), "--dataset", str(dataset), "--looks", str(looks),
+                 "--repeat", "1", "--out", str(out)]) == 0
+    data = load_npz(out)
+    assert len(data) == 8 + len(list(looks.glob("seed3_look*.json"))) - 1
+    for name in set(one.splits) - {"fit"}:  # the second set's entries follow the first's
+        assert data.splits[name].tolist() == one.splits[name].tolist() + (one.splits[name] + 4).tolist()
+    fit = one.splits["fit"].tolist()
+    assert data.splits["fit"][:2 * len(fit)].tolist() == fit + [i + 4 for i in fit]
+    assert np.array_equal(data.images[4:8], data.images[:4]) and np.array_equal(data.tasks[4:8], one.tasks)

@@ -10,7 +10,8 @@ from pathlib import Path
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     from icub_drake.campaign.seeds import parse_seeds
 
-    parser.add_argument("--dataset", required=True, help="the data set folder (`icub-drake demos --out`)")
+    parser.add_argument("--dataset", required=True, action="append", type=Path,
+                        help="a data set folder (`icub-drake demos --out`); repeatable: the sets' splits are joined")
     parser.add_argument("--looks", type=Path, action="append", default=[],
                         help="a folder `icub-drake dagger-looks` wrote (repeatable)")
     parser.add_argument("--looks-from", type=Path, action="append", default=[],
@@ -27,6 +28,7 @@ def run(args) -> int:
     if not args.looks and not args.looks_from:
         raise ValueError("give at least one --looks folder or --looks-from set")
     counts = dagger_set(args.dataset, args.out, args.looks, args.looks_from, args.hold_out, args.repeat)
-    print(f"wrote {args.out}: {counts['demonstrations']} demonstrations + {counts['later_looks']} later looks "
+    print(f"wrote {args.out}: {counts['demonstrations']} demonstrations of {len(args.dataset)} data set(s) + "
+          f"{counts['later_looks']} later looks "
           f"(x{args.repeat} in fit: {counts['fit']}); {counts['held_out']} held-out looks left out")
     return 0
