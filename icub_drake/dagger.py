@@ -237,6 +237,9 @@ def _joined_demonstrations(folders: list) -> dict:
     for folder, p in zip(folders, parts):
         if set(p.splits) != names:
             raise ValueError(f"data set {folder}: splits {sorted(p.splits)}; expected those of {folders[0]}, {sorted(names)}")
+    if len(parts) == 1:  # nothing to join: no copy of the images (a data set's are ~0.7 GB)
+        p = parts[0]
+        return {"images": p.images, "tasks": p.tasks, "frames": p.frames, "splits": p.splits}
     offsets = np.cumsum([0] + [len(p) for p in parts[:-1]])
     return {"images": np.concatenate([p.images for p in parts]),
             "tasks": np.concatenate([p.tasks for p in parts]),
