@@ -58,8 +58,8 @@ FAMILIES = ("texture", "light", "distractors", "pose", "height")
 RANDOM = ("texture", "light", "distractors", "pose")
 # The families as the CLI's help texts name them.
 FAMILIES_HELP = (
-    "texture, light, distractors, pose (the head's), height (the table's, "
-    f"{abs(RANDOM_RANGES['table_dz_m'][1]) * 100:.0f}–{abs(RANDOM_RANGES['table_dz_m'][0]) * 100:.0f} cm lower), "
+    "texture, light, distractors, pose (the head's), height (the table's, moved "
+    f"{RANDOM_RANGES['table_dz_m'][0] * 100:g} to {RANDOM_RANGES['table_dz_m'][1] * 100:g} cm in z), "
     "appearance (the first three), random (the first four), all"
 )
 

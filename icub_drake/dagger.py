@@ -223,28 +223,14 @@ def dagger_set(dataset, out: str | Path, looks=(), looks_from=(), hold_out=(), r
 
 
 def _joined_demonstrations(folders: list) -> dict:
-    """images (N, H, W, 3), tasks (N,), frames (N, 3, 3) and splits of the data sets `folders`, one after
-    the other: each one's split indices moved by the demonstrations before it."""
-    from icub_drake.perception.data import load_demonstrations
+    """images (N, H, W, 3), tasks (N,), frames (N, 3, 3) and splits of the data sets `folders`, joined
+    split by split (`perception.data.joined`)."""
+    from icub_drake.perception.data import joined, load_demonstrations
 
     if not folders:
         raise ValueError("no data set given; expected at least one `icub-drake demos` folder")
-    parts = [load_demonstrations(f) for f in folders]
-    shapes = {p.images.shape[1:] for p in parts}
-    if len(shapes) > 1:
-        raise ValueError(f"data sets {[str(f) for f in folders]}: images of shapes {sorted(shapes)}; expected one shape")
-    names = set(parts[0].splits)
-    for folder, p in zip(folders, parts):
-        if set(p.splits) != names:
-            raise ValueError(f"data set {folder}: splits {sorted(p.splits)}; expected those of {folders[0]}, {sorted(names)}")
-    if len(parts) == 1:  # nothing to join: no copy of the images (a data set's are ~0.7 GB)
-        p = parts[0]
-        return {"images": p.images, "tasks": p.tasks, "frames": p.frames, "splits": p.splits}
-    offsets = np.cumsum([0] + [len(p) for p in parts[:-1]])
-    return {"images": np.concatenate([p.images for p in parts]),
-            "tasks": np.concatenate([p.tasks for p in parts]),
-            "frames": np.concatenate([p.frames for p in parts]),
-            "splits": {k: np.concatenate([p.splits[k] + o for p, o in zip(parts, offsets)]) for k in names}}
+    data = joined([load_demonstrations(f) for f in folders], [str(f) for f in folders])
+    return {"images": data.images, "tasks": data.tasks, "frames": data.frames, "splits": data.splits}
 
 
 def score_looks(folder: str | Path, estimators: dict) -> str:

@@ -15,7 +15,9 @@ from pathlib import Path
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--dataset", type=Path, required=True, metavar="DIR", help="folder written by `icub-drake demos`")
+    parser.add_argument("--dataset", type=Path, required=True, action="append", metavar="DIR",
+                        help="folder written by `icub-drake demos`; repeatable: the sets' splits are joined "
+                             "(fit with fit, val with val)")
     parser.add_argument("--arch", choices=("paper", "default"), default="default", help="architecture (default: default)")
     parser.add_argument("--out", type=Path, required=True, metavar="CKPT", help="checkpoint path (.safetensors)")
     parser.add_argument("--epochs", type=int, default=None, help="epochs (default: the architecture's recipe)")
@@ -54,7 +56,7 @@ def run(args: argparse.Namespace) -> int:
     import torch
 
     from icub_drake.io import write_atomic
-    from icub_drake.perception.data import load_any
+    from icub_drake.perception.data import joined, load_any
     from icub_drake.perception.training import RECIPES, sidecar, train
 
     if not str(args.out).endswith(".safetensors"):
@@ -75,11 +77,13 @@ def run(args: argparse.Namespace) -> int:
     device = resolve_device(args.device)
     if device == "cpu":
         torch.use_deterministic_algorithms(True)
-    data = load_any(args.dataset)
+    data = joined([load_any(d) for d in args.dataset], [str(d) for d in args.dataset])
     command = "icub-drake " + " ".join(shlex.quote(a) for a in sys.argv[1:]) if sys.argv[0].endswith("icub-drake") else \
-        f"icub-drake train --dataset {args.dataset} --arch {args.arch} --out {args.out} --seed {args.seed}" + \
-        (f" --epochs {args.epochs}" if args.epochs else "")
-    config = {"dataset": str(args.dataset), "arch": args.arch, "out": str(args.out), "seed": args.seed, "device": device,
+        "icub-drake train " + " ".join(f"--dataset {d}" for d in args.dataset) + \
+        f" --arch {args.arch} --out {args.out} --seed {args.seed}" + (f" --epochs {args.epochs}" if args.epochs else "")
+    datasets = [str(d) for d in args.dataset]
+    config = {"dataset": datasets[0] if len(datasets) == 1 else datasets, "arch": args.arch, "out": str(args.out),
+              "seed": args.seed, "device": device,
               "epochs": args.epochs or RECIPES[args.arch].epochs, "threads": torch.get_num_threads(),
               "train_split": args.train_split, "val_split": args.val_split, "command": command}
     write_atomic(sidecar(args.out, ".config.json"), json.dumps(config, indent=1) + "\n")

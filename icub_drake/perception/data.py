@@ -217,6 +217,30 @@ def load_demonstrations(path, require_complete: bool = True) -> FrameData:
                      {k: v for k, v in splits.items() if v.size})
 
 
+def joined(parts: list[FrameData], names: list[str] | None = None) -> FrameData:
+    """The data sets `parts` one after the other, split by split (fit with fit, test with test; each one's
+    indices moved by the demonstrations before it). `names` (one per part) label the errors. A single
+    part is returned as it is (a data set's images are ~0.7 GB: no copy)."""
+    if not parts:
+        raise ValueError("no data set given; expected at least one")
+    names = names or [f"data set {i + 1}" for i in range(len(parts))]
+    shapes = {p.images.shape[1:] for p in parts}
+    if len(shapes) > 1:
+        raise ValueError(f"data sets {names}: images of shapes {sorted(shapes)}; expected one shape")
+    for name, p in zip(names, parts):
+        if set(p.splits) != set(parts[0].splits):
+            raise ValueError(f"data set {name}: splits {sorted(p.splits)}; expected those of {names[0]}, "
+                             f"{sorted(parts[0].splits)}")
+    if len(parts) == 1:
+        return parts[0]
+    lengths = {p.trajectories.shape[1] if p.trajectories is not None else None for p in parts}
+    trajectories = np.concatenate([p.trajectories for p in parts]) if None not in lengths and len(lengths) == 1 else None
+    offsets = np.cumsum([0] + [len(p) for p in parts[:-1]])
+    return FrameData(np.concatenate([p.images for p in parts]), np.concatenate([p.tasks for p in parts]),
+                     np.concatenate([p.frames for p in parts]), trajectories,
+                     {k: np.concatenate([p.splits[k] + o for p, o in zip(parts, offsets)]) for k in parts[0].splits})
+
+
 def load_any(path, require_complete: bool = True) -> FrameData:
     """A `icub-drake demos` folder, or a dev-set npz (tests and development only)."""
     from pathlib import Path

@@ -32,6 +32,19 @@ def test_train_then_evaluate(tiny_npz, tmp_path, capsys):
     assert (out / "fig6.png").read_bytes()[:4] == b"\x89PNG" and (out / "tpgmm.npz").exists()
 
 
+def test_train_on_two_data_sets_fits_on_both_fit_splits(tiny_npz, tmp_path, capsys):
+    ckpt = tmp_path / "m.safetensors"
+    assert main(["train", "--dataset", str(tiny_npz), "--dataset", str(tiny_npz), "--out", str(ckpt), "--epochs", "1",
+                 "--threads", "1", "--no-progress"]) == 0
+    config = json.loads((tmp_path / "m.config.json").read_text())
+    assert config["dataset"] == [str(tiny_npz)] * 2
+    assert config["command"].count("--dataset") == 2
+    from icub_drake.perception import load_estimator
+
+    n_fit = len(np.load(tiny_npz)["split_fit"])
+    assert load_estimator(ckpt).metadata["training"]["n_train"] == 2 * n_fit
+
+
 def test_bad_arguments_are_one_line_errors(tiny_npz, tmp_path, capsys):
     assert main(["train", "--dataset", str(tiny_npz), "--out", str(tmp_path / "m.pt")]) == 2
     err = capsys.readouterr().err

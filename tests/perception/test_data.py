@@ -1,7 +1,8 @@
 import numpy as np
 import pytest
 
-from icub_drake.perception.data import FrameData, Normaliser, decode_targets, encode_targets, paper_splits, prepare_images
+from icub_drake.perception.data import (FrameData, Normaliser, decode_targets, encode_targets, joined, paper_splits,
+                                        prepare_images)
 
 
 def test_encode_decode_round_trip_wraps_angles():
@@ -47,3 +48,20 @@ def test_frame_data_names_bad_arrays():
         FrameData(np.zeros((2, 240, 320, 3), np.uint8), [0, 2], np.zeros((2, 3, 3)))
     with pytest.raises(ValueError, match="split 'test' not in the dataset"):
         FrameData(np.zeros((2, 240, 320, 3), np.uint8), [0, 1], np.zeros((2, 3, 3))).split("test")
+
+
+def test_joined_data_sets_keep_each_ones_splits_moved_by_the_ones_before(tiny_data):
+    half = FrameData(tiny_data.images[:10], tiny_data.tasks[:10], tiny_data.frames[:10], tiny_data.trajectories[:10],
+                     {"fit": np.arange(6), "val": np.arange(6, 10)})
+    other = FrameData(tiny_data.images[10:15], tiny_data.tasks[10:15], tiny_data.frames[10:15],
+                      tiny_data.trajectories[10:15], {"fit": np.array([0, 1]), "val": np.array([2, 3, 4])})
+    both = joined([half, other])
+    assert len(both) == 15 and both.trajectories.shape[0] == 15
+    np.testing.assert_array_equal(both.split("fit"), [0, 1, 2, 3, 4, 5, 10, 11])
+    np.testing.assert_array_equal(both.split("val"), [6, 7, 8, 9, 12, 13, 14])
+    np.testing.assert_array_equal(both.images[12], tiny_data.images[12])
+    np.testing.assert_array_equal(both.frames[10], tiny_data.frames[10])
+    assert joined([half]) is half
+    other.splits = {"fit": np.array([0, 1])}
+    with pytest.raises(ValueError, match=r"data set b: splits \['fit'\]; expected those of a"):
+        joined([half, other], ["a", "b"])
