@@ -32,7 +32,7 @@ def test_train_then_evaluate(tiny_npz, tmp_path, capsys):
     assert (out / "fig6.png").read_bytes()[:4] == b"\x89PNG" and (out / "tpgmm.npz").exists()
 
 
-def test_train_on_two_data_sets_fits_on_both_fit_splits(tiny_npz, tmp_path, capsys):
+def test_train_on_two_data_sets_fits_on_both_fit_splits(tiny_npz, tmp_path):
     ckpt = tmp_path / "m.safetensors"
     assert main(["train", "--dataset", str(tiny_npz), "--dataset", str(tiny_npz), "--out", str(ckpt), "--epochs", "1",
                  "--threads", "1", "--no-progress"]) == 0
