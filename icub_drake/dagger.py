@@ -194,7 +194,11 @@ def dagger_set(dataset, out: str | Path, looks=(), looks_from=(), hold_out=(), r
         raise ValueError(f"repeat = {repeat}; expected at least 1")
     if out.suffix != ".npz":
         raise ValueError(f"out = {out}; expected a .npz path")
-    data = _joined_demonstrations([dataset] if isinstance(dataset, (str, Path)) else list(dataset))
+    from icub_drake.perception.data import joined, load_demonstrations
+
+    folders = [dataset] if isinstance(dataset, (str, Path)) else list(dataset)
+    if not folders:
+        raise ValueError("no data set given; expected at least one `icub-drake demos` folder")
     images, tasks, frames, held, unlabelled = [], [], [], 0, 0
     for folder in looks:
         i, t, f, h, u = later_looks(folder, hold_out)
@@ -204,13 +208,14 @@ def dagger_set(dataset, out: str | Path, looks=(), looks_from=(), hold_out=(), r
         images, tasks, frames = images + i, tasks + t, frames + f
     if not images:
         raise ValueError(f"no labelled later looks in {[str(f) for f in (*looks, *looks_from)]}")
-    n = len(data["tasks"])
+    data = joined([load_demonstrations(f) for f in folders], [str(f) for f in folders])  # ~0.7 GB a set: last
+    n = len(data.tasks)
     added = np.arange(n, n + len(images))
-    splits = dict(data["splits"])
+    splits = dict(data.splits)
     splits["fit"] = np.concatenate([splits["fit"], np.repeat(added, repeat)])
-    arrays = {"images": np.concatenate([data["images"], np.stack(images)]),
-              "tasks": np.concatenate([data["tasks"], tasks]),
-              "frames": np.concatenate([data["frames"], np.stack(frames)]),
+    arrays = {"images": np.concatenate([data.images, np.stack(images)]),
+              "tasks": np.concatenate([data.tasks, tasks]),
+              "frames": np.concatenate([data.frames, np.stack(frames)]),
               **{f"split_{k}": v for k, v in splits.items()}}
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = out.with_name(f".{out.stem}.tmp.npz")
@@ -220,17 +225,6 @@ def dagger_set(dataset, out: str | Path, looks=(), looks_from=(), hold_out=(), r
         print(f"{unlabelled} later looks without a teacher plan at any look of their episode left out", file=sys.stderr)
     return {"demonstrations": n, "later_looks": len(images), "fit": len(splits["fit"]), "held_out": held,
             "unlabelled": unlabelled}
-
-
-def _joined_demonstrations(folders: list) -> dict:
-    """images (N, H, W, 3), tasks (N,), frames (N, 3, 3) and splits of the data sets `folders`, joined
-    split by split (`perception.data.joined`)."""
-    from icub_drake.perception.data import joined, load_demonstrations
-
-    if not folders:
-        raise ValueError("no data set given; expected at least one `icub-drake demos` folder")
-    data = joined([load_demonstrations(f) for f in folders], [str(f) for f in folders])
-    return {"images": data.images, "tasks": data.tasks, "frames": data.frames, "splits": data.splits}
 
 
 def score_looks(folder: str | Path, estimators: dict) -> str:

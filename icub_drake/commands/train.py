@@ -77,11 +77,11 @@ def run(args: argparse.Namespace) -> int:
     device = resolve_device(args.device)
     if device == "cpu":
         torch.use_deterministic_algorithms(True)
-    data = joined([load_any(d) for d in args.dataset], [str(d) for d in args.dataset])
-    command = "icub-drake " + " ".join(shlex.quote(a) for a in sys.argv[1:]) if sys.argv[0].endswith("icub-drake") else \
-        "icub-drake train " + " ".join(f"--dataset {d}" for d in args.dataset) + \
-        f" --arch {args.arch} --out {args.out} --seed {args.seed}" + (f" --epochs {args.epochs}" if args.epochs else "")
     datasets = [str(d) for d in args.dataset]
+    data = joined([load_any(d) for d in args.dataset], datasets)
+    command = "icub-drake " + " ".join(shlex.quote(a) for a in sys.argv[1:]) if sys.argv[0].endswith("icub-drake") else \
+        "icub-drake train " + " ".join(f"--dataset {d}" for d in datasets) + \
+        f" --arch {args.arch} --out {args.out} --seed {args.seed}" + (f" --epochs {args.epochs}" if args.epochs else "")
     config = {"dataset": datasets[0] if len(datasets) == 1 else datasets, "arch": args.arch, "out": str(args.out),
               "seed": args.seed, "device": device,
               "epochs": args.epochs or RECIPES[args.arch].epochs, "threads": torch.get_num_threads(),
