@@ -199,6 +199,11 @@ def dagger_set(dataset, out: str | Path, looks=(), looks_from=(), hold_out=(), r
     folders = [dataset] if isinstance(dataset, (str, Path)) else list(dataset)
     if not folders:
         raise ValueError("no data set given; expected at least one `icub-drake demos` folder")
+    for kind, given in (("data set", folders), ("looks folder", [*looks, *looks_from])):
+        seen = [Path(g).resolve() for g in given]
+        twice = sorted({str(g) for g in given if seen.count(Path(g).resolve()) > 1})
+        if twice:  # a folder given twice would weigh its images double without saying so
+            raise ValueError(f"{kind} given twice: {twice}; expected each once (use --repeat to weigh the looks)")
     images, tasks, frames, held, unlabelled = [], [], [], 0, 0
     for folder in looks:
         i, t, f, h, u = later_looks(folder, hold_out)

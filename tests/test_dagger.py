@@ -2,6 +2,7 @@
 (`dagger-looks`), then added to a data set's fit split (`dagger-set`)."""
 
 import json
+import shutil
 
 import numpy as np
 import pytest
@@ -65,8 +66,10 @@ def test_two_data_sets_are_joined_split_by_split(looks, dataset, tmp_path):
     from icub_drake.perception.data import load_demonstrations, load_npz
 
     one = load_demonstrations(dataset)
+    copy = tmp_path / "copy"
+    shutil.copytree(dataset, copy)
     out = tmp_path / "two.npz"
-    assert main(["dagger-set", "--dataset", str(dataset), "--dataset", str(dataset), "--looks", str(looks),
+    assert main(["dagger-set", "--dataset", str(dataset), "--dataset", str(copy), "--looks", str(looks),
                  "--repeat", "1", "--out", str(out)]) == 0
     data = load_npz(out)
     assert len(data) == 8 + len(list(looks.glob("seed3_look*.json"))) - 1
@@ -75,3 +78,10 @@ def test_two_data_sets_are_joined_split_by_split(looks, dataset, tmp_path):
     fit = one.splits["fit"].tolist()
     assert data.splits["fit"][:2 * len(fit)].tolist() == fit + [i + 4 for i in fit]
     assert np.array_equal(data.images[4:8], data.images[:4]) and np.array_equal(data.tasks[4:8], one.tasks)
+
+
+def test_a_folder_given_twice_is_refused(looks, dataset, tmp_path, capsys):
+    for twice in (["--dataset", str(dataset), "--dataset", str(dataset) + "/", "--looks", str(looks)],
+                  ["--dataset", str(dataset), "--looks", str(looks), "--looks", str(looks)]):
+        assert main(["dagger-set", *twice, "--out", str(tmp_path / "x.npz")]) == 2
+        assert "given twice" in capsys.readouterr().err and not (tmp_path / "x.npz").exists()
