@@ -1,0 +1,81 @@
+"""How much of one corner group does one of the teacher's strokes get into the bin?
+
+The corners layout (`tests/data/layouts/corners.json`) holds four groups of five lentils, one at each
+corner of the workspace. Four groups in three passes leave no slack: each stroke must bin its group
+whole. This sweeps each group alone (the other three taken off the table), on the layout as written and
+on jittered copies (`benchmarks/sweep_layouts.jittered`), with the teacher's frames, two passes, and
+prints the lentils in the bin after each.
+
+    .venv/bin/python experiments/sweep_groups/corner_yield.py [--copies 3] [--workers 2]
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import warnings
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[2]
+CORNERS = REPO / "tests" / "data" / "layouts" / "corners.json"
+
+
+def group_lentils(copy: int):
+    """The corners layout (copy 0) or its jittered copy: [(name, lentils (5, 2))] per group, front-left
+    first. "front" is the robot's side (larger x), "left" smaller y."""
+    import numpy as np
+
+    from icub_drake.demonstrations.teacher import lentil_groups
+    from icub_drake.dirt.spec import load_dirt_spec
+
+    lentils = load_dirt_spec(CORNERS).lentils
+    if copy:
+        spec = importlib.util.spec_from_file_location("sweep_layouts", REPO / "benchmarks" / "sweep_layouts.py")
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+        lentils = module.jittered(lentils, np.random.default_rng(copy), 0.005)
+    labels = lentil_groups(load_dirt_spec(CORNERS).lentils)  # the groups of the layout as written
+    out = []
+    for g in range(labels.max() + 1):
+        c = lentils[labels == g].mean(axis=0)
+        out.append((f"{'front' if c[0] > -0.23 else 'back'}-{'left' if c[1] < 0.14 else 'right'}", lentils[labels == g]))
+    return sorted(out)
+
+
+def run(name: str, copy: int) -> dict:
+    warnings.filterwarnings("ignore")
+    from icub_drake.config import load_scenario
+    from icub_drake.dirt.spec import DirtSpec, dirt_from_dict
+    from icub_drake.estimators import make_estimator
+    from icub_drake.simulate import load_models, simulate_episode
+
+    lentils = dict(group_lentils(copy))[name]
+    spec = dirt_from_dict(DirtSpec("sweep", lentils=lentils).to_dict())
+    scenario = load_scenario("default")
+    estimator, uses_dirt = make_estimator("truth", "sweep", scenario, 1)
+    m = simulate_episode(scenario, spec, estimator, uses_dirt, load_models(), passes=2, seed=1, progress=False,
+                         video=False, replay=False)
+    return {"group": name, "copy": copy, "centre": lentils.mean(axis=0).round(3).tolist(), "status": m["status"],
+            "in_bin": [p["lentils_in_bin_fraction"] for p in m["passes"]]}
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--copies", type=int, default=3, help="the layout as written, then jittered copies")
+    ap.add_argument("--workers", type=int, default=2)
+    args = ap.parse_args(argv)
+    names = [n for n, _ in group_lentils(0)]
+    jobs = [(n, k) for n in names for k in range(args.copies)]
+    with ProcessPoolExecutor(args.workers) as pool:
+        rows = list(pool.map(run, *zip(*jobs)))
+    print("| group | centre (x, y) | copy | in the bin after pass 1 / 2 | status |")
+    print("|---|---|---|---|---|")
+    for r in rows:
+        bins = " / ".join(f"{100 * b:.0f} %" for b in r["in_bin"]) or "—"
+        print(f"| {r['group']} | {r['centre']} | {r['copy']} | {bins} | {r['status'][:40]} |")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
