@@ -7,6 +7,7 @@ on jittered copies (`benchmarks/sweep_layouts.jittered`), with the teacher's fra
 prints the lentils in the bin after each.
 
     .venv/bin/python experiments/sweep_groups/corner_yield.py [--copies 3] [--workers 2]
+    .venv/bin/python experiments/sweep_groups/corner_yield.py --where back-right:1   # one pass; where the lentils end
 """
 
 from __future__ import annotations
@@ -60,12 +61,47 @@ def run(name: str, copy: int) -> dict:
             "in_bin": [p["lentils_in_bin_fraction"] for p in m["passes"]]}
 
 
+def where(name: str, copy: int):
+    """One pass of the teacher's frames on group `name` of copy `copy` alone: the lentils' positions
+    after it, (5, 3) in the root frame (the bin lies under the table's edge at x −0.15)."""
+    warnings.filterwarnings("ignore")
+    import numpy as np
+    from pydrake.systems.analysis import Simulator
+
+    from icub_drake.config import load_scenario
+    from icub_drake.dirt.spec import DirtSpec, dirt_from_dict
+    from icub_drake.estimators import make_estimator
+    from icub_drake.robot.pass_plan import PassTiming
+    from icub_drake.simulate import build_episode, load_models, run_pass
+
+    spec = dirt_from_dict(DirtSpec("sweep", lentils=dict(group_lentils(copy))[name]).to_dict())
+    scenario = load_scenario("default")
+    estimator, uses_dirt = make_estimator("truth", "sweep", scenario, 1)
+    episode = build_episode(scenario, spec, estimator, load_models(), uses_dirt=uses_dirt, overview=False,
+                            meshcat=None, timing=PassTiming(), skip_clean=True, rest_lentils=True)
+    simulator = Simulator(episode.diagram, episode.context)
+    simulator.Initialize()
+    run_pass(episode, simulator, 0)
+    poses = episode.diagram.GetOutputPort("plant.body_poses").Eval(simulator.get_context())
+    return np.array([poses[int(b.index())].translation() for b in episode.station.lentils])
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--copies", type=int, default=3, help="the layout as written, then jittered copies")
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--where", default=None, metavar="GROUP:COPY",
+                    help="instead: one pass on that group alone, and where its lentils end")
     args = ap.parse_args(argv)
     names = [n for n, _ in group_lentils(0)]
+    if args.where:
+        name, _, copy = args.where.partition(":")
+        if name not in names or not copy.isdigit():
+            ap.error(f"--where {args.where}: expected GROUP:COPY with GROUP one of {', '.join(names)}")
+        print(f"{name}, copy {copy}, after one pass: lentils at x, y, z (m)")
+        for p in where(name, int(copy)):
+            print(f"  {p[0]:+.3f} {p[1]:+.3f} {p[2]:+.3f}")
+        return 0
     jobs = [(n, k) for n in names for k in range(args.copies)]
     with ProcessPoolExecutor(args.workers) as pool:
         rows = list(pool.map(run, *zip(*jobs)))
