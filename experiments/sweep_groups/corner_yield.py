@@ -6,7 +6,7 @@ whole. This sweeps each group alone (the other three taken off the table), on th
 on jittered copies (`benchmarks/sweep_layouts.jittered`), with the teacher's frames, two passes, and
 prints the lentils in the bin after each.
 
-    .venv/bin/python experiments/sweep_groups/corner_yield.py [--copies 3] [--workers 2]
+    .venv/bin/python experiments/sweep_groups/corner_yield.py [--copies 3] [--groups back-right] [--min-heading DEG] [--workers 2]
     .venv/bin/python experiments/sweep_groups/corner_yield.py --where back-right:1   # one pass; where the lentils end
 """
 
@@ -44,8 +44,20 @@ def group_lentils(copy: int):
     return sorted(out)
 
 
-def run(name: str, copy: int) -> dict:
+def _headings_from(deg: float | None) -> None:
+    """The teacher's stroke directions widened to start at `deg` (its own: 20-65°), in this process."""
+    if deg is None:
+        return
+    import numpy as np
+
+    from icub_drake.demonstrations import teacher as T
+
+    T.HEADINGS = np.deg2rad(np.arange(deg, 65.0 + 1e-9, 2.5))
+
+
+def run(name: str, copy: int, min_heading: float | None = None) -> dict:
     warnings.filterwarnings("ignore")
+    _headings_from(min_heading)
     from icub_drake.config import load_scenario
     from icub_drake.dirt.spec import DirtSpec, dirt_from_dict
     from icub_drake.estimators import make_estimator
@@ -61,10 +73,11 @@ def run(name: str, copy: int) -> dict:
             "in_bin": [p["lentils_in_bin_fraction"] for p in m["passes"]]}
 
 
-def where(name: str, copy: int):
+def where(name: str, copy: int, min_heading: float | None = None):
     """One pass of the teacher's frames on group `name` of copy `copy` alone: the lentils' positions
     after it, (5, 3) in the root frame (the bin lies under the table's edge at x −0.15)."""
     warnings.filterwarnings("ignore")
+    _headings_from(min_heading)
     import numpy as np
     from pydrake.systems.analysis import Simulator
 
@@ -90,6 +103,9 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--copies", type=int, default=3, help="the layout as written, then jittered copies")
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--min-heading", type=float, default=None, metavar="DEG",
+                    help="let the teacher's strokes head from DEG (its own: 20°; below 0 points them to the left)")
+    ap.add_argument("--groups", default=None, help="only these groups, comma-separated")
     ap.add_argument("--where", default=None, metavar="GROUP:COPY",
                     help="instead: one pass on that group alone, and where its lentils end")
     args = ap.parse_args(argv)
@@ -99,10 +115,11 @@ def main(argv=None) -> int:
         if name not in names or not copy.isdigit():
             ap.error(f"--where {args.where}: expected GROUP:COPY with GROUP one of {', '.join(names)}")
         print(f"{name}, copy {copy}, after one pass: lentils at x, y, z (m)")
-        for p in where(name, int(copy)):
+        for p in where(name, int(copy), args.min_heading):
             print(f"  {p[0]:+.3f} {p[1]:+.3f} {p[2]:+.3f}")
         return 0
-    jobs = [(n, k) for n in names for k in range(args.copies)]
+    wanted = args.groups.split(",") if args.groups else names
+    jobs = [(n, k, args.min_heading) for n in wanted for k in range(args.copies)]
     with ProcessPoolExecutor(args.workers) as pool:
         rows = list(pool.map(run, *zip(*jobs)))
     print("| group | centre (x, y) | copy | in the bin after pass 1 / 2 | status |")
