@@ -11,7 +11,7 @@ teacher's draws.
 One episode of a layout is one draw: a network's reading, and with it the outcome, can move by tens of
 points when the lentils move by millimetres. `--copies N` runs each layout N times, the first as
 written, copy k with every lentil moved by up to ±`--jitter-mm` in x and y (uniform, seeded by k, kept
-inside the workspace and apart), and adds a summary per layout.
+inside the workspace and apart: `dirt.sampling.jittered`), and adds a summary per layout.
 """
 
 from __future__ import annotations
@@ -27,47 +27,21 @@ from pathlib import Path
 LAYOUTS = Path(__file__).resolve().parents[1] / "tests" / "data" / "layouts"
 
 
-def jittered(lentils, rng, jitter: float):
-    """(n, 2) lentils, each moved by up to ±`jitter` m in x and y (uniform), kept inside the workspace
-    and a lentil's width apart: a copy with a lentil left no room is drawn again (ValueError after 20)."""
-    import numpy as np
-
-    from icub_drake.dirt.sampling import has_room
-    from icub_drake.dirt.spec import WORKSPACE
-
-    lentils = np.asarray(lentils, dtype=float)
-    for _ in range(20):
-        placed = []
-        for p in lentils:
-            for _ in range(200):
-                q = p + rng.uniform(-jitter, jitter, 2)
-                if WORKSPACE.contains(q)[0] and has_room(placed, q):
-                    placed.append(q)
-                    break
-            else:
-                break
-        if len(placed) == len(lentils):
-            return np.array(placed)
-    raise ValueError(f"no room to move {len(lentils)} lentils by up to {jitter * 1e3:g} mm; expected a smaller jitter")
-
-
 def run_layout(path: str, frames: str, ckpt: str | None = None, tpgmm: str | None = None, passes: int = 3,
                copy: int = 0, jitter: float = 0.005) -> dict:
     warnings.filterwarnings("ignore")
-    import dataclasses
-
     import numpy as np
 
     from icub_drake.config import load_scenario
-    from icub_drake.dirt.spec import dirt_from_dict, load_dirt_spec
+    from icub_drake.dirt.sampling import jittered
+    from icub_drake.dirt.spec import load_dirt_spec
     from icub_drake.estimators import make_estimator
     from icub_drake.simulate import DEFAULT_CHECKPOINT, DEFAULT_TPGMM, load_models, simulate_episode
 
     scenario = load_scenario("default")
     spec = load_dirt_spec(path)
-    if copy:  # checked again as a user's spec would be (inside the workspace, lentils apart)
-        moved = dataclasses.replace(spec, lentils=jittered(spec.lentils, np.random.default_rng(copy), jitter))
-        spec = dirt_from_dict(moved.to_dict())
+    if copy:
+        spec = jittered(spec, np.random.default_rng(copy), jitter)
     estimator, uses_dirt = make_estimator(frames, "sweep", scenario, 1, checkpoint=ckpt or DEFAULT_CHECKPOINT)
     m = simulate_episode(scenario, spec, estimator, uses_dirt, load_models(tpgmm or DEFAULT_TPGMM), passes=passes,
                          seed=1, progress=False)

@@ -200,8 +200,8 @@ def dagger_set(dataset, out: str | Path, looks=(), looks_from=(), hold_out=(), r
     if not folders:
         raise ValueError("no data set given; expected at least one `icub-drake demos` folder")
     for kind, given in (("data set", folders), ("looks folder", [*looks, *looks_from])):
-        seen = [Path(g).resolve() for g in given]
-        twice = sorted({str(g) for g in given if seen.count(Path(g).resolve()) > 1})
+        resolved = [Path(g).resolve() for g in given]
+        twice = sorted({str(g) for g, r in zip(given, resolved) if resolved.count(r) > 1})
         if twice:  # a folder given twice would weigh its images double without saying so
             raise ValueError(f"{kind} given twice: {twice}; expected each once (use --repeat to weigh the looks)")
     images, tasks, frames, held, unlabelled = [], [], [], 0, 0

@@ -33,21 +33,6 @@ def _sweep_layouts():
     return module
 
 
-def test_a_jittered_layout_moves_each_lentil_a_little_and_keeps_it_in_the_workspace_and_apart():
-    import numpy as np
-
-    from icub_drake.dirt.spec import LENTIL_DIAMETER, WORKSPACE, load_dirt_spec
-
-    module = _sweep_layouts()
-    lentils = load_dirt_spec(module.LAYOUTS / "corners.json").lentils
-    moved = module.jittered(lentils, np.random.default_rng(3), 0.005)
-    assert moved.shape == lentils.shape and np.abs(moved - lentils).max() <= 0.005
-    assert (np.abs(moved - lentils) > 1e-4).mean() > 0.8 and WORKSPACE.contains(moved).all()
-    d = np.linalg.norm(moved[:, None] - moved[None], axis=2) + np.eye(len(moved))
-    assert d.min() >= LENTIL_DIAMETER
-    assert np.array_equal(moved, module.jittered(lentils, np.random.default_rng(3), 0.005))
-
-
 def test_sweep_layouts_refuses_an_unknown_layout(capsys):
     with pytest.raises(SystemExit) as stop:
         _sweep_layouts().main(["--layout", "spiral"])

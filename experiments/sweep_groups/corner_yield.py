@@ -3,7 +3,7 @@
 The corners layout (`tests/data/layouts/corners.json`) holds four groups of five lentils, one at each
 corner of the workspace. Four groups in three passes leave no slack: each stroke must bin its group
 whole. This sweeps each group alone (the other three taken off the table), on the layout as written and
-on jittered copies (`benchmarks/sweep_layouts.jittered`), with the teacher's frames, two passes, and
+on jittered copies (`dirt.sampling.jittered`), with the teacher's frames, two passes, and
 prints the lentils in the bin after each.
 
     .venv/bin/python experiments/sweep_groups/corner_yield.py [--copies 3] [--groups back-right] [--min-heading DEG] [--workers 2]
@@ -13,7 +13,6 @@ prints the lentils in the bin after each.
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import warnings
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
@@ -28,15 +27,12 @@ def group_lentils(copy: int):
     import numpy as np
 
     from icub_drake.demonstrations.teacher import lentil_groups
+    from icub_drake.dirt.sampling import jittered
     from icub_drake.dirt.spec import load_dirt_spec
 
-    lentils = load_dirt_spec(CORNERS).lentils
-    if copy:
-        spec = importlib.util.spec_from_file_location("sweep_layouts", REPO / "benchmarks" / "sweep_layouts.py")
-        module = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(module)
-        lentils = module.jittered(lentils, np.random.default_rng(copy), 0.005)
-    labels = lentil_groups(load_dirt_spec(CORNERS).lentils)  # the groups of the layout as written
+    layout = load_dirt_spec(CORNERS)
+    labels = lentil_groups(layout.lentils)  # the groups of the layout as written
+    lentils = jittered(layout, np.random.default_rng(copy), 0.005).lentils if copy else layout.lentils
     out = []
     for g in range(labels.max() + 1):
         c = lentils[labels == g].mean(axis=0)

@@ -10,7 +10,7 @@ the smallest mean y), else the leftmost group as now.
     .venv/bin/python experiments/sweep_groups/two_groups_a_stroke.py [--rule current|pairs ...] [--tables corners,groups] [--copies 6] [--groups-seeds 9011,9021] [--workers 2]
 
 Runs 3-pass sweeps with the teacher's frames ("truth") on jittered copies of the corners layout (copy 0
-as written, copy k every lentil moved by up to ±5 mm, `benchmarks/sweep_layouts.jittered`) and on tables
+as written, copy k every lentil moved by up to ±5 mm, `dirt.sampling.jittered`) and on tables
 the sampler draws as small groups (`dirt.sampling.sample_lentils(rng(seed), layout="groups")`), for each
 rule, and prints the lentils in the bin after each pass.
 """
@@ -18,7 +18,6 @@ rule, and prints the lentils in the bin after each pass.
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import itertools
 import warnings
 from concurrent.futures import ProcessPoolExecutor
@@ -48,25 +47,14 @@ def sweep_line_pairs(lentils):
     return _CURRENT(lentils)
 
 
-def _jittered(lentils, copy: int):
-    import numpy as np
-
-    spec = importlib.util.spec_from_file_location("sweep_layouts", REPO / "benchmarks" / "sweep_layouts.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module.jittered(lentils, np.random.default_rng(copy), 0.005)
-
-
 def run(rule: str, table: str, index: int) -> dict:
     warnings.filterwarnings("ignore")
-    import dataclasses
-
     import numpy as np
 
     from icub_drake.config import load_scenario
     from icub_drake.demonstrations import teacher as T
-    from icub_drake.dirt.sampling import sample_lentils
-    from icub_drake.dirt.spec import dirt_from_dict, load_dirt_spec
+    from icub_drake.dirt.sampling import jittered, sample_lentils
+    from icub_drake.dirt.spec import load_dirt_spec
     from icub_drake.estimators import make_estimator
     from icub_drake.simulate import load_models, simulate_episode
 
@@ -76,7 +64,7 @@ def run(rule: str, table: str, index: int) -> dict:
     if table == "corners":
         spec = load_dirt_spec(REPO / "tests" / "data" / "layouts" / "corners.json")
         if index:
-            spec = dirt_from_dict(dataclasses.replace(spec, lentils=_jittered(spec.lentils, index)).to_dict())
+            spec = jittered(spec, np.random.default_rng(index), 0.005)
     else:
         spec = sample_lentils(np.random.default_rng(index), layout="groups")
     scenario = load_scenario("default")

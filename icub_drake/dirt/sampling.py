@@ -2,14 +2,15 @@
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import numpy as np
 
 from icub_drake.dirt.spec import LENTIL_DIAMETER, WORKSPACE, DirtSpec, Scribble, Workspace, dirt_from_dict, load_dirt_spec
 
-__all__ = ["LENTIL_DIAMETER", "LENTIL_LAYOUTS", "as_dirt_spec", "episode_dirt", "has_room", "sample_dirt", "sample_lentils",
-           "sample_scribble"]
+__all__ = ["LENTIL_DIAMETER", "LENTIL_LAYOUTS", "as_dirt_spec", "episode_dirt", "has_room", "jittered", "sample_dirt",
+           "sample_lentils", "sample_scribble"]
 _STEP = 0.002  # m between stroke vertices
 
 
@@ -58,6 +59,27 @@ def has_room(placed, p, gap: float = LENTIL_DIAMETER * 1.05) -> bool:
     `placed` (list of (2,)): lentils are bodies, and two overlapping discs would start the simulation in
     deep contact."""
     return not placed or float(np.min(np.linalg.norm(np.asarray(placed) - p, axis=1))) >= gap
+
+
+def jittered(spec: DirtSpec, rng: np.random.Generator, jitter: float, workspace: Workspace = WORKSPACE) -> DirtSpec:
+    """A copy of the sweep `spec` with each lentil moved by up to ±`jitter` m in x and y (uniform), kept
+    inside `workspace` and a lentil's width apart, and checked as a user's spec would be: one episode of
+    a layout is one draw, and copies a few millimetres apart show its spread. A copy with a lentil left no
+    room is drawn again (ValueError after 20)."""
+    lentils = np.asarray(spec.lentils, dtype=float)
+    for _ in range(20):
+        placed: list[np.ndarray] = []
+        for p in lentils:
+            for _ in range(200):
+                q = p + rng.uniform(-jitter, jitter, 2)
+                if workspace.contains(q)[0] and has_room(placed, q):
+                    placed.append(q)
+                    break
+            else:
+                break
+        if len(placed) == len(lentils):
+            return dirt_from_dict(dataclasses.replace(spec, lentils=np.array(placed)).to_dict(), workspace)
+    raise ValueError(f"no room to move {len(lentils)} lentils by up to {jitter * 1e3:g} mm; expected a smaller jitter")
 
 
 # What people leave on a table, and what a pass leaves: the shares of the lentil layouts `sample_lentils`

@@ -1,4 +1,5 @@
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -246,3 +247,17 @@ def test_every_sampled_point_stays_inside_the_workspace_through_a_spec_file():
     for seed in range(300):
         spec = sample_dirt(np.random.default_rng(seed), "wipe")
         dirt_from_dict(spec.to_dict())
+
+
+def test_a_jittered_layout_moves_each_lentil_a_little_and_keeps_it_in_the_workspace_and_apart():
+    from icub_drake.dirt.sampling import jittered
+
+    layout = load_dirt_spec(Path(__file__).resolve().parents[1] / "data" / "layouts" / "corners.json")
+    lentils = layout.lentils
+    moved = jittered(layout, np.random.default_rng(3), 0.005).lentils
+    assert moved.shape == lentils.shape and np.abs(moved - lentils).max() <= 0.005
+    assert (np.abs(moved - lentils) > 1e-4).mean() > 0.8 and WORKSPACE.contains(moved).all()
+    d = np.linalg.norm(moved[:, None] - moved[None], axis=2) + np.eye(len(moved))
+    assert d.min() >= LENTIL_DIAMETER
+    assert np.array_equal(moved, jittered(layout, np.random.default_rng(3), 0.005).lentils)
+
