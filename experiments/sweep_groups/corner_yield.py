@@ -6,7 +6,7 @@ whole. This sweeps each group alone (the other three taken off the table), on th
 on jittered copies (`dirt.sampling.jittered`), with the teacher's frames, two passes, and
 prints the lentils in the bin after each.
 
-    .venv/bin/python experiments/sweep_groups/corner_yield.py [--copies 3] [--groups back-right] [--min-heading DEG] [--workers 2]
+    .venv/bin/python experiments/sweep_groups/corner_yield.py [--copies 3] [--groups back-right] [--min-heading DEG] [--drop-y Y] [--workers 2]
     .venv/bin/python experiments/sweep_groups/corner_yield.py --where back-right:1   # one pass; where the lentils end
 """
 
@@ -51,9 +51,21 @@ def _headings_from(deg: float | None) -> None:
     T.HEADINGS = np.deg2rad(np.arange(deg, 65.0 + 1e-9, 2.5))
 
 
-def run(name: str, copy: int, min_heading: float | None = None) -> dict:
+def _drop_at(y: float | None) -> None:
+    """Every sweep of the teacher ends at the drop point y (m), in this process."""
+    if y is None:
+        return
+    import numpy as np
+
+    from icub_drake.demonstrations import teacher as T
+
+    T.DROP_YS, T.FAR_RIGHT_DROP_Y = np.array([y]), y
+
+
+def run(name: str, copy: int, min_heading: float | None = None, drop_y: float | None = None) -> dict:
     warnings.filterwarnings("ignore")
     _headings_from(min_heading)
+    _drop_at(drop_y)
     from icub_drake.config import load_scenario
     from icub_drake.dirt.spec import DirtSpec, dirt_from_dict
     from icub_drake.estimators import make_estimator
@@ -101,6 +113,8 @@ def main(argv=None) -> int:
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--min-heading", type=float, default=None, metavar="DEG",
                     help="let the teacher's strokes head from DEG (its own: 20°; below 0 points them to the left)")
+    ap.add_argument("--drop-y", type=float, default=None, metavar="Y",
+                    help="end every stroke at the drop point y = Y (the teacher's: 0.20-0.27, 0.26 in the far right corner)")
     ap.add_argument("--groups", default=None, help="only these groups, comma-separated")
     ap.add_argument("--where", default=None, metavar="GROUP:COPY",
                     help="instead: one pass on that group alone, and where its lentils end")
@@ -115,7 +129,7 @@ def main(argv=None) -> int:
             print(f"  {p[0]:+.3f} {p[1]:+.3f} {p[2]:+.3f}")
         return 0
     wanted = args.groups.split(",") if args.groups else names
-    jobs = [(n, k, args.min_heading) for n in wanted for k in range(args.copies)]
+    jobs = [(n, k, args.min_heading, args.drop_y) for n in wanted for k in range(args.copies)]
     with ProcessPoolExecutor(args.workers) as pool:
         rows = list(pool.map(run, *zip(*jobs)))
     print("| group | centre (x, y) | copy | in the bin after pass 1 / 2 | status |")

@@ -314,6 +314,14 @@ class Teacher:
 # three passes with drops up to 0.25, the rest at y 0.27–0.31; 100 and 100 % with the drop at 0.27).
 DROP_YS = np.r_[np.linspace(0.20, 0.25, 4), 0.27]
 DROP_Y = (float(DROP_YS.min()), float(DROP_YS.max()))  # the span of the drop points
+# Lentils aimed at in the far right corner (their centre at x < FAR_RIGHT[0], y > FAR_RIGHT[1]) lie at
+# the right end of a sponge that cannot start behind them (the arm reaches y ≤ 0.23 at x −0.27): to the
+# drop at 0.25 the right end lets one or two of a group slide off it, to 0.27 one rides along the edge
+# past the bin. Their drop is FAR_RIGHT_DROP_Y (the corners layout's far right group alone, the teacher's
+# frames, layout and three jittered copies, after one pass: drop 0.25 60/60/80/80 %, 0.255, 0.26 and
+# 0.265 80/100/100/100 %, 0.27 80/80/80/80 %; `experiments/sweep_groups/corner_yield.py`).
+FAR_RIGHT = (-0.235, 0.215)
+FAR_RIGHT_DROP_Y = 0.26
 # Stroke directions (rad from +x, towards the robot) a sweep may take: 20-65° to the right, so that the
 # sponge's long side, turned by 30-45° at the edge, lies across the stroke (a straight stroke slides the
 # lentils along it and off its right end).
@@ -371,11 +379,11 @@ def target_group(lentils) -> np.ndarray:
     return labels == leftmost
 
 
-def _best_stroke(lentils, target, headings):
-    """(score, drop, heading, half, swath mask) of the stroke through `headings` with the most `target`
-    lentils in its swath, then the most lentils; ties as `sweep_line` says."""
+def _best_stroke(lentils, target, headings, drop_ys=DROP_YS):
+    """(score, drop, heading, half, swath mask) of the stroke to one of `drop_ys` through `headings` with
+    the most `target` lentils in its swath, then the most lentils; ties as `sweep_line` says."""
     best = None
-    for y_drop in DROP_YS:
+    for y_drop in drop_ys:
         drop = np.array([float(edge_reach_x(y_drop)), y_drop])
         scores, halves, masks = [], [], []
         for h in headings:
@@ -407,8 +415,10 @@ def sweep_line(lentils) -> tuple[np.ndarray, float, float, np.ndarray]:
     covers."""
     lentils = np.asarray(lentils, float).reshape(-1, 2)
     target = target_group(lentils)
-    best = _best_stroke(lentils, target, HEADINGS)
-    steep = _best_stroke(lentils, target, STEEP_HEADINGS)
+    centre = lentils[target].mean(axis=0) if target.any() else np.zeros(2)
+    drop_ys = [FAR_RIGHT_DROP_Y] if centre[0] < FAR_RIGHT[0] and centre[1] > FAR_RIGHT[1] else DROP_YS
+    best = _best_stroke(lentils, target, HEADINGS, drop_ys)
+    steep = _best_stroke(lentils, target, STEEP_HEADINGS, drop_ys)
     if steep[0] > best[0]:
         best = steep
     return best[1], best[2], best[3], best[4]

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from icub_drake.demonstrations.teacher import (
-    DROP_Y, DROP_YS, PHASES, TABLE_EDGE_X, YAW_RANGE, Teacher, covered_fraction, edge_reach_x, lentil_groups, reachable,
-    sponge_reach, sweep_line, target_group)
+    DROP_Y, DROP_YS, FAR_RIGHT_DROP_Y, PHASES, TABLE_EDGE_X, YAW_RANGE, Teacher, covered_fraction, edge_reach_x,
+    lentil_groups, reachable, sponge_reach, sweep_line, target_group)
 from icub_drake.dirt.sampling import sample_dirt
 from icub_drake.dirt.spec import DirtSpec, Scribble
 
@@ -154,3 +154,15 @@ def test_lentils_slid_past_the_usual_drop_points_are_taken_at_the_arms_last_reac
     assert in_lane.all() and drop[1] == pytest.approx(DROP_YS[-1]) and DROP_YS[-1] == DROP_Y[1]
     plan = Teacher(Z).plan(DirtSpec("sweep", lentils=slid, meta={"partly_cleaned": True}), np.random.default_rng(0))
     assert plan.params["drop_y"] > 0.25
+
+
+def test_a_group_in_the_far_right_corner_is_swept_to_the_drop_just_right_of_it():
+    # The corners layout's far right group: behind it the arm cannot start, so the drop lies where the
+    # sponge's right end does not slide a lentil past the bin.
+    group = np.array([[-0.269, 0.243], [-0.264, 0.243], [-0.26, 0.249], [-0.265, 0.25], [-0.268, 0.231]])
+    drop, _, _, in_lane = sweep_line(group)
+    assert in_lane.all() and drop[1] == pytest.approx(FAR_RIGHT_DROP_Y) and DROP_Y[0] < FAR_RIGHT_DROP_Y < DROP_Y[1]
+    # The same group 4 cm nearer the robot is out of that corner: one of the usual drops.
+    assert sweep_line(group + [0.04, 0.0])[0][1] in DROP_YS
+    plan = Teacher(Z).plan(DirtSpec("sweep", lentils=group), np.random.default_rng(0))
+    assert abs(plan.params["drop_y"] - FAR_RIGHT_DROP_Y) < 0.015  # the drop's jitter: 3 mm s.d.
