@@ -316,10 +316,11 @@ DROP_YS = np.r_[np.linspace(0.20, 0.25, 4), 0.27]
 DROP_Y = (float(DROP_YS.min()), float(DROP_YS.max()))  # the span of the drop points
 # Lentils aimed at in the far right corner (their centre at x < FAR_RIGHT[0], y > FAR_RIGHT[1]) lie at
 # the right end of a sponge that cannot start behind them (the arm reaches y ≤ 0.23 at x −0.27): to the
-# drop at 0.25 the right end lets one or two of a group slide off it and along the edge past the bin;
-# to 0.27 one of the five stays on the table in every copy. Their drop is FAR_RIGHT_DROP_Y (the corners layout's far right group alone, the teacher's
-# frames, layout and three jittered copies, after one pass: drop 0.25 60/60/80/60 %, 0.255, 0.26 and
-# 0.265 80/100/100/100 %, 0.27 80/80/80/80 %; `experiments/sweep_groups/corner_yield.py`).
+# drop at 0.25 the right end lets one or two of a group slide off it and along the edge past the bin; to
+# 0.27 one of the five stays on the table. Their drop is FAR_RIGHT_DROP_Y (the corners layout's far right
+# group alone, the teacher's frames, the layout and three jittered copies, in the bin after one pass:
+# drop 0.25 60/60/80/60 %, 0.255, 0.26 and 0.265 80/100/100/100 %, 0.27 80/80/80/80 %;
+# `experiments/sweep_groups/corner_yield.py --drop-y`).
 FAR_RIGHT = (-0.235, 0.215)
 FAR_RIGHT_DROP_Y = 0.26
 # Stroke directions (rad from +x, towards the robot) a sweep may take: 20-65° to the right, so that the
