@@ -35,7 +35,7 @@ def patch(via_y: float, drop_y: float, via_back: float) -> None:
         lentils = spec.points()
         target = T.target_group(lentils)
         c = lentils[target].mean(axis=0)
-        if not (c[0] < -0.235 and c[1] > 0.215):
+        if not T.in_far_right(c):
             return original(self, spec, rng)
         via = np.array([float(T.edge_reach_x(via_y)) - via_back, via_y]) + rng.normal(0, 0.003, 2)
         drop = np.array([float(T.edge_reach_x(drop_y)) - rng.uniform(0.0, 0.004), drop_y]) + rng.normal(0, 0.003, 2)

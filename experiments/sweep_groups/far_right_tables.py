@@ -13,20 +13,19 @@ import argparse
 import warnings
 from concurrent.futures import ProcessPoolExecutor
 
-from icub_drake.demonstrations.teacher import FAR_RIGHT
+from icub_drake.demonstrations.teacher import FAR_RIGHT  # as shipped, before a job sets it
 
 
 def far_right_seeds(seeds) -> list[int]:
     import numpy as np
 
-    from icub_drake.demonstrations.teacher import FAR_RIGHT, target_group
+    from icub_drake.demonstrations.teacher import in_far_right, target_group
     from icub_drake.dirt.sampling import sample_dirt
 
     out = []
     for seed in seeds:
         lentils = sample_dirt(np.random.default_rng(seed), "sweep").points()
-        c = lentils[target_group(lentils)].mean(axis=0)
-        if c[0] < FAR_RIGHT[0] and c[1] > FAR_RIGHT[1]:
+        if in_far_right(lentils[target_group(lentils)].mean(axis=0)):
             out.append(seed)
     return out
 

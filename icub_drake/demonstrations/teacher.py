@@ -323,6 +323,12 @@ DROP_Y = (float(DROP_YS.min()), float(DROP_YS.max()))  # the span of the drop po
 # `experiments/sweep_groups/corner_yield.py --drop-y`).
 FAR_RIGHT = (-0.235, 0.215)
 FAR_RIGHT_DROP_Y = 0.26
+
+
+def in_far_right(point) -> bool:
+    """Whether the table point (2,) lies in the far right corner (x < FAR_RIGHT[0], y > FAR_RIGHT[1])."""
+    return bool(point[0] < FAR_RIGHT[0] and point[1] > FAR_RIGHT[1])
+
 # Stroke directions (rad from +x, towards the robot) a sweep may take: 20-65° to the right, so that the
 # sponge's long side, turned by 30-45° at the edge, lies across the stroke (a straight stroke slides the
 # lentils along it and off its right end).
@@ -416,8 +422,7 @@ def sweep_line(lentils) -> tuple[np.ndarray, float, float, np.ndarray]:
     covers."""
     lentils = np.asarray(lentils, float).reshape(-1, 2)
     target = target_group(lentils)
-    centre = lentils[target].mean(axis=0) if target.any() else np.zeros(2)
-    drop_ys = [FAR_RIGHT_DROP_Y] if centre[0] < FAR_RIGHT[0] and centre[1] > FAR_RIGHT[1] else DROP_YS
+    drop_ys = [FAR_RIGHT_DROP_Y] if target.any() and in_far_right(lentils[target].mean(axis=0)) else DROP_YS
     best = _best_stroke(lentils, target, HEADINGS, drop_ys)
     steep = _best_stroke(lentils, target, STEEP_HEADINGS, drop_ys)
     if steep[0] > best[0]:
