@@ -70,9 +70,9 @@ class Shadow:
 
 def record_looks(seed: int, task: str, checkpoint: str | Path, out: str | Path | None, redraws: int = 8,
                  scenario: str = "default", timing: str = "default", passes: int = 3,
-                 appearance: str = "plain") -> tuple[list[dict], str]:
-    """Run the `task` episode of `seed` (its sampled dirt, on the scene `appearance.episode_scene` draws
-    for it) driven by the network of `checkpoint`, and write its look files to `out` (None: none).
+                 appearance: str = "plain", layout: str | None = None) -> tuple[list[dict], str]:
+    """Run the `task` episode of `seed` (its sampled dirt — for a sweep, of the lentil `layout` when one is
+    named, see `dirt.sampling.LENTIL_LAYOUTS` — on the scene `appearance.episode_scene` draws for it) driven by the network of `checkpoint`, and write its look files to `out` (None: none).
     Returns (one row per look: seed, look, n on the table, task, plans, and against the teacher's first
     plan and the closest of its redraws pos_one, ang_one, pos_best, ang_best, and in_bin_after for
     sweeps; the episode's status)."""
@@ -80,16 +80,19 @@ def record_looks(seed: int, task: str, checkpoint: str | Path, out: str | Path |
     from icub_drake.campaign.episode import TIMINGS
     from icub_drake.config import load_scenario
     from icub_drake.demonstrations.overlay import draw_overlay, table_to_pixels
-    from icub_drake.dirt.sampling import sample_dirt
+    from icub_drake.dirt.sampling import sample_dirt, sample_lentils
     from icub_drake.estimators import make_estimator
     from icub_drake.simulate import load_models, simulate_episode
 
     if redraws < 1:
         raise ValueError(f"redraws = {redraws}; expected at least 1")
+    if layout is not None and task != "sweep":
+        raise ValueError(f"layout = {layout!r} with task {task!r}; a lentil layout is for sweeps")
     scene = episode_scene(load_scenario(scenario), appearance, seed)
     reader, _ = make_estimator("cnn", task, scene, seed, checkpoint=checkpoint)
     shadow = Shadow(reader, scene.table.xyz[2], seed, redraws)
-    spec = sample_dirt(np.random.default_rng(seed), task)
+    rng = np.random.default_rng(seed)
+    spec = sample_dirt(rng, task) if layout is None else sample_lentils(rng, layout=layout)
     with warnings.catch_warnings():  # the trajectory source's clipping notices, one per look
         warnings.simplefilter("ignore")
         metrics = simulate_episode(scene, spec, shadow, True, load_models(), passes=passes, seed=seed, video=False,

@@ -26,6 +26,28 @@ def test_a_bad_appearance_is_refused_before_any_episode(tmp_path, capsys):
     assert "--appearance 'marble'" in capsys.readouterr().err
 
 
+def test_a_lentil_layout_is_refused_for_wipes_before_any_episode(tmp_path, capsys):
+    assert main(["dagger-looks", "--task", "wipe", "--seeds", "3", "--layout", "groups", "--out", str(tmp_path)]) == 2
+    assert "--layout groups with --task wipe" in capsys.readouterr().err
+
+
+def test_a_named_layout_draws_every_table_of_it(monkeypatch):
+    import icub_drake.simulate as simulate
+    from icub_drake.dagger import record_looks
+
+    seen = []
+
+    def stop(scene, spec, *args, **kwargs):
+        seen.append(spec.meta["layout"])
+        raise RuntimeError("stop")
+
+    monkeypatch.setattr(simulate, "simulate_episode", stop)
+    for seed in (0, 1, 2):
+        with pytest.raises(RuntimeError, match="stop"):
+            record_looks(seed, "sweep", DEFAULT_CHECKPOINT, None, layout="groups")
+    assert seen == ["groups"] * 3
+
+
 @pytest.fixture(scope="module")
 def dataset(tmp_path_factory):
     out = tmp_path_factory.mktemp("ds") / "tiny"

@@ -10,6 +10,7 @@ from pathlib import Path
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     from icub_drake.campaign.seeds import parse_seeds
+    from icub_drake.dirt.sampling import LENTIL_LAYOUTS
 
     parser.add_argument("--task", choices=("wipe", "sweep"), required=True, help="the task of every episode")
     parser.add_argument("--seeds", type=parse_seeds, required=True,
@@ -21,6 +22,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="pass timing (default default; short is for smoke runs)")
     parser.add_argument("--appearance", default="plain", metavar="plain|random|FAMILIES",
                         help="each episode's scene, drawn from its seed as `evaluate --appearance` draws it (default: plain)")
+    parser.add_argument("--layout", choices=sorted(LENTIL_LAYOUTS),
+                        help="sweeps only: every table of this lentil layout (default: drawn with the sampler's shares)")
     parser.add_argument("--workers", type=int, default=2, help="episodes at once (default 2)")
     parser.add_argument("--out", required=True, help="folder for the look files (seed<S>_look<k>.json, _raw.png, .png)")
 
@@ -39,6 +42,8 @@ def run(args) -> int:
         raise ValueError(f"--redraws {args.redraws}, --workers {args.workers}: expected at least 1 each")
     if not args.seeds:
         raise ValueError("--seeds: expected at least one seed")
+    if args.layout is not None and args.task != "sweep":
+        raise ValueError(f"--layout {args.layout} with --task {args.task}; a lentil layout is for sweeps")
     from icub_drake.appearance import appearance_families
 
     appearance_families(args.appearance)  # a bad value refused before any episode
@@ -47,7 +52,7 @@ def run(args) -> int:
     # Spawned, not forked: the parent may hold Drake's and torch's threads.
     with ProcessPoolExecutor(max_workers=args.workers, mp_context=multiprocessing.get_context("spawn")) as pool:
         futures = [pool.submit(record_looks, s, args.task, checkpoint, args.out, args.redraws, timing=args.timing,
-                               appearance=args.appearance)
+                               appearance=args.appearance, layout=args.layout)
                    for s in args.seeds]
         for seed, future in zip(args.seeds, futures):
             try:
