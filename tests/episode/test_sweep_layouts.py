@@ -29,16 +29,14 @@ def test_the_sweeps_that_diverged_complete(scenario, seed):
 
 
 LAYOUTS = Path(__file__).resolve().parents[1] / "data" / "layouts"
-# In the bin after 3 passes with the shipped estimator, at least (one episode each, seed 1). The target is
-# 0.9 for every layout; these floors sit under what the shipped models give (benchmarks/sweep_layouts.md):
-# corners 55 %, the others 100 % (a sweep's outcome moves by points with the CPU's last digits, and the
-# corners' by tens of points when its lentils move by millimetres: 40-85 % over six jittered copies, and
-# by as much between networks: the one shipped before gave 85 % here).
-FLOORS = {"corners": 0.45, "line_along_y": 0.9, "pile_at_front": 0.9, "strays": 0.85, "tight_cluster": 0.9,
-          "two_clusters_apart": 0.9}
+# In the bin after 3 passes with the shipped estimator, at least the target, for every layout (one episode
+# each, seed 1; benchmarks/sweep_layouts.md: corners 95 %, the others 100 %). A sweep's outcome moves by
+# points with the CPU's last digits, and the corners' by tens of points when its lentils move by
+# millimetres: 50-100 % over six jittered copies.
+FLOOR = 0.9
 
 
-@pytest.mark.parametrize("layout", sorted(FLOORS))
+@pytest.mark.parametrize("layout", sorted(p.stem for p in LAYOUTS.glob("*.json")))
 def test_hand_made_layouts_are_swept(scenario, layout):
     spec = load_dirt_spec(LAYOUTS / f"{layout}.json")
     estimator, uses_dirt = make_estimator("cnn", "sweep", scenario, 1)
@@ -46,5 +44,5 @@ def test_hand_made_layouts_are_swept(scenario, layout):
                                progress=False, video=False, replay=False)
     assert metrics["status"] == "complete"
     in_bin = metrics["passes"][-1]["lentils_in_bin_fraction"]
-    assert in_bin >= FLOORS[layout], (layout, [p["lentils_in_bin_fraction"] for p in metrics["passes"]])
+    assert in_bin >= FLOOR, (layout, [p["lentils_in_bin_fraction"] for p in metrics["passes"]])
     assert max(p["lentils_off_table_fraction"] for p in metrics["passes"]) <= 0.03
