@@ -72,7 +72,8 @@ def record_looks(seed: int, task: str, checkpoint: str | Path, out: str | Path |
                  scenario: str = "default", timing: str = "default", passes: int = 3,
                  appearance: str = "plain", layout: str | None = None) -> tuple[list[dict], str]:
     """Run the `task` episode of `seed` (its sampled dirt — for a sweep, of the lentil `layout` when one is
-    named, see `dirt.sampling.LENTIL_LAYOUTS` — on the scene `appearance.episode_scene` draws for it) driven by the network of `checkpoint`, and write its look files to `out` (None: none).
+    named, see `dirt.sampling.LENTIL_LAYOUTS` — on the scene `appearance.episode_scene` draws for it)
+    driven by the network of `checkpoint`, and write its look files to `out` (None: none).
     Returns (one row per look: seed, look, n on the table, task, plans, and against the teacher's first
     plan and the closest of its redraws pos_one, ang_one, pos_best, ang_best, and in_bin_after for
     sweeps; the episode's status)."""
