@@ -329,6 +329,7 @@ def in_far_right(point) -> bool:
     """Whether the table point (2,) lies in the far right corner (x < FAR_RIGHT[0], y > FAR_RIGHT[1])."""
     return bool(point[0] < FAR_RIGHT[0] and point[1] > FAR_RIGHT[1])
 
+
 # Stroke directions (rad from +x, towards the robot) a sweep may take: 20-65° to the right, so that the
 # sponge's long side, turned by 30-45° at the edge, lies across the stroke (a straight stroke slides the
 # lentils along it and off its right end).
