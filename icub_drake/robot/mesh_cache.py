@@ -7,11 +7,13 @@ points at the cache.
 
 The cache is built in a temporary folder and renamed into place, so a crash never leaves a half-built
 cache under the final name; a manifest with each file's SHA-256 lets a later run detect a corrupt or
-partial cache and rebuild it.
+partial cache and rebuild it. Builders take a file lock beside the cache, so that processes started
+together (a campaign's workers on a fresh machine) build it once and none replaces it under another.
 """
 
 from __future__ import annotations
 
+import fcntl
 import hashlib
 import json
 import os
@@ -108,17 +110,21 @@ def cached_model(robot: str = "iCubLisboa01", cache_dir: Path | None = None) -> 
         return CachedModel(folder / "model.urdf", folder, rebuilt=False)
 
     root.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{robot}-", dir=root))
-    try:
-        _build(tmp, urdf_src, share, source_digest)
-        if folder.exists():
-            # Move the stale folder aside first so the swap is one rename; a concurrent builder may
-            # have finished meanwhile, in which case its (valid) folder is simply replaced by ours.
-            stale = Path(tempfile.mkdtemp(prefix=f".{robot}-stale-", dir=root))
-            os.replace(folder, stale / robot)
-            shutil.rmtree(stale, ignore_errors=True)
-        os.replace(tmp, folder)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
+    # One builder at a time: the others wait, then find the cache made. Without the lock, a second builder
+    # would replace the folder that the first one's simulation is already reading meshes from.
+    with open(root / f".{robot}.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if _is_valid(folder, source_digest):
+            return CachedModel(folder / "model.urdf", folder, rebuilt=False)
+        tmp = Path(tempfile.mkdtemp(prefix=f".{robot}-", dir=root))
+        try:
+            _build(tmp, urdf_src, share, source_digest)
+            if folder.exists():  # a stale or corrupt cache: moved aside first, so the swap is one rename
+                stale = Path(tempfile.mkdtemp(prefix=f".{robot}-stale-", dir=root))
+                os.replace(folder, stale / robot)
+                shutil.rmtree(stale, ignore_errors=True)
+            os.replace(tmp, folder)
+        except BaseException:
+            shutil.rmtree(tmp, ignore_errors=True)
+            raise
     return CachedModel(folder / "model.urdf", folder, rebuilt=True)
