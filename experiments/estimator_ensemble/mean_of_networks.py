@@ -1,6 +1,14 @@
-"""`MeanOfNetworks`: several networks read as one, by averaging their readings."""
+"""`MeanOfNetworks`: several networks read as one, by averaging their readings.
+
+Run as a script, it prints each network's reading of one eye image (a 320×240 RGB PNG, as the look
+images of a run folder) and their mean:
+
+    .venv/bin/python experiments/estimator_ensemble/mean_of_networks.py --ckpt A.safetensors --ckpt B.safetensors IMAGE.png
+"""
 
 from __future__ import annotations
+
+import argparse
 
 import numpy as np
 
@@ -30,3 +38,28 @@ def _mean_frames(frames: np.ndarray) -> np.ndarray:
     out = frames.mean(axis=0)
     out[..., 2] = np.arctan2(np.sin(frames[..., 2]).mean(axis=0), np.cos(frames[..., 2]).mean(axis=0))
     return out
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--ckpt", action="append", required=True, help="a network (repeatable)")
+    ap.add_argument("image", help="a 320×240 RGB image of the right eye (PNG)")
+    args = ap.parse_args()
+    import cv2
+
+    from icub_drake.perception.estimator import load_estimator
+    from icub_drake.tasks import TASKS
+
+    bgr = cv2.imread(args.image, cv2.IMREAD_COLOR)
+    if bgr is None or bgr.shape[:2] != (240, 320):
+        ap.error(f"{args.image}: expected a 320×240 RGB image, got "
+                 f"{'no readable image' if bgr is None else f'{bgr.shape[1]}×{bgr.shape[0]}'}")
+    image = cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB)
+    networks = {c: load_estimator(c, num_threads=1) for c in args.ckpt}
+    for name, reader in {**networks, "mean": MeanOfNetworks(networks.values())}.items():
+        prob, frames = reader.read(image)
+        print(f"{name}: p({', '.join(TASKS)}) = {np.round(prob.astype(float), 3).tolist()}; frames (x, y, θ) = {np.round(frames.astype(float), 3).tolist()}")
+
+
+if __name__ == "__main__":
+    main()
