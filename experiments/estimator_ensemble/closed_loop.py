@@ -21,6 +21,8 @@ from pathlib import Path
 
 import numpy as np
 
+from icub_drake.campaign.seeds import parse_seeds
+
 REPO = Path(__file__).resolve().parents[2]
 SUCCESS = 0.9
 
@@ -55,23 +57,12 @@ def episode(job: tuple) -> tuple:
     return kind, index, [p["lentils_in_bin_fraction"] for p in metrics["passes"]], metrics["status"]
 
 
-def seeds_arg(text: str) -> list[int]:
-    a, _, b = text.partition("-")
-    try:
-        first, last = int(a), int(b or a)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected seeds A-B, got {text!r}") from None
-    if last < first:
-        raise argparse.ArgumentTypeError(f"seeds {text!r}: the last is before the first")
-    return list(range(first, last + 1))
-
-
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--ckpt", action="append", required=True, help="a network (repeatable: their mean drives)")
     group = ap.add_mutually_exclusive_group(required=True)
     group.add_argument("--corners", type=int, metavar="N", help="the corners layout, copies 0 … N−1")
-    group.add_argument("--drawn", type=seeds_arg, metavar="A-B", help="drawn-table sweeps of these seeds")
+    group.add_argument("--drawn", type=parse_seeds, metavar="A-B", help="drawn-table sweeps of these seeds")
     ap.add_argument("--workers", type=int, default=2)
     args = ap.parse_args()
     for c in args.ckpt:
