@@ -10,6 +10,10 @@
 Each is a FrameEstimator callable: image (240, 320, 3) uint8 → (task, frames (3, 3) rows x, y, θ), or with
 ``uses_dirt`` (image, remaining DirtSpec) → the same.
 
+A network reads the image as the reference head would see it (`CanonicalView`, unless ``view="camera"``):
+the scenario's head pose and table height are known, so each image is first carried to the view of the
+default scenario, the one every network here was trained on most.
+
 A network reads the task of the episode, not of the look (`EpisodeTask`, unless ``task_per_look``): the
 table holds ink or lentils from the first look to the last, so every look is evidence about one task.
 """
@@ -22,19 +26,24 @@ from icub_drake.config import DEFAULT_CHECKPOINT, Scenario
 from icub_drake.tasks import TASKS
 
 CONDITIONS = ("cnn", "truth", "blind", "paper")
+VIEWS = ("canonical", "camera")
 # The blind frames: the mean over this many teacher plans per task, drawn from this seed.
 BLIND_PLANS = 100
 BLIND_SEED = 0
 
 
 def make_estimator(kind: str, task: str, scenario: Scenario, seed: int, checkpoint=None, *, fixed_frames=None,
-                   task_per_look: bool = False):
+                   task_per_look: bool = False, view: str = "canonical"):
     """(estimator callable, uses_dirt) for `kind` in `CONDITIONS`; one per episode (a network's keeps the
     episode's task evidence, `EpisodeTask`).
 
     checkpoint: the cnn's (default: the shipped one) or the paper's (required); fixed_frames: the blind
     condition's (3, 3) frames (default: `blind_frames(task, table_z)`); seed: the teacher's draws (truth);
-    task_per_look: a network's task from each look alone, as the paper reads it."""
+    task_per_look: a network's task from each look alone, as the paper reads it; view: what a network reads,
+    "canonical" (the image carried to the default scenario's head pose and table height, `CanonicalView`)
+    or "camera" (the camera's image as it is)."""
+    if view not in VIEWS:
+        raise ValueError(f"view = {view!r}; expected one of {', '.join(VIEWS)}")
     table_z = scenario.table.xyz[2]
     if kind == "truth":
         from icub_drake.truth_frames import TruthEstimator
@@ -48,8 +57,31 @@ def make_estimator(kind: str, task: str, scenario: Scenario, seed: int, checkpoi
         from icub_drake.perception.estimator import load_estimator
 
         network = load_estimator(DEFAULT_CHECKPOINT if checkpoint is None else checkpoint, num_threads=1)
+        if view == "canonical":
+            from icub_drake.perception.canonical_view import CanonicalView
+
+            canonical = CanonicalView.of(scenario)
+            if not canonical.identity:
+                network = ViewedNetwork(network, canonical)
         return (network if task_per_look else EpisodeTask(network)), False
     raise ValueError(f"frames = {kind!r}; expected one of {', '.join(CONDITIONS)}")
+
+
+class ViewedNetwork:
+    """A network (``read``: image → (task probabilities (2,), frames (3, 3)); called: image → (task, frames))
+    that reads `view(image)` instead of the image: the camera's image carried to another view."""
+
+    def __init__(self, network, view):
+        self.network, self.view = network, view
+
+    def read(self, rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        from icub_drake.perception.estimator import check_image
+
+        return self.network.read(self.view(check_image(rgb)))
+
+    def __call__(self, rgb: np.ndarray) -> tuple[str, np.ndarray]:
+        prob, frames = self.read(rgb)
+        return TASKS[int(np.argmax(prob))], frames
 
 
 class EpisodeTask:

@@ -51,7 +51,7 @@ from pydrake.systems.sensors import CameraInfo, RgbdSensor
 
 from icub_drake.appearance import add_appearance, renderer_params
 from icub_drake.config import Scenario
-from icub_drake.robot.eye_camera import required_margin, right_eye_pose
+from icub_drake.robot.eye_camera import eye_pose, required_margin
 from icub_drake.robot.icub import (
     END_EFFECTOR_FRAME,
     EYE_RENDERER,
@@ -138,11 +138,7 @@ def _add_scene(plant: MultibodyPlant, scene_graph, scenario: Scenario, robot: Ro
 
 def camera_pose(scenario: Scenario) -> RigidTransform:
     """X_WC of the right-eye camera from the iKin v2 eye chain at the scenario's torso/head pose."""
-    fixed, cam = scenario.fixed_joints_deg, scenario.camera
-    torso = tuple(fixed.get(f"torso_{j}", 0.0) for j in ("pitch", "roll", "yaw"))
-    neck = tuple(fixed.get(f"neck_{j}", 0.0) for j in ("pitch", "roll", "yaw"))
-    X = right_eye_pose(torso, neck, cam.eyes_tilt_deg, cam.eyes_version_deg, cam.eyes_vergence_deg, cam.forward_offset)
-    return RigidTransform(X)
+    return RigidTransform(eye_pose(scenario))
 
 
 def _add_camera(builder: DiagramBuilder, scene_graph, scenario: Scenario, X_WC: RigidTransform):

@@ -79,6 +79,14 @@ def right_eye_pose(
     return x
 
 
+def eye_pose(scenario) -> np.ndarray:
+    """X_root_camera (4, 4) of a scenario's right eye, from its torso, neck and eye angles (`right_eye_pose`)."""
+    fixed, cam = scenario.fixed_joints_deg, scenario.camera
+    torso = tuple(fixed.get(f"torso_{j}", 0.0) for j in ("pitch", "roll", "yaw"))
+    neck = tuple(fixed.get(f"neck_{j}", 0.0) for j in ("pitch", "roll", "yaw"))
+    return right_eye_pose(torso, neck, cam.eyes_tilt_deg, cam.eyes_version_deg, cam.eyes_vergence_deg, cam.forward_offset)
+
+
 def distortion_maps(
     width: int, height: int, fx: float, fy: float, cx: float, cy: float, k1: float, k2: float, margin: int
 ) -> tuple[np.ndarray, np.ndarray]:

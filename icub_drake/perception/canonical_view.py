@@ -1,0 +1,105 @@
+"""`CanonicalView`: the right-eye image of any head pose and table height, as the reference pose would see it.
+
+The paper proposes a homography to carry its networks to other table heights and robot poses. The head
+pose is known (the neck and eye angles are the scenario's, fixed while the robot looks) and so is the
+table top's height, so every pixel of the table can be moved to where the reference camera — the
+default scenario's head, looking at the table at the default height — would see the same table point
+(x, y). A network trained on the reference view then reads the real (x, y) of the dirt: the frames stay
+on the real table plane, wherever it is.
+
+With the lens's radial distortion the map is not one 3×3 homography but a per-pixel lookup: undistort
+the reference pixel, cast its ray onto the reference table plane, lift the point (x, y) to the real
+table top, project it through the real camera and distort it again. Pixels whose ray misses the table
+(the background above it) are carried by the rotation alone (the plane at infinity). Whatever stands
+above the table — the bin's rim, a cup — moves a little less right than the table under it; the crop
+the network reads is the table.
+
+Pure numpy and OpenCV (no torch, no pydrake): ``CanonicalView.of(scenario)(image)``.
+"""
+
+from __future__ import annotations
+
+import cv2
+import numpy as np
+
+from icub_drake.robot.eye_camera import eye_pose
+
+# A ray that meets the table plane farther than this (m) is taken as seen at infinity.
+FAR_M = 3.0
+
+
+def _undistort(u: np.ndarray, v: np.ndarray, cam) -> tuple[np.ndarray, np.ndarray]:
+    """Normalised pinhole coordinates (x_u, y_u) of distorted pixels (u, v), by fixed-point iteration."""
+    xd, yd = (u - cam.cx) / cam.fx, (v - cam.cy) / cam.fy
+    if not cam.distortion:
+        return xd, yd
+    xu, yu = xd.copy(), yd.copy()
+    for _ in range(50):
+        r2 = xu * xu + yu * yu
+        factor = 1.0 + cam.k1 * r2 + cam.k2 * r2 * r2
+        xu, yu = xd / factor, yd / factor
+    return xu, yu
+
+
+def _distort(p_C: np.ndarray, cam) -> tuple[np.ndarray, np.ndarray]:
+    """Pixels (u, v) of camera-frame points p_C (..., 3) in front of the camera."""
+    x, y = p_C[..., 0] / p_C[..., 2], p_C[..., 1] / p_C[..., 2]
+    factor = 1.0
+    if cam.distortion:
+        r2 = x * x + y * y
+        factor = 1.0 + cam.k1 * r2 + cam.k2 * r2 * r2
+    return cam.fx * x * factor + cam.cx, cam.fy * y * factor + cam.cy
+
+
+class CanonicalView:
+    """image (H, W, 3) uint8 of a camera at X_WC over a table top at height `table_z` -> the image (H, W, 3)
+    the reference camera at X_WC_ref would see of the same table top at `table_z_ref`.
+
+    cam: the `CameraConfig` both share (size, focal lengths, principal point, distortion). X_WC, X_WC_ref:
+    (4, 4) camera poses in the root frame (z optical axis, x right, y down); heights in m. `identity` is
+    True when the two views are the same: the image is then returned as it is, bit for bit.
+    """
+
+    def __init__(self, cam, X_WC: np.ndarray, table_z: float, X_WC_ref: np.ndarray, table_z_ref: float):
+        X_WC, X_WC_ref = np.asarray(X_WC, float), np.asarray(X_WC_ref, float)
+        for name, X in (("X_WC", X_WC), ("X_WC_ref", X_WC_ref)):
+            if X.shape != (4, 4) or not np.isfinite(X).all():
+                raise ValueError(f"{name} has shape {X.shape}; expected a finite (4, 4) pose")
+        self.shape = (cam.height, cam.width, 3)
+        self.identity = bool(np.allclose(X_WC, X_WC_ref, atol=1e-12) and abs(table_z - table_z_ref) < 1e-12)
+        self.map_x = self.map_y = None
+        if self.identity:
+            return
+        u, v = np.meshgrid(np.arange(cam.width, dtype=float), np.arange(cam.height, dtype=float))
+        xu, yu = _undistort(u, v, cam)
+        ray = np.stack([xu, yu, np.ones_like(xu)], -1) @ X_WC_ref[:3, :3].T  # (H, W, 3) in the root frame
+        origin = X_WC_ref[:3, 3]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = (table_z_ref - origin[2]) / ray[..., 2]
+        on_table = (t > 0) & (t * np.linalg.norm(ray, axis=-1) < FAR_M)
+        point = origin + np.where(on_table[..., None], t[..., None], 0.0) * ray
+        point[..., 2] = table_z  # the same (x, y) on the real table top
+        R_CW, p_WC = X_WC[:3, :3].T, X_WC[:3, 3]
+        p_C = np.where(on_table[..., None], (point - p_WC) @ R_CW.T, ray @ R_CW.T)
+        ahead = p_C[..., 2] > 1e-9
+        p_C[~ahead] = (0.0, 0.0, 1.0)
+        mx, my = _distort(p_C, cam)
+        mx[~ahead] = my[~ahead] = -1.0  # behind the real camera: the nearest border pixel
+        self.map_x, self.map_y = mx.astype(np.float32), my.astype(np.float32)
+
+    @classmethod
+    def of(cls, scenario, reference=None) -> "CanonicalView":
+        """The view that carries `scenario`'s eye image to `reference`'s (default: the default scenario)."""
+        from icub_drake.config import Scenario
+
+        reference = Scenario() if reference is None else reference
+        return cls(scenario.camera, eye_pose(scenario), float(scenario.table.xyz[2]), eye_pose(reference),
+                   float(reference.table.xyz[2]))
+
+    def __call__(self, image: np.ndarray) -> np.ndarray:
+        image = np.asarray(image)
+        if image.shape != self.shape or image.dtype != np.uint8:
+            raise ValueError(f"image has shape {image.shape} and dtype {image.dtype}; expected {self.shape} uint8 RGB")
+        if self.identity:
+            return image
+        return cv2.remap(image, self.map_x, self.map_y, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
