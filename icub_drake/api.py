@@ -49,19 +49,20 @@ class EpisodeResult:
         return int(self.metrics["passes_used"])
 
 
-def _estimator(frames, task: str, scenario, seed: int, checkpoint, task_per_look: bool):
+def _estimator(frames, task: str, scenario, seed: int, checkpoint, task_per_look: bool, view: str):
     from icub_drake.estimators import CONDITIONS, make_estimator
 
     if callable(frames):
         return frames, False
     if frames not in CONDITIONS:
         raise ValueError(f"frames = {frames!r}; expected one of {', '.join(CONDITIONS)} or a callable image → (task, frames)")
-    return make_estimator(frames, task, scenario, seed, checkpoint, task_per_look=task_per_look)
+    return make_estimator(frames, task, scenario, seed, checkpoint, task_per_look=task_per_look, view=view)
 
 
 def run_episode(task: str, *, seed: int = 0, dirt=None, frames="cnn", passes=3, scenario="default", out=None,
                 checkpoint=None, tpgmm=None, video: bool = True, replay: bool = True, overwrite: bool = False,
-                progress: bool = False, task_per_look: bool = False, appearance: str = "plain") -> EpisodeResult:
+                progress: bool = False, task_per_look: bool = False, appearance: str = "plain",
+                view: str = "canonical") -> EpisodeResult:
     """Simulate one cleaning episode: look, predict, execute, `passes` times (or "auto": until clean, at most 6).
 
     task: "wipe" or "sweep"; seed: the dirt's draw (when `dirt` is None) and the teacher's; dirt: a DirtSpec,
@@ -71,7 +72,9 @@ def run_episode(task: str, *, seed: int = 0, dirt=None, frames="cnn", passes=3, 
     earlier run unless `overwrite`; checkpoint, tpgmm: other model files than the shipped ones; task_per_look:
     a network reads each look's task alone (default: the task under all the episode's looks, `EpisodeTask`);
     appearance: "plain" (the scenario's own look), "random" or families such as "texture,light", drawn from
-    `seed` as `icub-drake simulate --appearance` draws them (the run folder's scenario.yaml records the draw).
+    `seed` as `icub-drake simulate --appearance` draws them (the run folder's scenario.yaml records the draw);
+    view: what a network reads, "canonical" (the image carried to the default head pose and table height) or
+    "camera" (the image as it is).
     """
     from icub_drake.appearance import episode_scene
     from icub_drake.commands.simulate import check_out
@@ -86,7 +89,7 @@ def run_episode(task: str, *, seed: int = 0, dirt=None, frames="cnn", passes=3, 
     out = None if out is None else Path(out)
     earlier = check_out(out, overwrite) if out is not None else []
     models = load_models(DEFAULT_TPGMM if tpgmm is None else tpgmm)
-    estimator, uses_dirt = _estimator(frames, task, scenario, seed, checkpoint, task_per_look)
+    estimator, uses_dirt = _estimator(frames, task, scenario, seed, checkpoint, task_per_look, view)
     looks: list[np.ndarray] = []
     metrics = simulate_episode(scenario, spec, estimator, uses_dirt, models, passes=passes, out=out, seed=seed,
                                video=video, replay=replay, progress=progress, command="icub_drake.run_episode",

@@ -63,6 +63,7 @@ class CampaignConfig:
     retry_failed: bool = False
     task_per_look: bool = False  # a network's task from each look alone (default: from the episode's looks)
     appearance: str = "plain"  # or "random" / families: each episode's scene drawn from its seed (appearance.episode_scene)
+    view: str = "canonical"  # or "camera": what a network reads (estimators.make_estimator)
 
 
 @dataclass
@@ -145,7 +146,7 @@ def campaign_settings(config: CampaignConfig, table_z: float, scenario_yaml: str
         if c in ("cnn", "paper"):
             path = config.checkpoint if c == "cnn" else config.paper_checkpoint
             conditions[c] = {"path": str(path), "sha256": sha256_file(path),
-                             "task": "per look" if config.task_per_look else "episode"}
+                             "task": "per look" if config.task_per_look else "episode", "view": config.view}
         elif c == "blind":
             conditions[c] = {"source": "mean frames of teacher plans, centred on the workspace", "plans": BLIND_PLANS,
                              "seed": BLIND_SEED,
@@ -201,7 +202,7 @@ def plan_jobs(config: CampaignConfig, settings: dict) -> list[EpisodeJob]:
                 jobs.append(EpisodeJob(task, c, seed, config.passes, str(config.tpgmm), config.scenario,
                                        config.timing, None if checkpoint is None else str(checkpoint),
                                        None if frames is None else tuple(map(tuple, frames)), config.task_per_look,
-                                       config.appearance))
+                                       config.appearance, config.view))
     return jobs
 
 

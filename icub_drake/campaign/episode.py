@@ -47,7 +47,7 @@ class EpisodeJob:
     """Everything a worker needs for one episode (picklable: sent to spawned processes and Ray tasks).
 
     checkpoint: the estimator file for ``cnn`` / ``paper`` (else None); blind_frames: (3, 3) rows
-    (x, y, θ) for ``blind`` (else None), computed once by the parent; task_per_look: see `make_estimator`."""
+    (x, y, θ) for ``blind`` (else None), computed once by the parent; task_per_look, view: see `make_estimator`."""
 
     task: str
     condition: str
@@ -60,6 +60,7 @@ class EpisodeJob:
     blind_frames: tuple[tuple[float, float, float], ...] | None = None
     task_per_look: bool = False
     appearance: str = "plain"  # see appearance.episode_scene
+    view: str = "canonical"
 
     @property
     def key(self) -> tuple[str, str, int]:
@@ -81,7 +82,7 @@ def run_episode(job: EpisodeJob) -> dict:
 
         scenario = episode_scene(load_scenario(job.scenario), job.appearance, job.seed)
         estimator, uses_dirt = make_estimator(job.condition, job.task, scenario, job.seed, job.checkpoint,
-                                              fixed_frames=job.blind_frames, task_per_look=job.task_per_look)
+                                              fixed_frames=job.blind_frames, task_per_look=job.task_per_look, view=job.view)
         spec = sample_dirt(np.random.default_rng(job.seed), job.task)
         # The blind baseline cleans every pass: it must not see the image, not even to tell that it is clean.
         metrics = simulate_episode(scenario, spec, estimator, uses_dirt, load_models(job.tpgmm), passes=job.passes,

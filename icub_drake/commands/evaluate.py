@@ -46,6 +46,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--appearance", default="plain", metavar="plain|random|FAMILIES",
                         help="each episode's look: the scenario's own (plain), or drawn from its seed, the families "
                              f"named, comma-separated, among {FAMILIES_HELP} (default: plain)")
+    parser.add_argument("--view", choices=("canonical", "camera"), default="canonical",
+                        help="what a network reads: canonical (default), the image carried to the default head pose and table "
+                             "height; camera, the image as the camera gave it")
     parser.add_argument("--episode-timeout", type=float, default=900.0,
                         help="seconds before a running episode is killed and recorded as failed (default 900)")
     parser.add_argument("--retry-failed", action="store_true",
@@ -70,6 +73,8 @@ def command_line(args) -> str:
         parts += ["--scenario", args.scenario]
     if args.appearance != "plain":
         parts += ["--appearance", args.appearance]
+    if args.view != "canonical":
+        parts += ["--view", args.view]
     parts += ["--workers", str(args.workers), "--out", args.out]
     return shlex.join(parts)
 
@@ -83,7 +88,7 @@ def run(args) -> int:
         passes=args.passes, workers=args.workers, ray=args.ray, checkpoint=args.ckpt or str(DEFAULT_CHECKPOINT),
         paper_checkpoint=args.paper_ckpt, tpgmm=args.tpgmm or str(DEFAULT_TPGMM), scenario=args.scenario,
         timing=args.timing, episode_timeout=args.episode_timeout, retry_failed=args.retry_failed,
-        task_per_look=args.task_per_look, appearance=args.appearance)
+        task_per_look=args.task_per_look, appearance=args.appearance, view=args.view)
     from icub_drake.appearance import appearance_families
 
     appearance_families(args.appearance)  # a bad value refused before any work

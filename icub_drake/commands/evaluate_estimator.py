@@ -3,6 +3,10 @@
 Writes into --out (default: ``<ckpt stem>.eval-<split>/`` beside the checkpoint): ``results.json``,
 ``table.md`` (Table I's shape, with the paper's figures), ``fig6.png`` (PCA of the fc2 features of every
 image, coloured by task) and ``tpgmm.npz`` (the per-task TP-GMMs the trajectory AME used).
+
+The network reads each image as an episode's estimator does: carried to the default scenario's view from
+the head pose and table height its demonstration recorded (``--view canonical``), or as the camera gave it
+(``--view camera``).
 """
 
 from __future__ import annotations
@@ -18,6 +22,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--ckpt", type=Path, required=True, help="checkpoint written by `icub-drake train`")
     parser.add_argument("--out", type=Path, default=None, metavar="DIR", help="output folder")
     parser.add_argument("--tpgmm-seed", type=int, default=0, help="seed of the 70 demos per task the TP-GMM is fitted on (default 0)")
+    parser.add_argument("--view", choices=("canonical", "camera"), default="canonical",
+                        help="canonical (default): each image carried to the default head pose and table height, as "
+                             "in an episode; camera: the image as the camera gave it")
     parser.add_argument("--threads", type=int, default=None, help="torch CPU threads")
 
 
@@ -33,9 +40,13 @@ def run(args: argparse.Namespace) -> int:
         torch.set_num_threads(args.threads)
     estimator = load_estimator(args.ckpt)
     data = load_any(args.dataset)
+    if args.view == "canonical" and args.dataset.is_dir():
+        from icub_drake.perception.canonical_view import canonical_images
+
+        data.images = canonical_images(args.dataset, data.images)
     out = args.out or args.ckpt.with_name(args.ckpt.name.removesuffix(".safetensors") + f".eval-{args.split}")
     results, extras = evaluate(estimator, data, args.split, tpgmm_seed=args.tpgmm_seed)
-    results |= {"checkpoint": str(args.ckpt), "dataset": str(args.dataset), "arch": estimator.arch.name,
+    results |= {"checkpoint": str(args.ckpt), "dataset": str(args.dataset), "view": args.view, "arch": estimator.arch.name,
                 "training": estimator.metadata["training"]}
     write_atomic(out / "results.json", json.dumps(results, indent=1) + "\n")
     write_atomic(out / "table.md", markdown_table(results, f"{estimator.arch.name} ({args.ckpt.name})"))

@@ -29,6 +29,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--appearance", default="plain", metavar="plain|random|FAMILIES",
                         help="the scene's look: the scenario's own (plain), or drawn from --seed, the families "
                              f"named, comma-separated, among {FAMILIES_HELP} (default: plain)")
+    parser.add_argument("--view", choices=("canonical", "camera"), default="canonical",
+                        help="what a network reads: canonical (default), the image carried to the default head pose and table "
+                             "height; camera, the image as the camera gave it")
     parser.add_argument("--no-video", action="store_true", help="skip the overview video")
     parser.add_argument("--no-replay", action="store_true", help="skip the Meshcat replay")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -63,7 +66,7 @@ def run(args) -> int:
     spec = episode_dirt(args.task, args.dirt, args.seed, name=f"--dirt {args.dirt}", task_name="--task")
     models = load_models(args.tpgmm or DEFAULT_TPGMM)
     estimator, uses_dirt = make_estimator(args.frames, args.task, scenario, args.seed, args.checkpoint or DEFAULT_CHECKPOINT,
-                                          task_per_look=args.task_per_look)
+                                          task_per_look=args.task_per_look, view=args.view)
     metrics = simulate_episode(scenario, spec, estimator, uses_dirt, models, passes=args.passes, out=args.out,
                                seed=args.seed, video=not args.no_video, replay=not args.no_replay,
                                progress=not args.no_progress,

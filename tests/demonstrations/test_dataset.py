@@ -147,3 +147,28 @@ def test_a_demonstration_on_a_table_of_another_height_is_made_on_that_table(tiny
         on_table = np.array(b["trajectory"])[:, 3]
         assert abs(np.median(on_table) - z) < 0.003, (np.median(on_table), z)  # the sponge on that top
     assert paired >= 2
+
+
+def test_evaluate_estimator_reads_a_data_set_of_other_head_poses_through_the_canonical_view(tiny, tmp_path):
+    from icub_drake.config import DEFAULT_CHECKPOINT, load_scenario
+    from icub_drake.perception.canonical_view import CanonicalView, canonical_images, recorded_scene
+    from icub_drake.perception.data import load_demonstrations
+
+    r = tmp_path / "p"  # 8 demonstrations: the trajectory AME's TP-GMMs need two of each task in "fit"
+    assert main(["demos", "--count", "8", "--seed", "7", "--out", str(r), "--workers", "1", "--no-progress",
+                 "--randomize", "pose,height"]) == 0
+    images = load_demonstrations(r).images
+    canonical = canonical_images(r, images)
+    base = load_scenario()
+    for record, image, seen in zip(load_dataset(r), images, canonical):
+        assert np.array_equal(seen, CanonicalView.of(recorded_scene(base, record["scene"]))(image))
+        assert not np.array_equal(seen, image)
+    plain = load_demonstrations(tiny).images
+    assert canonical_images(tiny, plain) is plain  # one view only: nothing to carry
+    results = {}
+    for view in ("canonical", "camera"):
+        assert main(["evaluate-estimator", "--dataset", str(r), "--split", "train", "--ckpt", str(DEFAULT_CHECKPOINT),
+                     "--view", view, "--threads", "1", "--out", str(tmp_path / view)]) == 0
+        results[view] = json.loads((tmp_path / view / "results.json").read_text())
+        assert results[view]["view"] == view
+    assert results["canonical"]["position_ame_m"] != results["camera"]["position_ame_m"]

@@ -556,3 +556,24 @@ def test_the_campaign_figure_takes_each_condition_from_one_folder_and_names_a_cl
     out = tmp_path / "fig.png"
     assert figure.main([f"{a}:truth", f"{b}:blind", "--out", str(out)]) == 0
     assert out.read_bytes()[:4] == b"\x89PNG" and not list(tmp_path.glob(".fig.png.*"))
+
+
+def test_the_view_a_network_reads_is_a_setting_of_the_campaign_and_goes_to_every_episode(capsys):
+    import argparse
+
+    from icub_drake.commands.evaluate import add_arguments, command_line
+    from icub_drake.evaluate import campaign_settings, plan_jobs
+
+    parser = argparse.ArgumentParser()
+    add_arguments(parser)
+    args = parser.parse_args(["--task", "sweep", "--episodes", "2", "--conditions", "cnn,truth", "--view", "camera",
+                              "--out", "c"])
+    assert "--view camera" in command_line(args)
+    assert "--view" not in command_line(parser.parse_args(["--task", "sweep", "--episodes", "2", "--out", "c"]))
+    config = CampaignConfig(tasks=("sweep",), episodes=2, conditions=("cnn", "truth"), view="camera")
+    settings = campaign_settings(config, -0.03, "name: default\n")
+    assert settings["conditions"]["cnn"]["view"] == "camera" and "view" not in settings["conditions"]["truth"]
+    assert {job.view for job in plan_jobs(config, settings)} == {"camera"}
+    with pytest.raises(SystemExit):
+        parser.parse_args(["--task", "wipe", "--episodes", "1", "--view", "eye", "--out", "c"])
+    assert "--view: invalid choice: 'eye'" in capsys.readouterr().err
