@@ -170,16 +170,26 @@ def _task_frames(action) -> tuple[str, np.ndarray]:
     return TASKS[int(task)], frames
 
 
-def cnn_policy(checkpoint=None):
+def cnn_policy(checkpoint=None, env=None):
     """The shipped estimator (or `checkpoint`) as a policy: image (240, 320, 3) uint8 → action. A policy of
     the observation alone, it reads each look's task by itself (as the paper does); `run_episode` and the
-    CLI read the task under all of an episode's looks (`icub_drake.estimators.EpisodeTask`)."""
+    CLI read the task under all of an episode's looks (`icub_drake.estimators.EpisodeTask`).
+
+    env: the `CleanTableEnv` the policy acts in; the network then reads each image carried to the default
+    head pose and table height from those of the env's present scene (`CanonicalView`), as an episode's
+    estimator does. Without it the image is read as it is: right for the default head and table only."""
+    from icub_drake.perception.canonical_view import CanonicalView
     from icub_drake.perception.estimator import load_estimator
     from icub_drake.simulate import DEFAULT_CHECKPOINT
 
     estimator = load_estimator(DEFAULT_CHECKPOINT if checkpoint is None else checkpoint, num_threads=1)
+    seen: list = [None, None]  # the scene the view was built for, and the view (a reset draws a new scene)
 
     def policy(image: np.ndarray) -> dict:
+        if env is not None:
+            if seen[0] is not env.scenario:
+                seen[:] = env.scenario, CanonicalView.of(env.scenario)
+            image = seen[1](image)
         task, frames = estimator(image)
         return {"task": TASKS.index(task), "frames": np.asarray(frames, dtype=np.float64)}
 

@@ -6,8 +6,8 @@ The run folder (every file written atomically):
   final, sim_time_s, wall_time_s, realtime_factor, seed, scenario, package_version; plus status
   ("complete", "interrupted", or "diverged: ..." when the physics blew up) and how the run was made.
 - ``pass_<k>.png`` — what the eye saw at the start of pass k with the predicted frames and the planned
-  path drawn on it (the paper's Fig. 7), 2× upscaled; ``look_<k>.png`` — the same image as the estimator
-  got it (320×240, nothing drawn), to probe an estimator with.
+  path drawn on it (the paper's Fig. 7), 2× upscaled; ``look_<k>.png`` — the same image as the camera
+  gave it (320×240, nothing drawn; a network reads it carried to the canonical view), to probe an estimator with.
 - ``episode.mp4`` — 10 frames per simulated second, H.264 (with ``video``): the eye's image with the
   frames and path it planned (Fig. 7 as a video), the overview camera (the robot and the table) and the
   close-up (the sponge on the workspace and the bin's inside); the ink fades in all three.

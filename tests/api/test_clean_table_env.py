@@ -84,3 +84,18 @@ def test_bad_settings_are_refused():
         icub_drake.CleanTableEnv(max_passes=0)
     with pytest.raises(ValueError, match="marble"):
         icub_drake.CleanTableEnv(appearance="marble")
+
+
+def test_the_cnn_policy_of_an_env_reads_its_image_from_the_default_head_whatever_the_reset_drew():
+    from icub_drake.config import load_scenario
+    from icub_drake.perception.canonical_view import CanonicalView
+    from icub_drake.perception.estimator import load_estimator
+
+    env = icub_drake.CleanTableEnv(task="wipe", timing=SHORT, appearance="pose")
+    image, _ = env.reset(seed=0, options={"dirt": SCRIBBLE})
+    assert env.scenario.camera.eyes_tilt_deg != load_scenario().camera.eyes_tilt_deg
+    network = load_estimator(icub_drake.config.DEFAULT_CHECKPOINT)
+    _, expected = network(CanonicalView.of(env.scenario)(image))
+    _, as_it_is = network(image)
+    action = cnn_policy(env=env)(image)
+    assert np.allclose(action["frames"], expected) and not np.allclose(action["frames"], as_it_is)
