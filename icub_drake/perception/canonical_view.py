@@ -11,8 +11,8 @@ With the lens's radial distortion the map is not one 3×3 homography but a per-p
 the reference pixel, cast its ray onto the reference table plane, lift the point (x, y) to the real
 table top, project it through the real camera and distort it again. Pixels whose ray misses the table
 (the background above it) are carried by the rotation alone (the plane at infinity). Whatever stands
-above the table — the bin's rim, a cup — moves a little less right than the table under it; the crop
-the network reads is the table.
+above the table — the bin's rim, a cup — is moved as if it lay on the top, so it lands a little off;
+the crop the network reads is the table.
 
 Pure numpy and OpenCV (no torch, no pydrake): ``CanonicalView.of(scenario)(image)``.
 """
@@ -22,33 +22,10 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
-from icub_drake.robot.eye_camera import eye_pose
+from icub_drake.robot.eye_camera import eye_pose, project, undistort
 
 # A ray that meets the table plane farther than this (m) is taken as seen at infinity.
 FAR_M = 3.0
-
-
-def _undistort(u: np.ndarray, v: np.ndarray, cam) -> tuple[np.ndarray, np.ndarray]:
-    """Normalised pinhole coordinates (x_u, y_u) of distorted pixels (u, v), by fixed-point iteration."""
-    xd, yd = (u - cam.cx) / cam.fx, (v - cam.cy) / cam.fy
-    if not cam.distortion:
-        return xd, yd
-    xu, yu = xd.copy(), yd.copy()
-    for _ in range(50):
-        r2 = xu * xu + yu * yu
-        factor = 1.0 + cam.k1 * r2 + cam.k2 * r2 * r2
-        xu, yu = xd / factor, yd / factor
-    return xu, yu
-
-
-def _distort(p_C: np.ndarray, cam) -> tuple[np.ndarray, np.ndarray]:
-    """Pixels (u, v) of camera-frame points p_C (..., 3) in front of the camera."""
-    x, y = p_C[..., 0] / p_C[..., 2], p_C[..., 1] / p_C[..., 2]
-    factor = 1.0
-    if cam.distortion:
-        r2 = x * x + y * y
-        factor = 1.0 + cam.k1 * r2 + cam.k2 * r2 * r2
-    return cam.fx * x * factor + cam.cx, cam.fy * y * factor + cam.cy
 
 
 class CanonicalView:
@@ -70,8 +47,9 @@ class CanonicalView:
         self.map_x = self.map_y = None
         if self.identity:
             return
+        k1, k2 = (cam.k1, cam.k2) if cam.distortion else (0.0, 0.0)
         u, v = np.meshgrid(np.arange(cam.width, dtype=float), np.arange(cam.height, dtype=float))
-        xu, yu = _undistort(u, v, cam)
+        xu, yu = undistort(u, v, cam.fx, cam.fy, cam.cx, cam.cy, k1, k2)
         ray = np.stack([xu, yu, np.ones_like(xu)], -1) @ X_WC_ref[:3, :3].T  # (H, W, 3) in the root frame
         origin = X_WC_ref[:3, 3]
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -81,11 +59,9 @@ class CanonicalView:
         point[..., 2] = table_z  # the same (x, y) on the real table top
         R_CW, p_WC = X_WC[:3, :3].T, X_WC[:3, 3]
         p_C = np.where(on_table[..., None], (point - p_WC) @ R_CW.T, ray @ R_CW.T)
-        ahead = p_C[..., 2] > 1e-9
-        p_C[~ahead] = (0.0, 0.0, 1.0)
-        mx, my = _distort(p_C, cam)
-        mx[~ahead] = my[~ahead] = -1.0  # behind the real camera: the nearest border pixel
-        self.map_x, self.map_y = mx.astype(np.float32), my.astype(np.float32)
+        uv = project(p_C.reshape(-1, 3), cam.fx, cam.fy, cam.cx, cam.cy, k1, k2).reshape(*p_C.shape[:2], 2)
+        uv[~np.isfinite(uv)] = -1.0  # behind the real camera: the nearest border pixel
+        self.map_x, self.map_y = uv[..., 0].astype(np.float32), uv[..., 1].astype(np.float32)
 
     @classmethod
     def of(cls, scenario, reference=None) -> "CanonicalView":

@@ -98,17 +98,24 @@ def distortion_maps(
     where to sample the render.
     """
     u, v = np.meshgrid(np.arange(width, dtype=np.float64), np.arange(height, dtype=np.float64))
-    xd, yd = (u - cx) / fx, (v - cy) / fy
-    # Invert r_d = r_u (1 + k1 r_u² + k2 r_u⁴) by fixed-point iteration (converges for the iCub's
-    # coefficients, whose distortion is monotonic over the image).
+    xu, yu = undistort(u, v, fx, fy, cx, cy, k1, k2)
+    map_x = (xu * fx + cx + margin).astype(np.float32)
+    map_y = (yu * fy + cy + margin).astype(np.float32)
+    return map_x, map_y
+
+
+def undistort(u: np.ndarray, v: np.ndarray, fx: float, fy: float, cx: float, cy: float, k1: float = 0.0,
+              k2: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """Normalised pinhole coordinates (x_u, y_u), each shaped as u, of distorted pixels (u, v): `project`
+    inverted. Solves r_d = r_u (1 + k1 r_u² + k2 r_u⁴) by fixed-point iteration (it converges for the
+    iCub's coefficients, whose distortion is monotonic over the image)."""
+    xd, yd = (np.asarray(u, float) - cx) / fx, (np.asarray(v, float) - cy) / fy
     xu, yu = xd.copy(), yd.copy()
     for _ in range(50):
         r2 = xu * xu + yu * yu
         factor = 1.0 + k1 * r2 + k2 * r2 * r2
         xu, yu = xd / factor, yd / factor
-    map_x = (xu * fx + cx + margin).astype(np.float32)
-    map_y = (yu * fy + cy + margin).astype(np.float32)
-    return map_x, map_y
+    return xu, yu
 
 
 def required_margin(width: int, height: int, fx: float, fy: float, cx: float, cy: float, k1: float, k2: float) -> int:
