@@ -66,7 +66,7 @@ def main(argv=None) -> int:
         "# The canonical view: cost per image", "",
         f"Measured {datetime.date.today().isoformat()} on {platform.machine()} with {os.cpu_count()} cores "
         f"({platform.platform()}), torch {torch.__version__}, numpy {np.__version__}; command "
-        f"`.venv/bin/python benchmarks/bench_canonical_view.py {' '.join(sys.argv[1:])}`.", "",
+        f"`{' '.join(['.venv/bin/python', 'benchmarks/bench_canonical_view.py', *sys.argv[1:]])}`.", "",
         "| reader (shipped network, batch 1, 1 torch thread) | latency per image, median (ms) |",
         "|---|---|",
         f"| the camera's image as it is (`view=\"camera\"`) | {ms['camera']:.2f} |",
