@@ -274,10 +274,11 @@ def _previous_campaign(out: Path, settings: dict) -> dict | None:
                                 f"`icub-drake evaluate` (or a new one)")
         return None
     previous = json.loads(json_path.read_text())
-    for network in ("cnn", "paper"):  # campaigns from before the key read each look's task alone
-        recorded = previous.get("settings", {}).get("conditions", {}).get(network)
+    for network in ("cnn", "paper"):  # campaigns from before the keys read each look's task alone, and the
+        recorded = previous.get("settings", {}).get("conditions", {}).get(network)  # camera's image as it is
         if isinstance(recorded, dict) and "path" in recorded:
             recorded.setdefault("task", "per look")
+            recorded.setdefault("view", "camera")
     if "settings" in previous:  # campaigns from before the key showed the scenario's own look
         previous["settings"].setdefault("appearance", "plain")
     found = conflicts(previous.get("settings", {}), settings)

@@ -506,6 +506,16 @@ def test_a_campaign_from_before_the_episode_task_does_not_resume_with_it(tmp_pat
     assert _previous_campaign(tmp_path, {"conditions": {"cnn": {**cnn, "task": "per look"}}})
 
 
+def test_a_campaign_from_before_the_canonical_view_resumes_only_with_the_camera_view(tmp_path):
+    from icub_drake.evaluate import FORMAT, CampaignError, _previous_campaign
+
+    cnn = {"path": "net.safetensors", "sha256": "ab", "task": "episode"}
+    (tmp_path / "campaign.json").write_text(json.dumps({"format": FORMAT, "settings": {"conditions": {"cnn": cnn}}}))
+    with pytest.raises(CampaignError, match='conditions.cnn.view: "camera" in the campaign, "canonical" now'):
+        _previous_campaign(tmp_path, {"conditions": {"cnn": {**cnn, "view": "canonical"}}})
+    assert _previous_campaign(tmp_path, {"conditions": {"cnn": {**cnn, "view": "camera"}}})
+
+
 def test_the_csv_is_read_with_its_own_header_when_asked(tmp_path):
     path = tmp_path / "episodes.csv"
     results.append_row(path, {"task": "wipe", "condition": "cnn", "seed": 1, "status": "complete", "error": "",
