@@ -89,7 +89,7 @@ class DemoMaker:
 
     def make(self, out: Path, entry: dict, seed: int) -> dict:
         """Record and write demo `entry` into out/demos/<id>/; returns its summary."""
-        from icub_drake.demonstrations.recording import Recorder, RecordingError, postprocess
+        from icub_drake.demonstrations.recording import RecordingError, postprocess
         from icub_drake.demonstrations.teacher import Teacher
         from icub_drake.dirt.partial import partly_cleaned
         from icub_drake.dirt.sampling import sample_dirt
@@ -105,7 +105,7 @@ class DemoMaker:
             scene_rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(entry["index"], 1)))
             scene = randomize(self.scenario, scene_rng, self.randomize)
             if scene.table.xyz != self.scenario.table.xyz:  # the teacher demonstrates on the table where it is
-                recorder = Recorder(scene)
+                recorder = self.recorder.on_table(scene)
         z = recorder.table_z
         failures: list[str] = []
         for attempt in range(MAX_ATTEMPTS):

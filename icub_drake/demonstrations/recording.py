@@ -21,6 +21,8 @@ contact band of the table, is rejected with `RecordingError` (the dataset then r
 
 from __future__ import annotations
 
+import copy
+
 from dataclasses import dataclass
 
 import numpy as np
@@ -97,6 +99,21 @@ class Recorder:
         self.table_z = float(scenario.table.xyz[2])
         self.q_home = np.deg2rad(scenario.arm.home_deg)
         self.ik = SpongeDiffIk(self.plant, self.joints, self.face, self.dt)
+
+    def on_table(self, scenario) -> "Recorder":
+        """This recorder for `scenario`, whose table top stands at another height (and whose head or look may
+        differ): the arm's kinematics depend on neither (neither IK looks at the welded table), so only the
+        table height that the checks and the contact use moves; the plant is shared, not rebuilt (one
+        process, one demonstration at a time)."""
+        def torso(sc):
+            return {k: v for k, v in sc.fixed_joints_deg.items() if k.startswith("torso")}
+
+        if scenario.arm != self.scenario.arm or torso(scenario) != torso(self.scenario):
+            raise ValueError("on_table: the scenario moves the arm or the torso it hangs from; expected another "
+                             "table, head or look only")
+        out = copy.copy(self)
+        out.scenario, out.table_z = scenario, float(scenario.table.xyz[2])
+        return out
 
     def posture(self, p_W, q_seed=None) -> np.ndarray:
         """Flat-sponge IK at p_W (3,), trying the given seed, then the table posture."""

@@ -70,3 +70,23 @@ def test_unreachable_plan_is_rejected(recorder):
     plan = Plan("wipe", [Segment("air", 0.5, _line(p0, p1), p1)], recorder.table_z, 1.5, 1.5)
     with pytest.raises(RecordingError, match="tracking error|no flat sponge posture|no solution"):
         recorder.record(plan)
+
+
+def test_a_recorder_moved_to_a_lower_table_records_as_one_built_for_it(recorder, scenario):
+    import copy
+
+    lower = copy.deepcopy(scenario)
+    lower.table.xyz = [*lower.table.xyz[:2], lower.table.xyz[2] - 0.02]
+    lower.bin.xyz = [*lower.bin.xyz[:2], lower.bin.xyz[2] - 0.02]
+    lower.fixed_joints_deg["neck_yaw"] = lower.fixed_joints_deg.get("neck_yaw", 0.0) + 2.0  # the head: no matter
+    moved, built = recorder.on_table(lower), Recorder(lower)
+    assert moved.plant is recorder.plant and moved.table_z == built.table_z == lower.table.xyz[2]
+    assert recorder.table_z == scenario.table.xyz[2]  # the original stays on its own table
+    rng = np.random.default_rng(7)
+    plan = Teacher(lower.table.xyz[2], 1.0).plan(sample_dirt(rng, "wipe"), rng)
+    a, b = moved.record(plan), built.record(plan)
+    assert np.array_equal(a.q, b.q) and np.array_equal(a.p_face, b.p_face)
+    turned = copy.deepcopy(scenario)
+    turned.fixed_joints_deg["torso_yaw"] = turned.fixed_joints_deg.get("torso_yaw", 0.0) + 5.0
+    with pytest.raises(ValueError, match="moves the arm or the torso"):
+        recorder.on_table(turned)
