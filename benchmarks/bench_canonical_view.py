@@ -13,7 +13,6 @@ Writes benchmarks/canonical_view_results.md.
 from __future__ import annotations
 
 import argparse
-import copy
 import datetime
 import os
 import platform
@@ -32,6 +31,7 @@ def main(argv=None) -> int:
     import numpy as np
     import torch
 
+    from icub_drake.appearance import moved
     from icub_drake.config import load_scenario
     from icub_drake.dirt.sampling import episode_dirt
     from icub_drake.estimators import make_estimator
@@ -39,12 +39,7 @@ def main(argv=None) -> int:
     from icub_drake.io import write_atomic
     from icub_drake.perception.canonical_view import CanonicalView
 
-    scene = copy.deepcopy(load_scenario())
-    scene.fixed_joints_deg["neck_pitch"] = scene.fixed_joints_deg.get("neck_pitch", 0.0) + 3.0
-    scene.fixed_joints_deg["neck_yaw"] = scene.fixed_joints_deg.get("neck_yaw", 0.0) - 3.0
-    scene.camera.eyes_tilt_deg += 2.0
-    scene.table.xyz = [*scene.table.xyz[:2], scene.table.xyz[2] - 0.03]
-    scene.bin.xyz = [*scene.bin.xyz[:2], scene.bin.xyz[2] - 0.03]
+    scene = moved(load_scenario(), neck_pitch_deg=3.0, neck_yaw_deg=-3.0, eyes_tilt_deg=2.0, table_dz_m=-0.03)
     image = EyeView(scene).render(episode_dirt("sweep", seed=100))
     readers = {view: make_estimator("cnn", "sweep", scene, 0, task_per_look=True, view=view)[0]
                for view in ("camera", "canonical")}

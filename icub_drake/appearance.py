@@ -337,6 +337,35 @@ def random_appearance(rng: np.random.Generator, families=("texture", "light", "d
     return a
 
 
+def moved(scenario: Scenario, *, neck_pitch_deg: float | None = None, neck_yaw_deg: float | None = None,
+          eyes_tilt_deg: float | None = None, table_dz_m: float | None = None) -> Scenario:
+    """A copy of `scenario` with the head turned by these angles (added to its neck pitch and yaw and its
+    eye tilt) and the table top lowered or raised by `table_dz_m`, the bin with it; what is None stays."""
+    out = copy.deepcopy(scenario)
+    for joint, delta in (("neck_pitch", neck_pitch_deg), ("neck_yaw", neck_yaw_deg)):
+        if delta is not None:
+            out.fixed_joints_deg[joint] = scenario.fixed_joints_deg.get(joint, 0.0) + delta
+    if eyes_tilt_deg is not None:
+        out.camera.eyes_tilt_deg = scenario.camera.eyes_tilt_deg + eyes_tilt_deg
+    if table_dz_m is not None:
+        out.table.xyz = [*scenario.table.xyz[:2], scenario.table.xyz[2] + table_dz_m]
+        out.bin.xyz = [*scenario.bin.xyz[:2], scenario.bin.xyz[2] + table_dz_m]
+    return out
+
+
+def recorded_scene(scenario: Scenario, scene: dict | None) -> Scenario:
+    """`scene_record` undone for the view: `scenario` (a data set's) with the head pose and table height of
+    a demonstration's ``scene`` record (None: `scenario` as it is)."""
+    if scene is None:
+        return scenario
+    out = copy.deepcopy(scenario)
+    out.fixed_joints_deg["neck_pitch"] = float(scene["neck_pitch_deg"])
+    out.fixed_joints_deg["neck_yaw"] = float(scene["neck_yaw_deg"])
+    out.camera.eyes_tilt_deg = float(scene["eyes_tilt_deg"])
+    out.table.xyz = [*out.table.xyz[:2], float(scene["table_z_m"])]
+    return out
+
+
 def scene_record(scene: Scenario, families) -> dict:
     """What a randomised scene drew, as plain data: its families, appearance, the head's pose and the
     table top's height."""
@@ -394,15 +423,14 @@ def randomize(scenario: Scenario, rng: np.random.Generator, families=RANDOM) -> 
         raise ValueError(f"randomize: {unknown[0]!r}; expected families among {', '.join(FAMILIES)}")
     out = copy.deepcopy(scenario)
     out.appearance = random_appearance(rng, families, scenario)
+    R = RANDOM_RANGES
     if "pose" in families:
-        R = RANDOM_RANGES
-        for joint in ("neck_pitch", "neck_yaw"):
-            out.fixed_joints_deg[joint] = scenario.fixed_joints_deg.get(joint, 0.0) + float(rng.uniform(-R["neck_deg"], R["neck_deg"]))
-        out.camera.eyes_tilt_deg = scenario.camera.eyes_tilt_deg + float(rng.uniform(-R["eye_tilt_deg"], R["eye_tilt_deg"]))
+        pitch = float(rng.uniform(-R["neck_deg"], R["neck_deg"]))
+        yaw = float(rng.uniform(-R["neck_deg"], R["neck_deg"]))
+        out = moved(out, neck_pitch_deg=pitch, neck_yaw_deg=yaw,
+                    eyes_tilt_deg=float(rng.uniform(-R["eye_tilt_deg"], R["eye_tilt_deg"])))
     if "height" in families:
-        dz = float(rng.uniform(*RANDOM_RANGES["table_dz_m"]))
-        out.table.xyz = [*scenario.table.xyz[:2], scenario.table.xyz[2] + dz]
-        out.bin.xyz = [*scenario.bin.xyz[:2], scenario.bin.xyz[2] + dz]
+        out = moved(out, table_dz_m=float(rng.uniform(*R["table_dz_m"])))
     from icub_drake.config import validate
 
     return validate(out)

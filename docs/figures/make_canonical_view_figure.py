@@ -12,7 +12,6 @@ over a table 3 cm lower, read as the camera gave it; the same image carried to t
 from __future__ import annotations
 
 import argparse
-import copy
 
 import numpy as np
 
@@ -25,6 +24,7 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     import cv2
 
+    from icub_drake.appearance import moved
     from icub_drake.config import DEFAULT_CHECKPOINT, load_scenario
     from icub_drake.demonstrations.overlay import table_to_pixels
     from icub_drake.dirt.sampling import episode_dirt
@@ -34,13 +34,8 @@ def main(argv=None) -> int:
     from icub_drake.perception.estimator import load_estimator
 
     base = load_scenario("default")
-    moved = copy.deepcopy(base)
-    moved.fixed_joints_deg["neck_pitch"] = moved.fixed_joints_deg.get("neck_pitch", 0.0) + 3.0
-    moved.fixed_joints_deg["neck_yaw"] = moved.fixed_joints_deg.get("neck_yaw", 0.0) - 3.0
-    moved.camera.eyes_tilt_deg += 2.0
-    moved.table.xyz = [*moved.table.xyz[:2], moved.table.xyz[2] - 0.03]
-    moved.bin.xyz = [*moved.bin.xyz[:2], moved.bin.xyz[2] - 0.03]
-    network, view = load_estimator(DEFAULT_CHECKPOINT), CanonicalView.of(moved)
+    turned = moved(base, neck_pitch_deg=3.0, neck_yaw_deg=-3.0, eyes_tilt_deg=2.0, table_dz_m=-0.03)
+    network, view = load_estimator(DEFAULT_CHECKPOINT), CanonicalView.of(turned)
 
     def tile(image, scene, label, frames, dirt_xy):
         out = np.ascontiguousarray(cv2.resize(image, (640, 480), interpolation=cv2.INTER_NEAREST))
@@ -59,11 +54,11 @@ def main(argv=None) -> int:
         pool = 0 if spec.lentils is None else len(spec.lentils)
         dirt = spec.lentils if task == "sweep" else np.concatenate(spec.scribble.strokes)
         centroid = dirt[:, :2].mean(0)
-        default, camera = EyeView(base, lentil_pool=pool).render(spec), EyeView(moved, lentil_pool=pool).render(spec)
+        default, camera = EyeView(base, lentil_pool=pool).render(spec), EyeView(turned, lentil_pool=pool).render(spec)
         canonical = view(camera)
         rows.append(np.hstack([
             tile(default, base, "default head", network(default)[1], centroid),
-            tile(camera, moved, "head turned, table 3 cm lower: as the camera sees it", network(camera)[1], centroid),
+            tile(camera, turned, "head turned, table 3 cm lower: as the camera sees it", network(camera)[1], centroid),
             tile(canonical, base, "the same image in the canonical view", network(canonical)[1], centroid)]))
     write_png(args.out, np.vstack(rows))
     print(f"wrote {args.out} (`.venv/bin/python docs/figures/make_canonical_view_figure.py --seed {args.seed}`)")

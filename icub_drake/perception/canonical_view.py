@@ -81,21 +81,6 @@ class CanonicalView:
         return cv2.remap(image, self.map_x, self.map_y, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
 
 
-def recorded_scene(scenario, scene: dict | None):
-    """The scenario a data set's demonstration was seen in: `scenario` (the data set's) with the head pose
-    and table height of its ``scene`` record (`appearance.scene_record`; None: `scenario` as it is)."""
-    if scene is None:
-        return scenario
-    import copy
-
-    out = copy.deepcopy(scenario)
-    out.fixed_joints_deg["neck_pitch"] = float(scene["neck_pitch_deg"])
-    out.fixed_joints_deg["neck_yaw"] = float(scene["neck_yaw_deg"])
-    out.camera.eyes_tilt_deg = float(scene["eyes_tilt_deg"])
-    out.table.xyz = [*out.table.xyz[:2], float(scene["table_z_m"])]
-    return out
-
-
 def canonical_images(dataset, images: np.ndarray) -> np.ndarray:
     """images (N, H, W, 3) uint8 of the `icub-drake demos` folder `dataset`, in its index order, each
     carried to the default scenario's view (`CanonicalView`) from the pose and height it was seen at. A
@@ -103,6 +88,7 @@ def canonical_images(dataset, images: np.ndarray) -> np.ndarray:
     import json
     from pathlib import Path
 
+    from icub_drake.appearance import recorded_scene
     from icub_drake.config import load_scenario
     from icub_drake.demonstrations.dataset import load_dataset
 
@@ -110,11 +96,11 @@ def canonical_images(dataset, images: np.ndarray) -> np.ndarray:
     if len(records) != len(images):
         raise ValueError(f"{dataset}: {len(records)} demonstrations for {len(images)} images; expected one each")
     base = load_scenario(json.loads((Path(dataset) / "manifest.json").read_text()).get("scenario", "default"))
-    views: dict[str, CanonicalView] = {}
+    views: dict[tuple | None, CanonicalView] = {}
     out = images
     for i, record in enumerate(records):
         scene = record.get("scene")
-        key = repr(None if scene is None else [scene[k] for k in ("neck_pitch_deg", "neck_yaw_deg", "eyes_tilt_deg", "table_z_m")])
+        key = None if scene is None else tuple(scene[k] for k in ("neck_pitch_deg", "neck_yaw_deg", "eyes_tilt_deg", "table_z_m"))
         if key not in views:
             views[key] = CanonicalView.of(recorded_scene(base, scene))
         if not views[key].identity:

@@ -151,7 +151,8 @@ def test_a_demonstration_on_a_table_of_another_height_is_made_on_that_table(tiny
 
 def test_evaluate_estimator_reads_a_data_set_of_other_head_poses_through_the_canonical_view(tiny, tmp_path):
     from icub_drake.config import DEFAULT_CHECKPOINT, load_scenario
-    from icub_drake.perception.canonical_view import CanonicalView, canonical_images, recorded_scene
+    from icub_drake.appearance import recorded_scene
+    from icub_drake.perception.canonical_view import CanonicalView, canonical_images
     from icub_drake.perception.data import load_demonstrations
 
     r = tmp_path / "p"  # 8 demonstrations: the trajectory AME's TP-GMMs need two of each task in "fit"

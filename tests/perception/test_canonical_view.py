@@ -1,24 +1,17 @@
 """`CanonicalView`: a table point seen from another head pose or over another table height lands where the
 default head sees it; the default view is the image itself; bad input is refused."""
 
-import copy
-
 import numpy as np
 import pytest
 
 from icub_drake.config import Scenario, load_scenario
-from icub_drake.perception.canonical_view import CanonicalView, recorded_scene
+from icub_drake.appearance import moved, recorded_scene
+from icub_drake.perception.canonical_view import CanonicalView
 from icub_drake.robot.eye_camera import eye_pose, project
 
 
 def _moved(scenario, pitch=0.0, yaw=0.0, tilt=0.0, dz=0.0):
-    out = copy.deepcopy(scenario)
-    out.fixed_joints_deg["neck_pitch"] = out.fixed_joints_deg.get("neck_pitch", 0.0) + pitch
-    out.fixed_joints_deg["neck_yaw"] = out.fixed_joints_deg.get("neck_yaw", 0.0) + yaw
-    out.camera.eyes_tilt_deg += tilt
-    out.table.xyz = [*out.table.xyz[:2], out.table.xyz[2] + dz]
-    out.bin.xyz = [*out.bin.xyz[:2], out.bin.xyz[2] + dz]
-    return out
+    return moved(scenario, neck_pitch_deg=pitch, neck_yaw_deg=yaw, eyes_tilt_deg=tilt, table_dz_m=dz)
 
 
 def _pixels(scenario, xy):
