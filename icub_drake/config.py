@@ -44,6 +44,11 @@ RIGHT_ARM_JOINTS = (
     "r_wrist_pitch",
     "r_wrist_yaw",
 )
+# The iCub's arms mirror each other through the root's x-z plane with the same joint angles (the left
+# shoulder's pitch and yaw axes are the right's, mirrored; tests/robot/test_mirror.py measures it).
+LEFT_ARM_JOINTS = tuple("l_" + name[2:] for name in RIGHT_ARM_JOINTS)
+ARM_JOINTS = {"right": RIGHT_ARM_JOINTS, "left": LEFT_ARM_JOINTS}
+ARMS = tuple(ARM_JOINTS)  # the arms a scenario may put to work
 
 
 # The table top's height (m, root frame) of the default scenario, where the shipped demonstrations were
@@ -90,7 +95,10 @@ class ContactConfig:
 
 @dataclass
 class ArmConfig:
-    """PD gains of the 7 right-arm actuators (iCub position-control mode) and the home pose, in degrees."""
+    """PD gains of an arm's 7 actuators (iCub position-control mode) and its home pose, in degrees.
+
+    The defaults are the right arm's; the left arm's joints mirror the right's at equal angles, so the
+    same numbers make it the right arm's mirror image."""
 
     kp: list[float] = field(default_factory=lambda: [240.0, 240.0, 180.0, 180.0, 36.0, 36.0, 36.0])
     kd: list[float] = field(default_factory=lambda: [4.95, 4.95, 3.68, 3.68, 1.23, 1.23, 1.23])
@@ -156,12 +164,16 @@ class Scenario:
 
     name: str = "default"
     robot: str = "iCubLisboa01"
-    # Every joint except the right arm is welded at this pose (degrees); unnamed joints at zero.
+    # The arms that work ("right", "left"): each is position-controlled and carries a sponge; an arm not
+    # named hangs welded at its zero pose.
+    arms: list[str] = field(default_factory=lambda: ["right"])
+    # Every joint except the working arms' is welded at this pose (degrees); unnamed joints at zero.
     fixed_joints_deg: dict[str, float] = field(
         default_factory=lambda: {"torso_pitch": 0.0, "torso_roll": 0.0, "torso_yaw": 0.0,
                                  "neck_pitch": -35.0, "neck_roll": 0.0, "neck_yaw": -10.0}
     )
-    arm: ArmConfig = field(default_factory=ArmConfig)
+    arm: ArmConfig = field(default_factory=ArmConfig)  # the right arm
+    left_arm: ArmConfig = field(default_factory=ArmConfig)
     camera: CameraConfig = field(default_factory=CameraConfig)
     contact: ContactConfig = field(default_factory=ContactConfig)
     table: PlacementConfig = field(default_factory=lambda: PlacementConfig("models/urdf/table.urdf", [-0.15, 0.0, DEFAULT_TABLE_Z]))
@@ -170,6 +182,10 @@ class Scenario:
     tool_model: str = "models/urdf/sponge_tool.urdf"
     lentil_model: str = "models/urdf/lentil.urdf"
     appearance: AppearanceConfig = field(default_factory=AppearanceConfig)
+
+    def arm_config(self, side: str) -> ArmConfig:
+        """The `ArmConfig` of arm `side` ("right" or "left")."""
+        return {"right": self.arm, "left": self.left_arm}[side]
 
     def model_path(self, relative: str) -> Path:
         path = Path(relative)
@@ -244,6 +260,21 @@ def _lookup(scenario: Scenario, key: str):
     return value
 
 
+def _check_arm(arm: ArmConfig, key: str, joints: tuple[str, ...]) -> None:
+    n = len(joints)
+    for name in ("kp", "kd", "home_deg"):
+        values = getattr(arm, name)
+        if len(values) != n:
+            raise ScenarioError(f"{key}.{name}: expected {n} values (one per arm joint), got {len(values)}")
+    for i, (kp, kd) in enumerate(zip(arm.kp, arm.kd)):
+        if not kp > 0:
+            raise ScenarioError(f"{key}.kp[{i}] ({joints[i]}): {kp!r}; expected a stiffness > 0 N·m/rad")
+        if not kd >= 0:
+            raise ScenarioError(f"{key}.kd[{i}] ({joints[i]}): {kd!r}; expected a damping >= 0 N·m·s/rad")
+    if arm.joint_damping and (len(arm.joint_damping) != n or min(arm.joint_damping) < 0):
+        raise ScenarioError(f"{key}.joint_damping: expected {n} values >= 0 N·m·s/rad (or none: the URDF's), got {arm.joint_damping}")
+
+
 def validate(scenario: Scenario) -> Scenario:
     """Semantic checks that types alone cannot express; returns the scenario."""
     for key, (low, high, what) in _RANGES.items():
@@ -269,22 +300,16 @@ def validate(scenario: Scenario) -> Scenario:
                             f"turns the right eye by {pan:g}°; expected its pan (version − vergence / 2) in [-50, 50]")
     if not cam.far > cam.near:
         raise ScenarioError(f"camera.far: {cam.far!r}; expected a clipping distance beyond camera.near ({cam.near!r})")
-    n = len(RIGHT_ARM_JOINTS)
-    for key in ("kp", "kd", "home_deg"):
-        values = getattr(scenario.arm, key)
-        if len(values) != n:
-            raise ScenarioError(f"arm.{key}: expected {n} values (one per right-arm joint), got {len(values)}")
-    for i, (kp, kd) in enumerate(zip(scenario.arm.kp, scenario.arm.kd)):
-        if not kp > 0:
-            raise ScenarioError(f"arm.kp[{i}] ({RIGHT_ARM_JOINTS[i]}): {kp!r}; expected a stiffness > 0 N·m/rad")
-        if not kd >= 0:
-            raise ScenarioError(f"arm.kd[{i}] ({RIGHT_ARM_JOINTS[i]}): {kd!r}; expected a damping >= 0 N·m·s/rad")
-    damping = scenario.arm.joint_damping
-    if damping and (len(damping) != n or min(damping) < 0):
-        raise ScenarioError(f"arm.joint_damping: expected {n} values >= 0 N·m·s/rad (or none: the URDF's), got {damping}")
-    arm_in_fixed = sorted(set(scenario.fixed_joints_deg) & set(RIGHT_ARM_JOINTS))
+    if not scenario.arms or len(set(scenario.arms)) != len(scenario.arms) or not set(scenario.arms) <= set(ARMS):
+        raise ScenarioError(f"arms: {scenario.arms!r}; expected one or both of {list(ARMS)}, each once")
+    for side, key in (("right", "arm"), ("left", "left_arm")):
+        _check_arm(scenario.arm_config(side), key, ARM_JOINTS[side])
+    working = {name for side in scenario.arms for name in ARM_JOINTS[side]}
+    arm_in_fixed = sorted(set(scenario.fixed_joints_deg) & working)
     if arm_in_fixed:
-        raise ScenarioError(f"fixed_joints_deg.{arm_in_fixed[0]}: a right-arm joint cannot be fixed; set arm.home_deg")
+        side, key = ("right", "arm") if arm_in_fixed[0] in RIGHT_ARM_JOINTS else ("left", "left_arm")
+        raise ScenarioError(f"fixed_joints_deg.{arm_in_fixed[0]}: a {side}-arm joint cannot be fixed while the {side} "
+                            f"arm works (arms: {scenario.arms}); set {key}.home_deg")
     approx = scenario.contact.discrete_contact_approximation
     if approx not in ("sap", "lagged", "similar", "tamsi"):
         raise ScenarioError(f"contact.discrete_contact_approximation: expected sap, lagged, similar or tamsi, got {approx!r}")

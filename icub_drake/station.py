@@ -2,16 +2,17 @@
 
 ``build_station(scenario)`` returns a `Station` whose diagram exports ports named ``"<system>.<port>"``:
 
-inputs
-  ``right_arm.position_commanded`` (7,) rad — the PD set-points of the right arm (velocity set-points
-  are their discrete derivative); ``right_arm.torque_feedforward`` (7,) N·m — added to the gravity
-  compensation, e.g. Jᵀ·F for a press.
+inputs, for each working arm ``<side>_arm`` (``right_arm``, and ``left_arm`` where the scenario's `arms`
+  name it)
+  ``<side>_arm.position_commanded`` (7,) rad — the arm's PD set-points (velocity set-points are their
+  discrete derivative); ``<side>_arm.torque_feedforward`` (7,) N·m — added to the gravity compensation,
+  e.g. Jᵀ·F for a press.
 outputs
   ``table_dirt.ink`` (ny·nx,) ink amounts of the table's grid, ``table_dirt.ink_removed_fraction`` (1,);
   ``camera.rgb_image``, ``camera.depth_image``, ``camera.label_image`` (320×240, distorted unless the
   scenario says not; a label is the body index of the geometry seen, as MultibodyPlant assigns it);
   ``plant.state``, ``plant.contact_results``, ``plant.body_poses``, ``scene_graph.query_object``;
-  ``right_arm.position_measured``, ``right_arm.velocity_estimated`` (7,).
+  ``<side>_arm.position_measured``, ``<side>_arm.velocity_estimated`` (7,) for each working arm.
 """
 
 from __future__ import annotations
@@ -45,6 +46,7 @@ from pydrake.systems.primitives import (
     ConstantVectorSource,
     Demultiplexer,
     MatrixGain,
+    Multiplexer,
     StateInterpolatorWithDiscreteDerivative,
 )
 from pydrake.systems.sensors import CameraInfo, RgbdSensor
@@ -53,7 +55,6 @@ from icub_drake.appearance import add_appearance, renderer_params
 from icub_drake.config import Scenario
 from icub_drake.robot.eye_camera import eye_pose, required_margin
 from icub_drake.robot.icub import (
-    END_EFFECTOR_FRAME,
     EYE_RENDERER,
     OVERVIEW_RENDERER,
     RobotHandles,
@@ -86,7 +87,11 @@ class Station:
     @property
     def home_positions(self) -> np.ndarray:
         """(7,) right-arm home angles, rad."""
-        return np.deg2rad(self.scenario.arm.home_deg)
+        return self.arm_home("right")
+
+    def arm_home(self, side: str) -> np.ndarray:
+        """(7,) home angles of working arm `side`, rad."""
+        return np.deg2rad(self.scenario.arm_config(side).home_deg)
 
 
 # A lentil touches the world through three point contacts (models/urdf/lentil.urdf).
@@ -131,9 +136,10 @@ def _add_scene(plant: MultibodyPlant, scene_graph, scenario: Scenario, robot: Ro
         if key == "table":
             _set_proximity(scene_graph, plant, body, scenario.contact.table_friction)
     c = scenario.contact
-    sponge = plant.GetBodyByName("sponge", robot.tool_instance)
-    _set_proximity(scene_graph, plant, sponge, c.sponge_friction, c.sponge_hydroelastic_modulus,
-                   c.sponge_hunt_crossley_dissipation)
+    for arm in robot.arms.values():
+        sponge = plant.GetBodyByName("sponge", arm.tool_instance)
+        _set_proximity(scene_graph, plant, sponge, c.sponge_friction, c.sponge_hydroelastic_modulus,
+                       c.sponge_hunt_crossley_dissipation)
 
 
 def camera_pose(scenario: Scenario) -> RigidTransform:
@@ -217,9 +223,12 @@ def _add_video_camera(builder: DiagramBuilder, scene_graph, dirt, scenario: Scen
     return ink
 
 
-def _add_right_arm(builder: DiagramBuilder, plant: MultibodyPlant, scenario: Scenario, robot: RobotHandles, feedforward: bool):
-    """The arm's interface sub-diagram: set-points → PD desired state, gravity compensation + feedforward."""
-    n = len(robot.arm_joints)
+def _add_arm(builder: DiagramBuilder, plant: MultibodyPlant, scenario: Scenario, robot: RobotHandles, side: str,
+             feedforward: bool):
+    """Arm `side`'s interface sub-diagram ``"<side>_arm"``: set-points → PD desired state, gravity
+    compensation + feedforward → its actuation, and its joints' measured state."""
+    joints = robot.arms[side].joints
+    n = len(joints)
     sub = DiagramBuilder()
     interp = sub.AddNamedSystem("setpoint_derivative", StateInterpolatorWithDiscreteDerivative(n, COMMAND_PERIOD, suppress_initial_transient=True))
     sub.ExportInput(interp.get_input_port(), "position_commanded")
@@ -231,11 +240,11 @@ def _add_right_arm(builder: DiagramBuilder, plant: MultibodyPlant, scenario: Sce
     else:
         zero = sub.AddNamedSystem("no_feedforward", ConstantVectorSource(np.zeros(n)))
         sub.Connect(zero.get_output_port(), total.get_input_port(1))
-    # Actuation is indexed by actuator; generalized forces by velocity index.
-    select = np.zeros((n, plant.num_velocities()))
-    for i, joint in enumerate(robot.arm_joints):
-        select[i, joint.velocity_start()] = 1.0
-    if scenario.arm.gravity_compensation:
+    if scenario.arm_config(side).gravity_compensation:
+        # Generalized forces are indexed by velocity, the arm's torques by its joints.
+        select = np.zeros((n, plant.num_velocities()))
+        for i, joint in enumerate(joints):
+            select[i, joint.velocity_start()] = 1.0
         gravity = sub.AddNamedSystem("gravity_compensation", InverseDynamics(plant, InverseDynamics.InverseDynamicsMode.kGravityCompensation))
         pick = sub.AddNamedSystem("arm_torques", MatrixGain(select))
         sub.Connect(gravity.get_output_port(), pick.get_input_port())
@@ -246,13 +255,50 @@ def _add_right_arm(builder: DiagramBuilder, plant: MultibodyPlant, scenario: Sce
         sub.Connect(zero.get_output_port(), total.get_input_port(0))
     sub.ExportOutput(total.get_output_port(), "actuation")
 
-    split = sub.AddNamedSystem("arm_state", Demultiplexer([n, n]))
-    sub.ExportInput(split.get_input_port(), "arm_state")
+    # The robot instance's state holds every working arm's joints: this arm's positions, then velocities.
+    nq = plant.num_positions(robot.instance)
+    order = plant.GetPositionsFromArray(robot.instance, np.arange(plant.num_positions(), dtype=float)).astype(int)
+    local = {int(q): i for i, q in enumerate(order)}
+    pick_state = np.zeros((2 * n, 2 * nq))
+    for i, joint in enumerate(joints):
+        pick_state[i, local[joint.position_start()]] = 1.0
+        pick_state[n + i, nq + local[joint.position_start()]] = 1.0
+    state = sub.AddNamedSystem("arm_state", MatrixGain(pick_state))
+    split = sub.AddNamedSystem("arm_state_split", Demultiplexer([n, n]))
+    sub.Connect(state.get_output_port(), split.get_input_port())
+    sub.ExportInput(state.get_input_port(), "robot_state")
     sub.ExportOutput(split.get_output_port(0), "position_measured")
     sub.ExportOutput(split.get_output_port(1), "velocity_estimated")
     arm = sub.Build()
-    arm.set_name("right_arm")
+    arm.set_name(f"{side}_arm")
     return builder.AddSystem(arm)
+
+
+def _wire_arms(builder: DiagramBuilder, plant: MultibodyPlant, scenario: Scenario, robot: RobotHandles,
+               feedforward: bool) -> None:
+    """Each working arm's sub-diagram, its ports exported as ``"<side>_arm.<port>"``, and the plant's
+    actuation and PD desired state gathered from them in actuator order (the arms' order of creation)."""
+    arms = [_add_arm(builder, plant, scenario, robot, side, feedforward) for side in robot.arms]
+    n = [len(a.joints) for a in robot.arms.values()]
+    actuation = builder.AddNamedSystem("actuation", Multiplexer(n))
+    # The plant's desired state is [q of every actuator, v of every actuator]; each arm gives [q, v].
+    desired = builder.AddNamedSystem("desired_state", Multiplexer(n + n))
+    for k, (side, arm) in enumerate(zip(robot.arms, arms)):
+        builder.Connect(arm.GetOutputPort("actuation"), actuation.get_input_port(k))
+        split = builder.AddNamedSystem(f"{side}_arm_desired_split", Demultiplexer([n[k], n[k]]))
+        builder.Connect(arm.GetOutputPort("desired_state"), split.get_input_port())
+        builder.Connect(split.get_output_port(0), desired.get_input_port(k))
+        builder.Connect(split.get_output_port(1), desired.get_input_port(len(n) + k))
+        builder.Connect(plant.get_state_output_port(robot.instance), arm.GetInputPort("robot_state"))
+        if scenario.arm_config(side).gravity_compensation:
+            builder.Connect(plant.get_state_output_port(), arm.GetInputPort("plant_state"))
+        builder.ExportInput(arm.GetInputPort("position_commanded"), f"{side}_arm.position_commanded")
+        if feedforward:
+            builder.ExportInput(arm.GetInputPort("torque_feedforward"), f"{side}_arm.torque_feedforward")
+        builder.ExportOutput(arm.GetOutputPort("position_measured"), f"{side}_arm.position_measured")
+        builder.ExportOutput(arm.GetOutputPort("velocity_estimated"), f"{side}_arm.velocity_estimated")
+    builder.Connect(actuation.get_output_port(), plant.get_actuation_input_port())
+    builder.Connect(desired.get_output_port(), plant.get_desired_state_input_port(robot.instance))
 
 
 def _add_lentils(plant: MultibodyPlant, scenario: Scenario, count: int) -> list:
@@ -296,24 +342,15 @@ def build_station(scenario: Scenario, *, camera: bool = True, feedforward_input:
     filter_robot_self_collisions(plant, scene_graph, robot)
     lentil_bodies = _add_lentils(plant, scenario, lentils)
     plant.Finalize()
-    for joint, q in zip(robot.arm_joints, np.deg2rad(scenario.arm.home_deg)):
-        joint.set_default_angle(q)
-
-    arm = _add_right_arm(builder, plant, scenario, robot, feedforward_input)
-    builder.Connect(arm.GetOutputPort("desired_state"), plant.get_desired_state_input_port(robot.instance))
-    builder.Connect(arm.GetOutputPort("actuation"), plant.get_actuation_input_port())
-    builder.Connect(plant.get_state_output_port(robot.instance), arm.GetInputPort("arm_state"))
-    if scenario.arm.gravity_compensation:
-        builder.Connect(plant.get_state_output_port(), arm.GetInputPort("plant_state"))
-    builder.ExportInput(arm.GetInputPort("position_commanded"), "right_arm.position_commanded")
-    if feedforward_input:
-        builder.ExportInput(arm.GetInputPort("torque_feedforward"), "right_arm.torque_feedforward")
-    builder.ExportOutput(arm.GetOutputPort("position_measured"), "right_arm.position_measured")
-    builder.ExportOutput(arm.GetOutputPort("velocity_estimated"), "right_arm.velocity_estimated")
+    for side, arm in robot.arms.items():
+        for joint, q in zip(arm.joints, np.deg2rad(scenario.arm_config(side).home_deg)):
+            joint.set_default_angle(q)
+    _wire_arms(builder, plant, scenario, robot, feedforward_input)
 
     dirt = builder.AddNamedSystem(
         "table_dirt",
-        TableDirt(plant, plant.GetBodyByName("sponge", robot.tool_instance), plant.GetBodyByName("table_top")),
+        TableDirt(plant, [plant.GetBodyByName("sponge", arm.tool_instance) for arm in robot.arms.values()],
+                  plant.GetBodyByName("table_top")),
     )
     builder.Connect(plant.get_contact_results_output_port(), dirt.GetInputPort("contact_results"))
     builder.Connect(plant.get_body_poses_output_port(), dirt.GetInputPort("body_poses"))
@@ -389,10 +426,16 @@ def set_dirt(station: Station, context, spec: DirtSpec | None) -> None:
         station.plant.SetFreeBodyPose(plant_context, body, RigidTransform(p))
 
 
-def sponge_face_frame(station: Station):
-    """The frame at the centre of the sponge's working face (the tool point that follows the path)."""
-    return station.plant.GetFrameByName("sponge_face", station.robot.tool_instance)
+def sponge_face_frame(station: Station, side: str = "right"):
+    """The frame at the centre of arm `side`'s sponge's working face (the tool point that follows the path)."""
+    return station.plant.GetFrameByName("sponge_face", _arm(station, side).tool_instance)
 
 
-def end_effector_frame(station: Station):
-    return station.plant.GetFrameByName(END_EFFECTOR_FRAME, station.robot.instance)
+def end_effector_frame(station: Station, side: str = "right"):
+    return station.plant.GetFrameByName(_arm(station, side).end_effector_frame, station.robot.instance)
+
+
+def _arm(station: Station, side: str):
+    if side not in station.robot.arms:
+        raise ValueError(f"arm {side!r} does not work in scenario {station.scenario.name!r}; its arms: {list(station.robot.arms)}")
+    return station.robot.arms[side]

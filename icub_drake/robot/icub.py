@@ -1,9 +1,11 @@
-"""The iCub in a MultibodyPlant: official model, root welded, right arm PD-actuated, the rest welded.
+"""The iCub in a MultibodyPlant: official model, root welded, the working arms PD-actuated, the rest welded.
 
-The iCub's position-control mode is modelled by Drake's PD-controlled joint actuators on the 7 right-arm
-joints. Every other joint (torso, head, left arm, legs) is removed and replaced by a weld at the
-scenario's angle: the paper keeps torso and head fixed during the task, and welds cost nothing to
-simulate where held joints would add 25 stiff degrees of freedom.
+The iCub's position-control mode is modelled by Drake's PD-controlled joint actuators on the 7 joints of
+each working arm (the scenario's `arms`: the right, or both). Every other joint (torso, head, an idle arm,
+legs) is removed and replaced by a weld at the scenario's angle: the paper keeps torso and head fixed
+during the task, and welds cost nothing to simulate where held joints would add stiff degrees of freedom.
+Each working arm carries a sponge on its palm. The left arm is the right arm's mirror image through the
+root's x-z plane at equal joint angles, and so is its sponge (`LEFT_TOOL_ON_HAND`).
 """
 
 from __future__ import annotations
@@ -19,10 +21,19 @@ from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import ModelInstanceIndex, PdControllerGains, RevoluteJoint
 from pydrake.common.eigen_geometry import AngleAxis
 
-from icub_drake.config import RIGHT_ARM_JOINTS, Scenario, ScenarioError
+from icub_drake.config import ARM_JOINTS, Scenario, ScenarioError
 from icub_drake.robot.mesh_cache import cached_model
 
 END_EFFECTOR_FRAME = "r_hand_dh_frame"
+END_EFFECTOR_FRAMES = {"right": END_EFFECTOR_FRAME, "left": "l_hand_dh_frame"}
+# The model instance of each arm's tool; the right's keeps the single-arm station's name.
+TOOL_INSTANCES = {"right": "tool", "left": "left_tool"}
+# iKin's left hand frame is the mirror of the right's turned by π about its x (the fingers): its +z
+# leaves the back of the hand. The tool's model is written for the right palm (+z) and is symmetric in
+# its own y, so this weld makes the left sponge the mirror image of the right one.
+LEFT_TOOL_ON_HAND = RigidTransform(RotationMatrix.MakeXRotation(np.pi), np.zeros(3))
+# The links of an arm that carry collision geometry, after its side's prefix ("r_", "l_").
+ARM_LINKS = ("shoulder_1", "shoulder_2", "shoulder_3", "upper_arm", "elbow_1", "forearm", "wrist_1", "hand")
 # Renderer names: the right eye's, and any other camera's (e.g. an overview camera for videos).
 EYE_RENDERER = "right_eye"
 OVERVIEW_RENDERER = "overview"
@@ -37,12 +48,34 @@ ROBOT_RGBA = "0.78 0.78 0.8 1"
 
 
 @dataclass
+class ArmHandles:
+    """One working arm: its 7 joints (shoulder to wrist) and the model instance of its sponge tool."""
+
+    side: str
+    joints: list[RevoluteJoint]
+    tool_instance: ModelInstanceIndex
+
+    @property
+    def end_effector_frame(self) -> str:
+        return END_EFFECTOR_FRAMES[self.side]
+
+
+@dataclass
 class RobotHandles:
-    """What the builder needs of the robot after parsing."""
+    """What the builder needs of the robot after parsing; `arms` in the scenario's order."""
 
     instance: ModelInstanceIndex
-    arm_joints: list[RevoluteJoint]
-    tool_instance: ModelInstanceIndex
+    arms: dict[str, ArmHandles]
+
+    @property
+    def arm_joints(self) -> list[RevoluteJoint]:
+        """The right arm's joints."""
+        return self.arms["right"].joints
+
+    @property
+    def tool_instance(self) -> ModelInstanceIndex:
+        """The right arm's tool."""
+        return self.arms["right"].tool_instance
 
 
 def _weld_joint_at(plant: MultibodyPlant, joint: RevoluteJoint, angle: float) -> None:
@@ -64,11 +97,12 @@ def add_icub(plant: MultibodyPlant, parser: Parser, scenario: Scenario) -> Robot
     revolute = [plant.get_joint(j) for j in plant.GetJointIndices(instance)]
     revolute = [j for j in revolute if isinstance(j, RevoluteJoint)]
     names = {j.name() for j in revolute}
+    working = {name for side in scenario.arms for name in ARM_JOINTS[side]}
     unknown = sorted(set(scenario.fixed_joints_deg) - names)
     if unknown:
-        raise ScenarioError(f"fixed_joints_deg.{unknown[0]}: no such joint in {scenario.robot}; expected one of {sorted(names - set(RIGHT_ARM_JOINTS))}")
+        raise ScenarioError(f"fixed_joints_deg.{unknown[0]}: no such joint in {scenario.robot}; expected one of {sorted(names - working)}")
     for joint in revolute:
-        if joint.name() in RIGHT_ARM_JOINTS:
+        if joint.name() in working:
             continue
         lower, upper = joint.position_lower_limit(), joint.position_upper_limit()
         if joint.name() not in scenario.fixed_joints_deg:
@@ -83,31 +117,38 @@ def add_icub(plant: MultibodyPlant, parser: Parser, scenario: Scenario) -> Robot
             )
         _weld_joint_at(plant, joint, angle)
 
-    arm = [plant.GetJointByName(name, instance) for name in RIGHT_ARM_JOINTS]
-    for i, (joint, home) in enumerate(zip(arm, scenario.arm.home_deg)):
+    efforts = _effort_limits(model.urdf)
+    arms = {side: _add_arm(plant, instance, scenario, side, efforts) for side in scenario.arms}
+    return RobotHandles(instance=instance, arms=arms)
+
+
+def _add_arm(plant: MultibodyPlant, instance: ModelInstanceIndex, scenario: Scenario, side: str,
+             efforts: dict[str, float]) -> ArmHandles:
+    """Check the arm's home pose against its limits, set its damping, actuate it, weld its sponge."""
+    config, key = scenario.arm_config(side), "arm" if side == "right" else "left_arm"
+    arm = [plant.GetJointByName(name, instance) for name in ARM_JOINTS[side]]
+    for i, (joint, home) in enumerate(zip(arm, config.home_deg)):
         lower, upper = joint.position_lower_limit(), joint.position_upper_limit()
         # 1e-4 rad: icub-models rounds its limits (-95° is -1.65806 rad there, 1e-6 rad short).
         if not lower - 1e-4 <= np.deg2rad(home) <= upper + 1e-4:
             raise ScenarioError(
-                f"arm.home_deg[{i}] ({joint.name()}): {home:.2f}° is outside the joint's limits "
+                f"{key}.home_deg[{i}] ({joint.name()}): {home:.2f}° is outside the joint's limits "
                 f"[{np.rad2deg(lower):.2f}, {np.rad2deg(upper):.2f}]°"
             )
-    for joint, damping in zip(arm, scenario.arm.joint_damping):
+    for joint, damping in zip(arm, config.joint_damping):
         joint.set_default_damping(damping)
-    efforts = _effort_limits(model.urdf)
-    for joint, kp, kd in zip(arm, scenario.arm.kp, scenario.arm.kd):
+    for joint, kp, kd in zip(arm, config.kp, config.kd):
         # Effort limits are the URDF's (the real motors'); the press force must respect them.
         actuator = plant.AddJointActuator(f"{joint.name()}_motor", joint, efforts.get(joint.name(), float("inf")))
         actuator.set_controller_gains(PdControllerGains(p=kp, d=kd))
 
-    tool_parser = Parser(plant, "tool")
-    (tool,) = tool_parser.AddModels(str(scenario.model_path(scenario.tool_model)))
+    (tool,) = Parser(plant, TOOL_INSTANCES[side]).AddModels(str(scenario.model_path(scenario.tool_model)))
     plant.WeldFrames(
-        plant.GetFrameByName(END_EFFECTOR_FRAME, instance),
+        plant.GetFrameByName(END_EFFECTOR_FRAMES[side], instance),
         plant.GetFrameByName("tool_base", tool),
-        RigidTransform(),
+        RigidTransform() if side == "right" else LEFT_TOOL_ON_HAND,
     )
-    return RobotHandles(instance=instance, arm_joints=arm, tool_instance=tool)
+    return ArmHandles(side=side, joints=arm, tool_instance=tool)
 
 
 def _hide_from_eye(urdf: str) -> str:
@@ -137,9 +178,23 @@ def _effort_limits(urdf) -> dict[str, float]:
 
 
 def filter_robot_self_collisions(plant: MultibodyPlant, scene_graph, handles: RobotHandles) -> None:
-    """The robot (with its tool) never collides with itself: the iCub's controller does not check self
-    collision either, and its coarse collision meshes of neighbouring links overlap at many poses."""
+    """The robot (with its tools) never collides with itself, except one working arm with the other.
+
+    The iCub's controller does not check self collision either, and its coarse collision meshes of
+    neighbouring links overlap at many poses. Two working arms stay collidable with each other (links,
+    hands, sponges), so that the contact results show any touch between them (`arm_geometries`)."""
     bodies = [plant.get_body(b) for b in plant.GetBodyIndices(handles.instance)]
-    bodies += [plant.get_body(b) for b in plant.GetBodyIndices(handles.tool_instance)]
-    geometries = plant.CollectRegisteredGeometries(bodies)
-    scene_graph.collision_filter_manager().Apply(CollisionFilterDeclaration().ExcludeWithin(geometries))
+    for arm in handles.arms.values():
+        bodies += [plant.get_body(b) for b in plant.GetBodyIndices(arm.tool_instance)]
+    manager = scene_graph.collision_filter_manager()
+    manager.Apply(CollisionFilterDeclaration().ExcludeWithin(plant.CollectRegisteredGeometries(bodies)))
+    if len(handles.arms) == 2:
+        right, left = (plant.CollectRegisteredGeometries(arm_bodies(plant, handles, side)) for side in ("right", "left"))
+        manager.Apply(CollisionFilterDeclaration().AllowBetween(right, left))
+
+
+def arm_bodies(plant: MultibodyPlant, handles: RobotHandles, side: str) -> list:
+    """The bodies of working arm `side` that carry collision geometry (`ARM_LINKS`) and its tool's."""
+    prefix = side[0] + "_"
+    bodies = [plant.GetBodyByName(prefix + link, handles.instance) for link in ARM_LINKS]
+    return bodies + [plant.get_body(b) for b in plant.GetBodyIndices(handles.arms[side].tool_instance)]

@@ -1,4 +1,4 @@
-"""`TableDirt`: the ink on the table, wiped off where the sponge presses while it slides.
+"""`TableDirt`: the ink on the table, wiped off where a sponge presses while it slides.
 
 The rule (Archard-like wear: removal grows with the distance slid under pressure):
 
@@ -42,10 +42,11 @@ class TableDirt(LeafSystem):
 
     ``ink``: (ny · nx,) the ink amounts in [0, 1], row-major over the grid of `InkGrid` (reshape to
     ``grid_shape``). ``ink_removed_fraction``: (1,) 1 − ink / initial ink (0 when there was no ink).
-    State: the ink, the initial total, the sponge pose at the last update (to measure sliding).
+    State: the ink, the initial total, each sponge's pose at the last update (to measure sliding).
+    `sponge_bodies`: the sponge body, or a list of them (one per working arm).
     """
 
-    def __init__(self, plant, sponge_body, table_body, grid: InkGrid | None = None,
+    def __init__(self, plant, sponge_bodies, table_body, grid: InkGrid | None = None,
                  pressure_threshold: float = 150.0, fraction_per_passage: float = 0.6, update_period: float = 0.01):
         super().__init__()
         if not 0.0 < fraction_per_passage < 1.0:
@@ -57,13 +58,15 @@ class TableDirt(LeafSystem):
         self.grid_shape = grid.amount.shape
         self.pressure_threshold = pressure_threshold
         self.decay_per_metre = -np.log(1.0 - fraction_per_passage) / PASSAGE_LENGTH
-        self._sponge_geometries = set(plant.GetCollisionGeometriesForBody(sponge_body))
+        sponges = list(sponge_bodies) if isinstance(sponge_bodies, (list, tuple)) else [sponge_bodies]
+        self._sponge_geometries = [set(plant.GetCollisionGeometriesForBody(body)) for body in sponges]
         self._table_geometries = set(plant.GetCollisionGeometriesForBody(table_body))
-        self._sponge_index = int(sponge_body.index())
+        self._sponge_indices = [int(body.index()) for body in sponges]
 
         self._ink = self.DeclareDiscreteState(grid.amount.ravel().astype(float))
         self._initial = self.DeclareDiscreteState(np.array([grid.total()]))
-        self._last_pose = self.DeclareDiscreteState(np.r_[np.eye(3).ravel(), np.zeros(3), 0.0])  # R, p, valid
+        # Per sponge: R (9), p (3), valid (1).
+        self._last_pose = self.DeclareDiscreteState(np.tile(np.r_[np.eye(3).ravel(), np.zeros(3), 0.0], len(sponges)))
         self._contacts = self.DeclareAbstractInputPort("contact_results", Value(ContactResults()))
         self._poses = self.DeclareAbstractInputPort("body_poses", Value([RigidTransform()]))
         self.DeclareStateOutputPort("ink", self._ink)
@@ -90,31 +93,34 @@ class TableDirt(LeafSystem):
         output.SetAtIndex(0, 0.0 if initial <= 0 else 1.0 - now / initial)
 
     # -- the wiping rule -----------------------------------------------------------------------
-    def _sponge_surfaces(self, results: ContactResults):
+    def _sponge_surfaces(self, results: ContactResults, sponge_geometries: set):
         for i in range(results.num_hydroelastic_contacts()):
             surface = results.hydroelastic_contact_info(i).contact_surface()
             pair = {surface.id_M(), surface.id_N()}
-            if pair & self._sponge_geometries and pair & self._table_geometries:
+            if pair & sponge_geometries and pair & self._table_geometries:
                 yield surface
 
     def _update(self, context, discrete_state):
-        X_WS = self._poses.Eval(context)[self._sponge_index]
-        last = context.get_discrete_state(self._last_pose).get_value()
-        discrete_state.get_mutable_vector(self._last_pose).SetFromVector(
-            np.r_[X_WS.rotation().matrix().ravel(), X_WS.translation(), 1.0])
-        if last[12] == 0.0:
-            return  # first update: nothing to compare the pose with yet
-        X_WS_last = RigidTransform(_rotation(last[:9]), last[9:12])
-        surfaces = list(self._sponge_surfaces(self._contacts.Eval(context)))
-        if not surfaces:
-            return
-        ink = context.get_discrete_state(self._ink).get_value().reshape(self.grid_shape)
-        factor = np.ones(self.grid_shape)
-        grid = self.grid_template
-        X_SW = X_WS.inverse()
-        for surface in surfaces:
-            self._apply(surface, X_SW, X_WS_last, grid, factor)
-        discrete_state.get_mutable_vector(self._ink).SetFromVector((ink * factor).ravel())
+        poses = self._poses.Eval(context)
+        last = context.get_discrete_state(self._last_pose).get_value().reshape(-1, 13)
+        now = np.array([np.r_[poses[k].rotation().matrix().ravel(), poses[k].translation(), 1.0] for k in self._sponge_indices])
+        discrete_state.get_mutable_vector(self._last_pose).SetFromVector(now.ravel())
+        factor = None
+        for k, geometries in enumerate(self._sponge_geometries):
+            if last[k, 12] == 0.0:
+                continue  # first update: nothing to compare the pose with yet
+            surfaces = list(self._sponge_surfaces(self._contacts.Eval(context), geometries))
+            if not surfaces:
+                continue
+            factor = np.ones(self.grid_shape) if factor is None else factor
+            X_WS = poses[self._sponge_indices[k]]
+            X_WS_last = RigidTransform(_rotation(last[k, :9]), last[k, 9:12])
+            X_SW = X_WS.inverse()
+            for surface in surfaces:
+                self._apply(surface, X_SW, X_WS_last, self.grid_template, factor)
+        if factor is not None:
+            ink = context.get_discrete_state(self._ink).get_value().reshape(self.grid_shape)
+            discrete_state.get_mutable_vector(self._ink).SetFromVector((ink * factor).ravel())
 
     def _apply(self, surface, X_SW, X_WS_last, grid: InkGrid, factor: np.ndarray) -> None:
         """Multiply `factor` by each pressed polygon's decay, over the cells the polygon covers."""
