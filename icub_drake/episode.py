@@ -19,7 +19,7 @@ from icub_drake.dirt.spec import DirtSpec, DirtSpecError
 from icub_drake.lentil_rest import LentilRest
 from icub_drake.robot.ik import sponge_ik
 from icub_drake.robot.pass_plan import PassTiming
-from icub_drake.station import BIN_HALF_INSIDE, VIDEO_VIEWS, Station, build_station, set_dirt, sponge_face_frame
+from icub_drake.station import VIDEO_VIEWS, Station, bin_half_inside, build_station, set_dirt, sponge_face_frame
 from icub_drake.systems.diff_ik_controller import DiffIkController
 from icub_drake.systems.frame_estimator import NOTHING, FrameEstimator, unpack_task_frames
 from icub_drake.systems.meshcat_ink_visualizer import MeshcatInkVisualizer
@@ -155,7 +155,7 @@ def lentil_fractions(episode: Episode, context) -> tuple[float, float]:
 def lentil_places(p: np.ndarray, scenario: Scenario) -> tuple[np.ndarray, np.ndarray]:
     """(in the bin, on the table) (n,) bool for lentil positions p (n, 3) in the root frame."""
     bx, by, bz = scenario.bin.xyz
-    hx, hy = BIN_HALF_INSIDE
+    hx, hy = bin_half_inside(scenario)
     # The bin's inside, from its bottom up to its rim (see models/urdf/bin.urdf).
     in_bin = (np.abs(p[:, 0] - bx) < hx) & (np.abs(p[:, 1] - by) < hy) & (p[:, 2] < bz + 0.005) & (p[:, 2] > bz - 0.16)
     return in_bin, lentils_on_table(p, scenario.table.xyz[2], scenario.table.xyz[0])

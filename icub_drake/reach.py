@@ -1,8 +1,11 @@
-"""Where the iCub's right arm reaches the table with the sponge flat (pure numpy): one map for the teacher
+"""Where each of the iCub's arms reaches the table with the sponge flat (pure numpy): one map for the teacher
 that plans within it and the trajectory source that keeps the robot's set-points inside it.
 
-Measured with `robot.ik.sponge_ik` over the table (`experiments/reach/edge_reach.py` maps the table's edge), then
-taken a little inside what was found. Root frame: x backward, y to the robot's right, z up.
+Measured for the right arm with `robot.ik.sponge_ik` over the table (`experiments/reach/edge_reach.py` maps
+the table's edge), then taken a little inside what was found. The left arm's map is the right's mirrored
+through y = 0 (`icub_drake.learning.mirror`; the arms mirror each other at equal joint angles), which
+`tests/robot/test_left_arm_reach.py` checks with the left arm's own IK. Every function takes the `arm`
+("right", the default, or "left"). Root frame: x backward, y to the robot's right, z up.
 """
 
 from __future__ import annotations
@@ -10,8 +13,9 @@ from __future__ import annotations
 import numpy as np
 
 SPONGE_HALF = np.array([0.025, 0.065])  # m, half the face along the hand's x (fingers) and y
-# Sponge yaw (about +z, 0 = palm down, fingers forward) that the arm takes flat on the table, measured
-# with sponge_ik over the reachable region: 0 on the right, up to ~50° near the robot on the left.
+# Sponge yaw (about +z, 0 = palm down, fingers forward) that the right arm takes flat on the table,
+# measured with sponge_ik over the reachable region: 0 on the right, up to ~50° near the robot on the
+# left (`yaw_range`: the left arm's is its mirror, −55° … 10°).
 YAW_RANGE = np.deg2rad([-10.0, 55.0])
 TABLE_EDGE_X = -0.15
 
@@ -34,30 +38,48 @@ LIFTED_MIN_X = -0.295
 _EDGE_LIFT = ((0.003, 0.013, 0.04), (0.0, 0.02, 0.04))
 
 
-def edge_reach_x(y) -> np.ndarray:
+def _check_arm(arm: str) -> None:
+    if arm not in ("right", "left"):
+        raise ValueError(f"arm {arm!r}; expected 'right' or 'left'")
+
+
+def _own(y, arm: str):
+    """Root y as the right arm's map reads it: the left arm's is the mirror image."""
+    _check_arm(arm)
+    return np.asarray(y, dtype=float) * (1.0 if arm == "right" else -1.0)
+
+
+def yaw_range(arm: str = "right") -> np.ndarray:
+    """(2,) the sponge yaws (rad, about +z) the arm takes flat on the table, low to high."""
+    return YAW_RANGE.copy() if _own(1.0, arm) > 0 else -YAW_RANGE[::-1]
+
+
+def edge_reach_x(y, arm: str = "right") -> np.ndarray:
     """The largest x (m) the flat sponge's centre reaches on the table at root y (any shape)."""
-    return np.interp(y, _EDGE_Y, _EDGE_X)
+    return np.interp(_own(y, arm), _EDGE_Y, _EDGE_X)
 
 
-def y_bounds(x) -> tuple[np.ndarray, np.ndarray]:
+def y_bounds(x, arm: str = "right") -> tuple[np.ndarray, np.ndarray]:
     """Reachable y interval of the flat sponge at root x (any shape)."""
-    return np.interp(x, _YB_X, _YB_LO), np.interp(x, _YB_X, _YB_HI)
+    lo, hi = np.interp(x, _YB_X, _YB_LO), np.interp(x, _YB_X, _YB_HI)
+    return (lo, hi) if _own(1.0, arm) > 0 else (-hi, -lo)
 
 
-def reachable(p, table_z: float) -> np.ndarray:
+def reachable(p, table_z: float, arm: str = "right") -> np.ndarray:
     """(n,) bool: sponge-face points p (n, 3) the arm reaches with the face flat."""
     p = np.atleast_2d(np.asarray(p, dtype=float))
     h = p[:, 2] - table_z
-    lo, hi = y_bounds(p[:, 0])
+    lo, hi = y_bounds(p[:, 0], arm)
     ok = (p[:, 1] >= lo) & (p[:, 1] <= hi) & (h >= -0.005) & (h <= _LIFT_X[-1][0])
     x_max = np.select([h <= lim for lim, _ in _LIFT_X], [x for _, x in _LIFT_X], -np.inf)
     # Where the arm reaches the edge (the right), it also lifts the sponge closer to it.
-    x_max = np.maximum(x_max, edge_reach_x(p[:, 1]) - np.interp(h, *_EDGE_LIFT))
+    x_max = np.maximum(x_max, edge_reach_x(p[:, 1], arm) - np.interp(h, *_EDGE_LIFT))
     x_min = np.where(h <= _LIFT_X[0][0], CONTACT_X[0], LIFTED_MIN_X)
     return ok & (p[:, 0] <= x_max) & (p[:, 0] >= x_min)
 
 
-def clip_to_contact(xy, margin: float = 0.005, front_margin: float | None = None, edge: bool = False) -> np.ndarray:
+def clip_to_contact(xy, margin: float = 0.005, front_margin: float | None = None, edge: bool = False,
+                    arm: str = "right") -> np.ndarray:
     """Table points (n, 2) moved into the flat-reachable region shrunk by `margin` (along x, then y).
 
     The margin leaves room for the strokes' lateral jitter; `front_margin` (default `margin`) is the one
@@ -65,17 +87,17 @@ def clip_to_contact(xy, margin: float = 0.005, front_margin: float | None = None
     `edge` the whole reach towards the robot (`edge_reach_x`: past the table's edge on the right)."""
     xy = np.atleast_2d(np.asarray(xy, dtype=float)).copy()
     front = margin if front_margin is None else front_margin
-    x_max = np.maximum(edge_reach_x(xy[:, 1]), CONTACT_X[1]) if edge else CONTACT_X[1]
+    x_max = np.maximum(edge_reach_x(xy[:, 1], arm), CONTACT_X[1]) if edge else CONTACT_X[1]
     xy[:, 0] = np.clip(xy[:, 0], CONTACT_X[0] + margin, x_max - front)
-    lo, hi = y_bounds(xy[:, 0])
+    lo, hi = y_bounds(xy[:, 0], arm)
     xy[:, 1] = np.clip(xy[:, 1], lo + margin, hi - margin)
     return xy
 
 
-def sponge_reach(direction) -> float:
-    """The sponge's smallest half-extent (m) along a table direction (2,), over the yaws in YAW_RANGE."""
+def sponge_reach(direction, arm: str = "right") -> float:
+    """The sponge's smallest half-extent (m) along a table direction (2,), over the arm's `yaw_range`."""
     d = np.asarray(direction, float) / np.linalg.norm(direction)
-    psi = np.linspace(*YAW_RANGE, 27)
+    psi = np.linspace(*yaw_range(arm), 27)
     e_x = np.stack([-np.cos(psi), -np.sin(psi)], 1)  # the hand's x (5 cm side) at yaw psi
     e_y = np.stack([-np.sin(psi), np.cos(psi)], 1)  # the hand's y (13 cm side)
     return float(np.min(SPONGE_HALF[0] * np.abs(e_x @ d) + SPONGE_HALF[1] * np.abs(e_y @ d)))

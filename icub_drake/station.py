@@ -17,6 +17,7 @@ outputs
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -382,15 +383,37 @@ def build_station(scenario: Scenario, *, camera: bool = True, feedforward_input:
     return Station(diagram, plant, scene_graph, robot, scenario, X_WC, dirt, lentil_bodies)
 
 
-# The bin's inside around its model frame, m (models/urdf/bin.urdf): 6 cm in x, 46 cm in y, its bottom 15 cm
-# below the rim.
-BIN_HALF_INSIDE = (0.03, 0.23)
+# The bin's depth, from its rim down to the top of its bottom (models/urdf/bin*.urdf).
 BIN_DEPTH = 0.15
+
+
+@functools.lru_cache(maxsize=8)
+def _bin_half_inside(path: str) -> tuple[float, float]:
+    """Half the inside (x, y) of a bin model, m: the inner faces of its walls (collisions named wall_*)."""
+    import xml.etree.ElementTree as ET
+
+    half = {}
+    for collision in ET.parse(path).getroot().iter("collision"):
+        name = collision.get("name", "")
+        if name.startswith("wall_"):
+            origin = [float(v) for v in collision.find("origin").get("xyz").split()]
+            size = [float(v) for v in collision.find("geometry/box").get("size").split()]
+            axis = 0 if name in ("wall_table_side", "wall_robot_side") else 1
+            # Rounded to the µm the model is written in: 0.0325 − 0.0025 is 0.03, not 0.030000000000000002.
+            half.setdefault(axis, round(abs(origin[axis]) - size[axis] / 2, 6))
+    if set(half) != {0, 1}:
+        raise ValueError(f"bin model {path}: expected wall_table_side/wall_robot_side and wall_left/wall_right collisions")
+    return half[0], half[1]
+
+
+def bin_half_inside(scenario: Scenario) -> tuple[float, float]:
+    """Half the inside (x, y) of the scenario's bin, m, around its model frame."""
+    return _bin_half_inside(str(scenario.model_path(scenario.bin.model)))
 
 
 def bin_inside(scenario: Scenario) -> tuple[tuple[float, float], tuple[float, float]]:
     """The x and y ranges (m, root frame) of the scenario's bin's inside."""
-    (x, y, _), (hx, hy) = scenario.bin.xyz, BIN_HALF_INSIDE
+    (x, y, _), (hx, hy) = scenario.bin.xyz, bin_half_inside(scenario)
     return (x - hx, x + hx), (y - hy, y + hy)
 
 

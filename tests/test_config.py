@@ -34,8 +34,9 @@ def test_every_shipped_scenario_loads_and_builds():
     names = sorted(p.stem for p in SCENARIO_DIR.glob("*.yaml"))
     assert "default" in names
     for name in names:
-        station = build_station(load_scenario(name), camera=False)
-        assert station.plant.num_actuators() == 7
+        scenario = load_scenario(name)
+        station = build_station(scenario, camera=False)
+        assert station.plant.num_actuators() == 7 * len(scenario.arms)
 
 
 def test_round_trip_through_yaml_is_exact(tmp_path):

@@ -1,4 +1,4 @@
-"""Inverse kinematics of the sponge: right-arm angles that put the sponge face flat on a table point.
+"""Inverse kinematics of the sponge: arm angles that put the sponge face flat on a table point.
 
 Used to place the arm (tests, the teacher's approach pose, the press benchmark). Rotation about the
 vertical is left free within a bound because the iCub's wrist limits it tightly (docs/design.md).
@@ -26,14 +26,18 @@ NATURAL_YAW_DEG = 30.0
 
 def sponge_ik(plant, plant_context, sponge_face, arm_joints, p_W: np.ndarray, *,
               tilt_tol_deg: float = 0.2, position_tol: float = 1e-4, q_seed: np.ndarray | None = None,
-              yaw_weight: float = YAW_WEIGHT, yaw_deg: float = None) -> np.ndarray:
-    """Right-arm angles (7,) that put the sponge face centre at `p_W` (3,) with the face horizontal.
+              yaw_weight: float = YAW_WEIGHT, yaw_deg: float = None, side: str = "right") -> np.ndarray:
+    """Arm angles (7,) that put the sponge face centre at `p_W` (3,) with the face horizontal.
 
-    The face normal (+z of the sponge face frame) points down within `tilt_tol_deg`. Rotation about the
-    vertical is not constrained but costs `yaw_weight`·(1 − cos Δψ) away from `yaw_deg` (default
-    `NATURAL_YAW_DEG`) past palm-down-fingers-forward (`PALM_DOWN`): without it the posture cost alone
-    turns the sponge by up to 60°. Raises ValueError naming the point when no in-limit solution is found.
+    `sponge_face` and `arm_joints` are arm `side`'s. The face normal (+z of the sponge face frame) points
+    down within `tilt_tol_deg`. Rotation about the vertical is not constrained but costs
+    `yaw_weight`·(1 − cos Δψ) away from `yaw_deg` (default `NATURAL_YAW_DEG` for the right arm, its mirror
+    −`NATURAL_YAW_DEG` for the left) past palm-down-fingers-forward (`PALM_DOWN`): without it the posture
+    cost alone turns the sponge by up to 60°. The seeds and the posture to stay near serve both arms, whose
+    equal angles are mirror images. Raises ValueError naming the point when no in-limit solution is found.
     """
+    if side not in ("right", "left"):
+        raise ValueError(f"side = {side!r}; expected 'right' or 'left'")
     p_W = np.asarray(p_W, dtype=float)
     if p_W.shape != (3,) or not np.all(np.isfinite(p_W)):
         raise ValueError(f"p_W = {p_W!r}; expected 3 finite coordinates in metres")
@@ -43,7 +47,8 @@ def sponge_ik(plant, plant_context, sponge_face, arm_joints, p_W: np.ndarray, *,
     ik.AddPositionConstraint(sponge_face, np.zeros(3), world, p_W - tol, p_W + tol)
     ik.AddAngleBetweenVectorsConstraint(world, [0.0, 0.0, -1.0], sponge_face, [0.0, 0.0, 1.0], 0.0, np.deg2rad(tilt_tol_deg))
     if yaw_weight > 0:
-        yaw = np.deg2rad(NATURAL_YAW_DEG if yaw_deg is None else yaw_deg)
+        natural = NATURAL_YAW_DEG if side == "right" else -NATURAL_YAW_DEG
+        yaw = np.deg2rad(natural if yaw_deg is None else yaw_deg)
         R_W_preferred = RotationMatrix.MakeZRotation(yaw) @ RotationMatrix(PALM_DOWN)
         ik.AddOrientationCost(world, R_W_preferred, sponge_face, RotationMatrix(), yaw_weight)
     q = ik.q()
