@@ -104,7 +104,7 @@ def build_episode(scenario: Scenario, spec: DirtSpec, estimator, models: dict, *
     builder.Connect(press.GetOutputPort("torque_feedforward"), sub.GetInputPort("right_arm.torque_feedforward"))
     if uses_dirt:
         remaining = builder.AddNamedSystem("remaining_dirt", RemainingDirt(
-            spec.task, InkGrid.empty(), [b.index() for b in station.lentils], table_z, scenario.table.xyz[0]))
+            spec.task, InkGrid.empty(scenario.arms), [b.index() for b in station.lentils], table_z, scenario.table.xyz[0]))
         builder.Connect(sub.GetOutputPort("table_dirt.ink"), remaining.GetInputPort("ink"))
         builder.Connect(sub.GetOutputPort("plant.body_poses"), remaining.GetInputPort("body_poses"))
         builder.Connect(remaining.GetOutputPort("dirt"), look.GetInputPort("dirt"))
@@ -124,7 +124,7 @@ def build_episode(scenario: Scenario, spec: DirtSpec, estimator, models: dict, *
         params = MeshcatVisualizerParams()
         params.publish_period = 1.0 / REPLAY_FPS
         visualizer = MeshcatVisualizer.AddToBuilder(builder, sub.GetOutputPort("scene_graph.query_object"), meshcat, params)
-        ink = builder.AddNamedSystem("meshcat_ink", MeshcatInkVisualizer(meshcat, table_z))
+        ink = builder.AddNamedSystem("meshcat_ink", MeshcatInkVisualizer(meshcat, table_z, InkGrid.empty(scenario.arms)))
         builder.Connect(sub.GetOutputPort("table_dirt.ink"), ink.GetInputPort("ink"))
     diagram = builder.Build()
     diagram.set_name("episode")

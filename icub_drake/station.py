@@ -160,7 +160,7 @@ def _add_camera(builder: DiagramBuilder, scene_graph, scenario: Scenario, X_WC: 
         RgbdSensor(scene_graph.world_frame_id(), X_WC, ColorRenderCamera(core, False), DepthRenderCamera(core, DepthRange(cam.near, cam.far))),
     )
     sub.ExportInput(sensor.query_object_input_port(), "query_object")
-    ink = sub.AddNamedSystem("ink_compositor", InkCompositor(info, X_WC, scenario.table.xyz[2]))
+    ink = sub.AddNamedSystem("ink_compositor", InkCompositor(info, X_WC, scenario.table.xyz[2], InkGrid.empty(scenario.arms)))
     sub.Connect(sensor.color_image_output_port(), ink.GetInputPort("rgb_image_rendered"))
     sub.Connect(sensor.depth_image_32F_output_port(), ink.GetInputPort("depth_image_rendered"))
     sub.ExportInput(ink.GetInputPort("ink"), "ink")
@@ -217,7 +217,8 @@ def _add_video_camera(builder: DiagramBuilder, scene_graph, dirt, scenario: Scen
                    DepthRenderCamera(core, DepthRange(0.05, 5.0))),
     )
     builder.Connect(scene_graph.get_query_output_port(), sensor.query_object_input_port())
-    ink = builder.AddNamedSystem(f"{name}_ink_compositor", InkCompositor(info, X_WC, scenario.table.xyz[2]))
+    ink = builder.AddNamedSystem(f"{name}_ink_compositor",
+                                 InkCompositor(info, X_WC, scenario.table.xyz[2], InkGrid.empty(scenario.arms)))
     builder.Connect(sensor.color_image_output_port(), ink.GetInputPort("rgb_image_rendered"))
     builder.Connect(sensor.depth_image_32F_output_port(), ink.GetInputPort("depth_image_rendered"))
     builder.Connect(dirt.GetOutputPort("ink"), ink.GetInputPort("ink"))
@@ -351,7 +352,7 @@ def build_station(scenario: Scenario, *, camera: bool = True, feedforward_input:
     dirt = builder.AddNamedSystem(
         "table_dirt",
         TableDirt(plant, [plant.GetBodyByName("sponge", arm.tool_instance) for arm in robot.arms.values()],
-                  plant.GetBodyByName("table_top")),
+                  plant.GetBodyByName("table_top"), InkGrid.empty(scenario.arms)),
     )
     builder.Connect(plant.get_contact_results_output_port(), dirt.GetInputPort("contact_results"))
     builder.Connect(plant.get_body_poses_output_port(), dirt.GetInputPort("body_poses"))
@@ -423,7 +424,9 @@ def set_dirt(station: Station, context, spec: DirtSpec | None) -> None:
     lentils on the bin's bottom; `None` cleans."""
     dirt_context = station.table_dirt.GetMyMutableContextFromRoot(context)
     plant_context = station.plant.GetMyMutableContextFromRoot(context)
-    grid = rasterize(spec.scribble) if spec is not None and spec.scribble is not None else InkGrid.empty()
+    grid = InkGrid.empty(station.scenario.arms)
+    if spec is not None and spec.scribble is not None:
+        rasterize(spec.scribble, grid)
     station.table_dirt.set_ink(dirt_context, grid)
     xy = spec.lentils if spec is not None and spec.lentils is not None else np.zeros((0, 2))
     binned = spec.binned if spec is not None and spec.binned is not None else np.zeros((0, 2))

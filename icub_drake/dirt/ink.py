@@ -12,10 +12,21 @@ import numpy as np
 
 from icub_drake.dirt.spec import Scribble
 
-# Covers the cleanable workspace plus the sponge's reach around it (half its 13 cm width) and what the
-# camera sees of the band; outside it the table is always clean.
+# Covers the right arm's cleanable workspace plus the sponge's reach around it (half its 13 cm width) and
+# what the camera sees of the band; outside it the table is always clean. The left arm's is its mirror
+# image (`grid_y`).
 GRID_X = (-0.33, -0.13)
 GRID_Y = (-0.06, 0.30)
+
+
+def grid_y(arms=("right",)) -> tuple[float, float]:
+    """The grid's y range for the working `arms`: GRID_Y for the right, its mirror for the left, both
+    spanned for both."""
+    ranges = {"right": GRID_Y, "left": (-GRID_Y[1], -GRID_Y[0])}
+    unknown = sorted(set(arms) - set(ranges))
+    if unknown or not arms:
+        raise ValueError(f"arms {list(arms)!r}; expected one or both of {list(ranges)}")
+    return min(ranges[a][0] for a in arms), max(ranges[a][1] for a in arms)
 CELL = 0.002
 _SUPERSAMPLE = 4  # rasterise at 0.5 mm, then average: the pen's edge gets partial cells
 
@@ -30,10 +41,12 @@ class InkGrid:
     cell: float = CELL
 
     @classmethod
-    def empty(cls) -> "InkGrid":
+    def empty(cls, arms=("right",)) -> "InkGrid":
+        """A clean grid over the table that the working `arms` clean (`grid_y`)."""
+        y0, y1 = grid_y(arms)
         nx = int(round((GRID_X[1] - GRID_X[0]) / CELL))
-        ny = int(round((GRID_Y[1] - GRID_Y[0]) / CELL))
-        return cls(np.zeros((ny, nx), np.float32))
+        ny = int(round((y1 - y0) / CELL))
+        return cls(np.zeros((ny, nx), np.float32), GRID_X[0], y0)
 
     @property
     def shape(self) -> tuple[int, int]:

@@ -32,7 +32,8 @@ TOOL_INSTANCES = {"right": "tool", "left": "left_tool"}
 # leaves the back of the hand. The tool's model is written for the right palm (+z) and is symmetric in
 # its own y, so this weld makes the left sponge the mirror image of the right one.
 LEFT_TOOL_ON_HAND = RigidTransform(RotationMatrix.MakeXRotation(np.pi), np.zeros(3))
-# The links of an arm that carry collision geometry, after its side's prefix ("r_", "l_").
+# The links that an arm's joints move, after its side's prefix ("r_", "l_"); shoulder_1, shoulder_2,
+# upper_arm, forearm and hand carry its collision geometry.
 ARM_LINKS = ("shoulder_1", "shoulder_2", "shoulder_3", "upper_arm", "elbow_1", "forearm", "wrist_1", "hand")
 # Renderer names: the right eye's, and any other camera's (e.g. an overview camera for videos).
 EYE_RENDERER = "right_eye"
@@ -194,7 +195,7 @@ def filter_robot_self_collisions(plant: MultibodyPlant, scene_graph, handles: Ro
 
 
 def arm_bodies(plant: MultibodyPlant, handles: RobotHandles, side: str) -> list:
-    """The bodies of working arm `side` that carry collision geometry (`ARM_LINKS`) and its tool's."""
+    """The bodies of working arm `side`: its links (`ARM_LINKS`) and its tool's."""
     prefix = side[0] + "_"
     bodies = [plant.GetBodyByName(prefix + link, handles.instance) for link in ARM_LINKS]
     return bodies + [plant.get_body(b) for b in plant.GetBodyIndices(handles.arms[side].tool_instance)]
