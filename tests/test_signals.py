@@ -9,6 +9,16 @@ import pytest
 from icub_drake.signals import interrupts_as_keyboard_interrupt
 
 
+@pytest.fixture
+def sigint_as_from_a_terminal():
+    """SIGINT as Python sets it up under a terminal, however pytest was started: a job that a shell starts in
+    the background (`cmd &` in a script, a CI runner's) has SIGINT ignored, and a SIGINT that the parent
+    ignores rightly stays ignored (`test_a_sigint_that_the_parent_ignores_stays_ignored`)."""
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, signal.SIG_DFL if previous is None else previous)
+
+
 def test_sigterm_raises_keyboard_interrupt_inside_and_the_handler_comes_back():
     mine = lambda signum, frame: None  # noqa: E731
     previous = signal.signal(signal.SIGTERM, mine)
@@ -35,7 +45,7 @@ def test_off_the_main_thread_it_changes_nothing():
     assert seen == [before] and signal.getsignal(signal.SIGTERM) is before
 
 
-def test_an_interrupt_whose_keyboard_interrupt_was_swallowed_still_stops_the_loop_and_is_known():
+def test_an_interrupt_whose_keyboard_interrupt_was_swallowed_still_stops_the_loop_and_is_known(sigint_as_from_a_terminal):
     from icub_drake.signals import interrupted, raise_if_interrupted
 
     with pytest.raises(KeyboardInterrupt):
@@ -64,7 +74,8 @@ def test_a_sigint_that_the_parent_ignores_stays_ignored():
         signal.signal(signal.SIGINT, previous)
 
 
-def test_a_command_whose_interrupt_surfaced_as_another_error_exits_as_interrupted(monkeypatch, tmp_path, capsys):
+def test_a_command_whose_interrupt_surfaced_as_another_error_exits_as_interrupted(sigint_as_from_a_terminal, monkeypatch,
+                                                                                   tmp_path, capsys):
     import icub_drake.commands.summarise as summarise
     from icub_drake.cli import main
 
