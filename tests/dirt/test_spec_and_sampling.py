@@ -241,12 +241,16 @@ def test_lentils_by_the_edge_need_a_spec_marked_partly_cleaned():
             dirt_from_dict({"task": "sweep", "lentils": [beyond], "meta": {"partly_cleaned": True}})
 
 
-def test_every_sampled_point_stays_inside_the_workspace_through_a_spec_file():
+def test_every_sampled_point_stays_inside_the_workspace_through_a_spec_file(tmp_path):
     # The first data sets held a few scribbles whose corner steps left the workspace by < 1 mm, which the
     # spec loader (rightly) refused when the demos' dirt.json files were read back.
     for seed in range(300):
         spec = sample_dirt(np.random.default_rng(seed), "wipe")
+        assert WORKSPACE.contains(spec.points()).all(), f"seed {seed}: a sampled point outside the workspace"
         dirt_from_dict(spec.to_dict())
+        again = load_dirt_spec(save_dirt_spec(spec, tmp_path / "dirt.json"))
+        assert again.to_dict() == spec.to_dict()
+        assert WORKSPACE.contains(again.points()).all(), f"seed {seed}: a point read back outside the workspace"
 
 
 def test_a_jittered_layout_moves_each_lentil_a_little_and_keeps_it_in_the_workspace_and_apart():
