@@ -5,7 +5,7 @@ import pytest
 from pydrake.multibody.tree import BodyIndex
 from pydrake.systems.analysis import Simulator
 
-from icub_drake.robot.eye_camera import project
+from icub_drake.robot.eye_camera import project, required_margin
 from icub_drake.robot.ik import sponge_ik
 from icub_drake.robot.press_motion import (
     SPONGE_FACE_AREA,
@@ -41,6 +41,35 @@ def test_camera_sees_a_white_table_at_home(station, home_context):
     assert table_rgb.mean() > 170 and table_rgb.std(axis=0).max() < 25  # bright, near-uniform white
     # The bottom rows see the table's edge and the bin, not sky: real structure, not one colour.
     assert rgb[200:].std() > 20
+
+
+def _render_intrinsics(station):
+    """(colour, depth) CameraInfo of the station's eye: what RgbdSensor renders with."""
+    sensor = station.diagram.GetSubsystemByName("camera").GetSubsystemByName("rgbd_sensor")
+    return sensor.default_color_render_camera().core().intrinsics(), sensor.default_depth_render_camera().core().intrinsics()
+
+
+def test_the_eye_renders_with_the_scenarios_intrinsics_and_the_distortion_margin_around_them(station, scenario):
+    # The pinhole image is rendered `margin` pixels larger on every side, so that the lens distortion that
+    # follows has the pixels it pulls in from outside the 320 × 240 frame: the same focal lengths, the
+    # centre shifted by the margin.
+    cam = scenario.camera
+    assert cam.distortion and cam.fx != cam.fy  # else swapping fx and fy or dropping the margin goes unseen
+    margin = required_margin(cam.width, cam.height, cam.fx, cam.fy, cam.cx, cam.cy, cam.k1, cam.k2)
+    assert margin > 0
+    for info in _render_intrinsics(station):
+        assert (info.width(), info.height()) == (cam.width + 2 * margin, cam.height + 2 * margin)
+        assert (info.focal_x(), info.focal_y()) == (cam.fx, cam.fy)
+        assert (info.center_x(), info.center_y()) == (cam.cx + margin, cam.cy + margin)
+
+
+def test_without_distortion_the_eye_renders_with_the_scenarios_intrinsics_exactly(fresh_scenario):
+    cam = fresh_scenario.camera
+    cam.distortion = False
+    cam.fx, cam.fy, cam.cx, cam.cy = 300.0, 250.0, 150.0, 130.0  # far apart: a swap or a mix-up shows
+    for info in _render_intrinsics(build_station(fresh_scenario)):
+        assert (info.width(), info.height(), info.focal_x(), info.focal_y(), info.center_x(), info.center_y()) == \
+            (cam.width, cam.height, 300.0, 250.0, 150.0, 130.0)
 
 
 def test_reachable_rectangle_projects_inside_the_image(scenario):
