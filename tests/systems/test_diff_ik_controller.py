@@ -2,7 +2,10 @@
 
 import numpy as np
 import pytest
+from pydrake.common.eigen_geometry import AngleAxis
 from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.multibody.inverse_kinematics import InverseKinematics
+from pydrake.solvers import Solve
 from pydrake.systems.analysis import Simulator
 
 from icub_drake.robot.ik import PALM_DOWN, sponge_ik
@@ -77,3 +80,44 @@ def test_joint_space_mode_follows_q_desired_and_blends_out_an_offset(arm):
     np.testing.assert_allclose(first, q0 + 0.1, atol=1e-3)  # no jump on the switch
     simulator.AdvanceTo(0.8)
     np.testing.assert_allclose(controller.GetOutputPort("position_commanded").Eval(context), q0, atol=1e-9)
+
+
+def tilt_rad(X_WE: RigidTransform) -> float:
+    """Angle between the sponge face's normal (+z of E) and straight down."""
+    return float(np.arccos(np.clip(-X_WE.rotation().matrix()[2, 2], -1.0, 1.0)))
+
+
+@pytest.mark.parametrize("axis", [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]], ids=["about_x", "about_y"])
+def test_a_palm_tilted_by_a_tenth_of_a_radian_is_brought_palm_down_within_half_a_degree_in_half_a_second(arm, scenario, axis):
+    # The lines above start palm-down, where the orientation error is nil: only a start away from it shows
+    # that the tilt is fed back.
+    station, plant, face, joints = arm
+    plant_context = plant.CreateDefaultContext()
+    p = np.array([-0.22, 0.14, scenario.table.xyz[2] + 0.02])  # 2 cm over the table, as before a touch-down
+    plant.SetPositions(plant_context, sponge_ik(plant, plant_context, face, joints, p))
+    # The same face centre and yaw, the palm exactly down (sponge_ik's is within 0.2°), then turned by
+    # 0.1 rad about a horizontal axis of the world.
+    x = face.CalcPoseInWorld(plant_context).rotation().matrix()[:, 0] * [1.0, 1.0, 0.0]
+    x /= np.linalg.norm(x)
+    R_flat = RotationMatrix(np.column_stack([x, np.cross([0.0, 0.0, -1.0], x), [0.0, 0.0, -1.0]]))
+    R_tilted = RotationMatrix(AngleAxis(0.1, axis)) @ R_flat
+    ik = InverseKinematics(plant, plant_context)
+    ik.AddPositionConstraint(face, np.zeros(3), plant.world_frame(), p - 1e-4, p + 1e-4)
+    ik.AddOrientationConstraint(plant.world_frame(), R_tilted, face, RotationMatrix(), 1e-4)
+    result = Solve(ik.prog(), plant.GetPositions(plant_context))
+    assert result.is_success()
+    q_tilted = result.GetSolution(ik.q())
+    plant.SetPositions(plant_context, q_tilted)
+    assert tilt_rad(face.CalcPoseInWorld(plant_context)) == pytest.approx(0.1, abs=1e-3)
+
+    # The null space pulls towards the start posture, as in an episode: towards the tilt, not away from it.
+    controller = DiffIkController(plant, joints, face, q_tilted, q_nominal=q_tilted)
+    context = controller.CreateDefaultContext()
+    controller.GetInputPort("cartesian").FixValue(context, [1.0])
+    controller.GetInputPort("q_desired").FixValue(context, q_tilted)
+    controller.GetInputPort("X_WE_desired").FixValue(context, RigidTransform(RotationMatrix(PALM_DOWN), p))
+    Simulator(controller, context).AdvanceTo(0.5)
+    plant.SetPositions(plant_context, controller.GetOutputPort("position_commanded").Eval(context))
+    X = face.CalcPoseInWorld(plant_context)
+    assert np.degrees(tilt_rad(X)) < 0.5
+    assert np.linalg.norm(X.translation() - p) < 1e-3
