@@ -2,12 +2,16 @@
 
 import numpy as np
 import pytest
-from pydrake.math import RigidTransform
+from pydrake.common.eigen_geometry import AngleAxis
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.multibody.inverse_kinematics import InverseKinematics
+from pydrake.solvers import Solve
 from pydrake.systems.analysis import Simulator
 
 from icub_drake.dirt.ink import InkGrid
+from icub_drake.robot.ik import sponge_ik
 from icub_drake.robot.press_motion import motion_diagram, press_and_slide, start_context
-from icub_drake.station import build_station
+from icub_drake.station import build_station, sponge_face_frame
 from icub_drake.systems.table_dirt import PASSAGE_LENGTH, TableDirt
 
 
@@ -82,6 +86,67 @@ def test_pressure_below_threshold_does_not_wipe(pressed):
     system, context = make(station, pressure_threshold=1e5)
     sponge = int(station.plant.GetBodyByName("sponge").index())
     assert step(system, context, results, poses, shifted(poses, sponge, 0.01)).min() == 1.0
+
+
+@pytest.fixture(scope="module")
+def bare_station(scenario):
+    return build_station(scenario, camera=False)
+
+
+def touching(station, depth, tilt=0.0):
+    """Contact results and body poses with the sponge face's centre `depth` m into the table at (−0.22, 0.12)
+    (negative: above it), the face turned by `tilt` rad about its own x axis (its 5 cm side: the 13 cm
+    length tips), after one plant step from rest there (the plant reports the contact of its last step)."""
+    plant, face = station.plant, sponge_face_frame(station)
+    diagram = station.diagram
+    context = diagram.CreateDefaultContext()
+    plant_context = plant.GetMyMutableContextFromRoot(context)
+    p = np.array([-0.22, 0.12, station.scenario.table.xyz[2] - depth])
+    plant.SetPositions(plant_context, sponge_ik(plant, plant_context, face, station.robot.arm_joints, p))
+    # The face exactly flat (sponge_ik's is within 0.2°) at sponge_ik's yaw, then tilted.
+    x = face.CalcPoseInWorld(plant_context).rotation().matrix()[:, 0] * [1.0, 1.0, 0.0]
+    x /= np.linalg.norm(x)
+    R_flat = RotationMatrix(np.column_stack([x, np.cross([0.0, 0.0, -1.0], x), [0.0, 0.0, -1.0]]))
+    ik = InverseKinematics(plant, plant_context)
+    ik.AddPositionConstraint(face, np.zeros(3), plant.world_frame(), p - 1e-6, p + 1e-6)
+    ik.AddOrientationConstraint(plant.world_frame(), R_flat @ RotationMatrix(AngleAxis(tilt, [1.0, 0.0, 0.0])), face,
+                                RotationMatrix(), 1e-6)
+    result = Solve(ik.prog(), plant.GetPositions(plant_context))
+    assert result.is_success()
+    q = result.GetSolution(ik.q())
+    plant.SetPositions(plant_context, q)
+    diagram.GetInputPort("right_arm.position_commanded").FixValue(context, q)
+    diagram.GetInputPort("right_arm.torque_feedforward").FixValue(context, np.zeros(7))
+    Simulator(diagram, context).AdvanceTo(plant.time_step())
+    return diagram.GetOutputPort("plant.contact_results").Eval(context), list(diagram.GetOutputPort("plant.body_poses").Eval(context))
+
+
+def wiped_cells(station, results, poses, **kwargs):
+    """How many cells of a full grid a 1 cm slide along y wipes with these contact results."""
+    system, context = make(station, **kwargs)
+    sponge = int(station.plant.GetBodyByName("sponge").index())
+    return int((step(system, context, results, poses, shifted(poses, sponge, 0.01)) < 1.0).sum())
+
+
+# The field's pressure is at most about E·depth / 2.5 cm (E = 10 kPa): 0.2 mm deep ≈ 90 Pa, 2 mm ≈ 800 Pa, both
+# sides of the 150 Pa threshold. Tilted by 0.01 rad the face's ends are ±0.65 mm from its centre.
+@pytest.mark.parametrize("depth, tilt", [(0.0002, 0.0), (-0.00035, 0.01)], ids=["lifted_flat_0.2mm_deep", "tilted_one_edge_0.3mm_deep"])
+def test_a_lifted_or_tilted_sponge_under_the_default_threshold_slides_without_wiping(bare_station, depth, tilt):
+    results, poses = touching(bare_station, depth, tilt)
+    # The sponge touches the table and slides: without the threshold the same slide wipes.
+    assert wiped_cells(bare_station, results, poses, pressure_threshold=0.0) > 100
+    assert wiped_cells(bare_station, results, poses) == 0
+
+
+def test_a_pressed_sponge_wipes_and_a_half_pressed_one_only_where_pressed_at_the_default_threshold(bare_station):
+    results, poses = touching(bare_station, 0.002)  # flat, 2 mm deep
+    pressed = wiped_cells(bare_station, results, poses)
+    assert pressed > 1000 and pressed == wiped_cells(bare_station, results, poses, pressure_threshold=0.0)
+    # The face's centre on the table, tilted by 0.01 rad: one end 0.65 mm deep (≈ 260 Pa), the other lifted.
+    results, poses = touching(bare_station, 0.0, 0.01)
+    touched = wiped_cells(bare_station, results, poses, pressure_threshold=0.0)
+    half = wiped_cells(bare_station, results, poses)
+    assert 0.3 * touched < half < 0.7 * touched
 
 
 def test_bad_parameters_and_grids_are_named(pressed):
