@@ -1,4 +1,4 @@
-"""`EyeView`: what the right eye sees of a dirty table with the arm raised at home, as one call.
+"""`EyeView`: what the right eye sees of a dirty table with the arms raised at home, as one call.
 
 For data sets: the station is built once (with a pool of parked lentil bodies) and each dirt spec is a
 new state of the same context, so an image costs one render, not a rebuild.
@@ -16,15 +16,16 @@ LENTIL_POOL = 60  # the samplers put at most 60 lentils on the table
 
 
 class EyeView:
-    """Renders the right-eye image (240, 320, 3) uint8 of a dirt spec, arm at home, nothing moving."""
+    """Renders the right-eye image (240, 320, 3) uint8 of a dirt spec, the arms at home, nothing moving."""
 
     def __init__(self, scenario: Scenario | None = None, lentil_pool: int = LENTIL_POOL):
         self.scenario = load_scenario() if scenario is None else scenario
         self.station = build_station(self.scenario, lentils=lentil_pool)
         diagram = self.station.diagram
         self.context = diagram.CreateDefaultContext()
-        diagram.GetInputPort("right_arm.position_commanded").FixValue(self.context, self.station.home_positions)
-        diagram.GetInputPort("right_arm.torque_feedforward").FixValue(self.context, np.zeros(7))
+        for side in self.station.robot.arms:
+            diagram.GetInputPort(f"{side}_arm.position_commanded").FixValue(self.context, self.station.arm_home(side))
+            diagram.GetInputPort(f"{side}_arm.torque_feedforward").FixValue(self.context, np.zeros(7))
         self._rgb = diagram.GetOutputPort("camera.rgb_image")
 
     def render(self, spec: DirtSpec | None) -> np.ndarray:

@@ -1,0 +1,80 @@
+"""Whole-table dirt: the placements' shares, the workspace, the split between the arms, the mirror."""
+
+import numpy as np
+import pytest
+
+from icub_drake.dirt.spec import DirtSpec, Scribble, check_in_workspace, dirt_from_dict
+from icub_drake.dirt.whole_table import (
+    PLACEMENTS,
+    SIDE_WORKSPACES,
+    WHOLE_TABLE,
+    mirror_spec,
+    placement,
+    sample_whole_table,
+    split,
+)
+
+
+def _length(strokes):
+    return sum(float(np.linalg.norm(np.diff(s, axis=0), axis=1).sum()) for s in strokes)
+
+
+@pytest.mark.parametrize("task", ["wipe", "sweep"])
+def test_the_sampler_draws_every_placement_inside_the_whole_table(task):
+    drawn = [sample_whole_table(np.random.default_rng(seed), task) for seed in range(300)]
+    names = [spec.meta["placement"] for spec in drawn]
+    share = {name: names.count(name) / len(names) for name in PLACEMENTS}
+    assert share["both"] >= 0.28 and share["middle"] >= 0.28 and min(share.values()) >= 0.1, share
+    for spec in drawn:
+        check_in_workspace(spec, WHOLE_TABLE)
+        dirt_from_dict(spec.to_dict(), WHOLE_TABLE)  # a user's spec of it is accepted as it is
+        where = spec.meta["placement"]
+        if where in ("right", "left"):
+            assert SIDE_WORKSPACES[where].contains(spec.points()).all()
+            assert placement(spec) == where
+        if where == "both":
+            y = spec.points()[:, 1]
+            assert (y > 0).any() and (y < 0).any()
+        if where == "middle":
+            assert SIDE_WORKSPACES["middle"].contains(spec.points()).all()
+    middle = [spec for spec in drawn if spec.meta["placement"] == "middle"]
+    crossing = [spec for spec in middle if (spec.points()[:, 1] > 0).any() and (spec.points()[:, 1] < 0).any()]
+    assert len(crossing) >= 0.3 * len(middle)  # the middle's dirt lies across it, for both arms to meet
+    assert WHOLE_TABLE.y == (-0.25, 0.25)
+    area = lambda w: (w.x[1] - w.x[0]) * (w.y[1] - w.y[0])
+    assert area(WHOLE_TABLE) / area(SIDE_WORKSPACES["right"]) >= 2.2
+
+
+def test_a_stroke_across_the_middle_is_cut_at_the_crossing():
+    stroke = np.array([[-0.22, -0.10], [-0.22, -0.02], [-0.24, 0.04], [-0.24, 0.10]])
+    spec = DirtSpec("wipe", scribble=Scribble((stroke,), 0.006))
+    halves = split(spec)
+    right, left = halves["right"].scribble.strokes, halves["left"].scribble.strokes
+    assert _length(right) + _length(left) == pytest.approx(_length(spec.scribble.strokes), abs=1e-12)
+    assert all((s[:, 1] >= -1e-12).all() for s in right) and all((s[:, 1] <= 1e-12).all() for s in left)
+    np.testing.assert_allclose(left[0][-1], [-0.22 - 0.02 * (0.02 / 0.06), 0.0], atol=1e-12)  # the crossing
+    np.testing.assert_allclose(right[0][0], left[0][-1])
+
+
+def test_lentils_go_to_the_side_they_lie_on_and_a_clean_side_is_none():
+    lentils = np.array([[-0.22, 0.05], [-0.23, -0.04], [-0.21, 0.12]])
+    halves = split(DirtSpec("sweep", lentils=lentils))
+    np.testing.assert_array_equal(halves["right"].lentils, lentils[[0, 2]])
+    np.testing.assert_array_equal(halves["left"].lentils, lentils[[1]])
+    assert split(DirtSpec("sweep", lentils=lentils[[0]]))["left"] is None
+
+
+def test_mirror_spec_is_its_own_inverse_and_carries_the_left_side_to_the_right():
+    spec = sample_whole_table(np.random.default_rng(4), "wipe", "left")
+    mirrored = mirror_spec(spec)
+    assert SIDE_WORKSPACES["right"].contains(mirrored.points()).all()
+    np.testing.assert_array_equal(mirror_spec(mirrored).points(), spec.points())
+    assert mirrored.scribble.width == spec.scribble.width
+
+
+def test_placement_names_where_the_dirt_lies():
+    one = lambda *p: DirtSpec("sweep", lentils=np.array(p, float))
+    assert placement(one([-0.2, 0.1])) == "right" and placement(one([-0.2, -0.1])) == "left"
+    assert placement(one([-0.2, 0.1], [-0.2, -0.1])) == "both" and placement(one([-0.2, 0.01])) == "middle"
+    with pytest.raises(ValueError, match=r"placement = 'centre'; expected one of \['right', 'left', 'middle', 'both'\]"):
+        sample_whole_table(np.random.default_rng(0), "wipe", "centre")
