@@ -32,6 +32,9 @@ SIDE_WORKSPACES = {
 PLACEMENT_SHARES = {"right": 1 / 6, "left": 1 / 6, "middle": 1 / 3, "both": 1 / 3}
 PLACEMENTS = tuple(PLACEMENT_SHARES)
 SIDES = ("right", "left")
+# A table holds at most as many lentils as one arm's (the samplers' 60, `eye_view.LENTIL_POOL`): each of
+# the two patches of a "both" table keeps at most half of them, a random subset of its layout.
+MAX_LENTILS = 60
 
 
 def sample_whole_table(rng: np.random.Generator, task: str, placement: str | None = None) -> DirtSpec:
@@ -44,8 +47,11 @@ def sample_whole_table(rng: np.random.Generator, task: str, placement: str | Non
     if placement != "both":
         spec = sample_dirt(rng, task, SIDE_WORKSPACES[placement])
         return dataclasses.replace(spec, meta={**spec.meta, "placement": placement})
-    return dataclasses.replace(merge([sample_dirt(rng, task, SIDE_WORKSPACES[side]) for side in SIDES]),
-                               meta={"placement": "both"})
+    patches = [sample_dirt(rng, task, SIDE_WORKSPACES[side]) for side in SIDES]
+    if task == "sweep":
+        half = MAX_LENTILS // 2
+        patches = [dataclasses.replace(p, lentils=p.lentils[np.sort(rng.permutation(len(p.lentils))[:half])]) for p in patches]
+    return dataclasses.replace(merge(patches), meta={"placement": "both", "layouts": [p.meta.get("layout") for p in patches]})
 
 
 def merge(specs: list[DirtSpec]) -> DirtSpec:

@@ -14,6 +14,13 @@ table top, project it through the real camera and distort it again. Pixels whose
 above the table — the bin's rim, a cup — is moved as if it lay on the top, so it lands a little off;
 the crop the network reads is the table.
 
+An arm's view (``CanonicalView.of(scenario, side=...)``) serves a station where both arms work: the
+right arm's is the reference view of the table's right half (y ≥ 0), the left arm's is the same view of
+the left half mirrored through y = 0, so that a network trained on the right arm's side reads the left
+side as if it were the right (the arms are mirror images). In both, the other arm's half (y < 0 in the
+reference's table coordinates) is painted the median colour of the table pixels kept, so that the other
+half's dirt is not read.
+
 Pure numpy and OpenCV (no torch, no pydrake): ``CanonicalView.of(scenario)(image)``.
 """
 
@@ -34,17 +41,21 @@ class CanonicalView:
 
     cam: the `CameraConfig` both share (size, focal lengths, principal point, distortion). X_WC, X_WC_ref:
     (4, 4) camera poses in the root frame (z optical axis, x right, y down); heights in m. `identity` is
-    True when the two views are the same: the image is then returned as it is, bit for bit.
+    True when the two views are the same: the image is then returned as it is, bit for bit. `mirror`:
+    the reference's table point (x, y) shows the real (x, −y); `half`: only the reference's y ≥ 0 is kept,
+    the rest of the table painted over (an arm's view).
     """
 
-    def __init__(self, cam, X_WC: np.ndarray, table_z: float, X_WC_ref: np.ndarray, table_z_ref: float):
+    def __init__(self, cam, X_WC: np.ndarray, table_z: float, X_WC_ref: np.ndarray, table_z_ref: float,
+                 mirror: bool = False, half: bool = False):
         X_WC, X_WC_ref = np.asarray(X_WC, float), np.asarray(X_WC_ref, float)
         for name, X in (("X_WC", X_WC), ("X_WC_ref", X_WC_ref)):
             if X.shape != (4, 4) or not np.isfinite(X).all():
                 raise ValueError(f"{name} has shape {X.shape}; expected a finite (4, 4) pose")
         self.shape = (cam.height, cam.width, 3)
-        self.identity = bool(np.allclose(X_WC, X_WC_ref, atol=1e-12) and abs(table_z - table_z_ref) < 1e-12)
-        self.map_x = self.map_y = None
+        self.identity = bool(np.allclose(X_WC, X_WC_ref, atol=1e-12) and abs(table_z - table_z_ref) < 1e-12
+                             and not mirror and not half)
+        self.map_x = self.map_y = self.other_half = self.kept_table = None
         if self.identity:
             return
         k1, k2 = (cam.k1, cam.k2) if cam.distortion else (0.0, 0.0)
@@ -56,7 +67,13 @@ class CanonicalView:
             t = (table_z_ref - origin[2]) / ray[..., 2]
         on_table = (t > 0) & (t * np.linalg.norm(ray, axis=-1) < FAR_M)
         point = origin + np.where(on_table[..., None], t[..., None], 0.0) * ray
+        if half:
+            self.other_half = on_table & (point[..., 1] < 0)
+            self.kept_table = on_table & ~self.other_half
         point[..., 2] = table_z  # the same (x, y) on the real table top
+        if mirror:
+            point[..., 1] *= -1.0
+            ray = ray * [1.0, -1.0, 1.0]
         R_CW, p_WC = X_WC[:3, :3].T, X_WC[:3, 3]
         p_C = np.where(on_table[..., None], (point - p_WC) @ R_CW.T, ray @ R_CW.T)
         uv = project(p_C.reshape(-1, 3), cam.fx, cam.fy, cam.cx, cam.cy, k1, k2).reshape(*p_C.shape[:2], 2)
@@ -64,13 +81,17 @@ class CanonicalView:
         self.map_x, self.map_y = uv[..., 0].astype(np.float32), uv[..., 1].astype(np.float32)
 
     @classmethod
-    def of(cls, scenario, reference=None) -> "CanonicalView":
-        """The view that carries `scenario`'s eye image to `reference`'s (default: the default scenario)."""
+    def of(cls, scenario, reference=None, side: str | None = None) -> "CanonicalView":
+        """The view that carries `scenario`'s eye image to `reference`'s (default: the default scenario):
+        of the whole image (`side` None), or arm `side`'s view ("right": the right half; "left": the
+        left half, mirrored)."""
         from icub_drake.config import Scenario
 
+        if side not in (None, "right", "left"):
+            raise ValueError(f"side = {side!r}; expected None (the whole view), 'right' or 'left'")
         reference = Scenario() if reference is None else reference
         return cls(scenario.camera, eye_pose(scenario), float(scenario.table.xyz[2]), eye_pose(reference),
-                   float(reference.table.xyz[2]))
+                   float(reference.table.xyz[2]), mirror=side == "left", half=side is not None)
 
     def __call__(self, image: np.ndarray) -> np.ndarray:
         image = np.asarray(image)
@@ -78,7 +99,11 @@ class CanonicalView:
             raise ValueError(f"image has shape {image.shape} and dtype {image.dtype}; expected {self.shape} uint8 RGB")
         if self.identity:
             return image
-        return cv2.remap(image, self.map_x, self.map_y, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
+        out = cv2.remap(image, self.map_x, self.map_y, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
+        if self.other_half is not None:
+            # The median of the kept table: its colour, which the sparse dirt on it does not move.
+            out[self.other_half] = np.median(out[self.kept_table], axis=0).astype(np.uint8)
+        return out
 
 
 def canonical_images(dataset, images: np.ndarray) -> np.ndarray:

@@ -5,6 +5,7 @@ import pytest
 
 from icub_drake.dirt.spec import DirtSpec, Scribble, check_in_workspace, dirt_from_dict
 from icub_drake.dirt.whole_table import (
+    MAX_LENTILS,
     PLACEMENTS,
     SIDE_WORKSPACES,
     WHOLE_TABLE,
@@ -27,6 +28,7 @@ def test_the_sampler_draws_every_placement_inside_the_whole_table(task):
     assert share["both"] >= 0.28 and share["middle"] >= 0.28 and min(share.values()) >= 0.1, share
     for spec in drawn:
         check_in_workspace(spec, WHOLE_TABLE)
+        assert task == "wipe" or len(spec.lentils) <= MAX_LENTILS
         dirt_from_dict(spec.to_dict(), WHOLE_TABLE)  # a user's spec of it is accepted as it is
         where = spec.meta["placement"]
         if where in ("right", "left"):
