@@ -85,7 +85,7 @@ def run_episode(task: str, *, seed: int = 0, dirt=None, frames="cnn", passes=3, 
     if task not in TASKS:
         raise ValueError(f"task = {task!r}; expected one of {', '.join(TASKS)}")
     scenario = episode_scene(load_scenario(scenario), appearance, seed)
-    spec = episode_dirt(task, dirt, seed)
+    spec = episode_dirt(task, dirt, seed, arms=scenario.arms)
     out = None if out is None else Path(out)
     earlier = check_out(out, overwrite) if out is not None else []
     models = load_models(DEFAULT_TPGMM if tpgmm is None else tpgmm)

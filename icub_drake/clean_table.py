@@ -33,6 +33,12 @@ CHROMA = 6
 MIN_PIXELS = 3
 
 
+def plain_white(scenario: Scenario) -> bool:
+    """Whether the scenario's table is the model's white under white light (no texture, colour or tint)."""
+    a = scenario.appearance
+    return not (a.table_texture or a.table_color or any(light.color != [1.0, 1.0, 1.0] for light in a.lights))
+
+
 class CleanTableCheck:
     """``check(image)`` → True when the image (240, 320, 3) uint8 shows no dirt on the table in reach;
     ``check.dirt_pixels(image)`` the count it decides on. Built once per scenario (the region's mask)."""
@@ -52,9 +58,8 @@ class CleanTableCheck:
         self.mask = np.zeros((c.height, c.width), np.uint8)
         cv2.fillPoly(self.mask, [pixels.reshape(-1, 1, 2)], 1)
         self.mask = self.mask.astype(bool)
-        a = scenario.appearance
         self.reference = None  # the clean table's image, where the table is not white under white light
-        if a.table_texture or a.table_color or any(light.color != [1.0, 1.0, 1.0] for light in a.lights):
+        if not plain_white(scenario):
             from icub_drake.eye_view import EyeView
 
             self.reference = EyeView(scenario, lentil_pool=0).render(None).astype(np.int16)
@@ -71,3 +76,26 @@ class CleanTableCheck:
 
     def __call__(self, image: np.ndarray) -> bool:
         return self.dirt_pixels(image) < MIN_PIXELS
+
+
+class ArmCleanCheck:
+    """``check(image)`` → True when arm `side`'s half of a both-arm station's table shows no dirt: the
+    default scenario's `CleanTableCheck` of the arm's view (`CanonicalView.of(scenario, side=side)`, the
+    left half mirrored to where the default head sees the right arm's side). On a table that is not
+    plain white the clean reference is the arm's view of the scenario's own clean table."""
+
+    def __init__(self, scenario: Scenario, side: str):
+        from icub_drake.perception.canonical_view import CanonicalView
+
+        self.view = CanonicalView.of(scenario, side=side)
+        self.check = CleanTableCheck(Scenario())
+        if not plain_white(scenario):
+            from icub_drake.eye_view import EyeView
+
+            self.check.reference = self.view(EyeView(scenario, lentil_pool=0).render(None)).astype(np.int16)
+
+    def dirt_pixels(self, image: np.ndarray) -> int:
+        return self.check.dirt_pixels(self.view(image))
+
+    def __call__(self, image: np.ndarray) -> bool:
+        return self.check(self.view(image))

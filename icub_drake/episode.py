@@ -7,6 +7,7 @@ it pass by pass and measures what the paper's robot experiments report, plus the
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -16,7 +17,9 @@ from pydrake.systems.framework import Diagram, DiagramBuilder, EventStatus
 from icub_drake.config import Scenario
 from icub_drake.dirt.ink import InkGrid
 from icub_drake.dirt.spec import DirtSpec, DirtSpecError
+from icub_drake.learning.mirror import mirror_points, mirror_poses
 from icub_drake.lentil_rest import LentilRest
+from icub_drake.robot.icub import arm_bodies
 from icub_drake.robot.ik import sponge_ik
 from icub_drake.robot.pass_plan import PassTiming
 from icub_drake.station import VIDEO_VIEWS, Station, bin_half_inside, build_station, set_dirt, sponge_face_frame
@@ -37,6 +40,31 @@ REPLAY_FPS = 10.0
 
 
 @dataclass
+class ArmChain:
+    """One working arm's loop: its look, its trajectory source, its differential IK and its press.
+
+    Each arm works in its own frame: the right arm's is the root frame, the left arm's its mirror image
+    (``mirrored``), in which the left arm is the right arm (`icub_drake.learning.mirror`). So both chains
+    are made of the same parts on the right arm's kinematics, the left one fed the left arm's measured
+    angles and commanding the left arm. `prefix`: "" for the right arm (its systems keep the single-arm
+    episode's names), "left_" for the left."""
+
+    side: str
+    estimator: FrameEstimator
+    source: TpGmrTrajectorySource
+    controller: DiffIkController
+    press: PressFeedforward
+
+    @property
+    def mirrored(self) -> bool:
+        return self.side == "left"
+
+    @property
+    def prefix(self) -> str:
+        return "" if self.side == "right" else f"{self.side}_"
+
+
+@dataclass
 class Episode:
     """A built episode: its diagram and the parts the runner measures."""
 
@@ -49,10 +77,13 @@ class Episode:
     timing: PassTiming
     context: object = None
     visualizer: object = None  # the MeshcatVisualizer, when built with one
-    # Collision geometries of the sponge and the table top, to pick their contact out of every sample.
-    sponge_geometries: frozenset = frozenset()
+    # Collision geometries of each arm's sponge and of the table top, to pick their contact out of every sample.
+    sponge_geometries: dict = field(default_factory=dict)
     table_geometries: frozenset = frozenset()
     lentil_rest: LentilRest | None = None  # locks the lentils lying still away from the sponge (None: never)
+    chains: dict = field(default_factory=dict)  # {side: ArmChain}, the working arms' in the scenario's order
+    # Collision geometries of each arm (links, hand, sponge), where both work: a contact between them counts.
+    arm_geometries: dict = field(default_factory=dict)
 
 
 def build_episode(scenario: Scenario, spec: DirtSpec, estimator, models: dict, *, uses_dirt: bool = False,
@@ -60,19 +91,30 @@ def build_episode(scenario: Scenario, spec: DirtSpec, estimator, models: dict, *
                   meshcat=None, skip_clean: bool = True, rest_lentils: bool = True) -> Episode:
     """The episode diagram for the dirt `spec`.
 
-    estimator: image → (task, frames (3, 3)) (with ``uses_dirt``: (image, remaining DirtSpec) → ...);
-    models: {"wipe": TP-GMM, "sweep": TP-GMM}; `overview` adds the video cameras (overview and close-up); `meshcat`
-    a MeshcatVisualizer (replays); `skip_clean`: a look whose image shows nothing left to clean skips its
-    pass (`CleanTableCheck`; off for an estimator that must not see the image, the blind baseline);
-    `rest_lentils`: lock the lentils lying still away from the sponge between samples (`LentilRest`).
-    Returns an Episode whose context holds the dirt.
+    estimator: image → (task, frames (3, 3)) (with ``uses_dirt``: (image, remaining DirtSpec) → ...), or
+    where both arms work {side: such an estimator} in each arm's frame (`estimators.make_estimator` makes
+    them); models: {"wipe": TP-GMM, "sweep": TP-GMM}, in the right arm's frame (both arms use them); `overview`
+    adds the video cameras (overview and close-up); `meshcat` a MeshcatVisualizer (replays); `skip_clean`:
+    a look whose image shows nothing left to clean skips its pass (`CleanTableCheck`, an arm's half:
+    `ArmCleanCheck`; off for an estimator that must not see the image, the blind baseline); `rest_lentils`:
+    lock the lentils lying still away from the sponge between samples (`LentilRest`). Where both arms
+    work, a pass gives them two turns (`PassTiming.turns`): they clean at once where their paths keep
+    apart, the left after the right where they would meet. Returns an Episode whose context holds the dirt.
     """
     if spec.binned is not None and len(spec.binned):
         # Every lentil body of an episode is dirt: its metrics count the ones that reach the bin.
         raise DirtSpecError(f"binned: an episode starts with an empty bin, got {len(spec.binned)} lentils in it; "
                             f"'binned' is for images of later looks (EyeView)")
+    arms = list(scenario.arms)
+    estimators = estimator if isinstance(estimator, dict) else {"right": estimator}
+    if sorted(estimators) != sorted(arms):
+        raise ValueError(f"estimators for arms {sorted(estimators)}; scenario {scenario.name!r} works arms {arms}: "
+                         f"expected one estimator per working arm (estimators.make_estimator makes them)")
+    if len(arms) > 1:
+        timing = dataclasses.replace(timing, turns=len(arms))
     n_lentils = 0 if spec.lentils is None else len(spec.lentils)
     station = build_station(scenario, lentils=n_lentils, overview=overview)
+    # Every chain runs on the right arm's kinematics, in its own frame (ArmChain).
     plant, joints, face = station.plant, station.robot.arm_joints, sponge_face_frame(station)
     ik_context = plant.CreateDefaultContext()
 
@@ -83,40 +125,52 @@ def build_episode(scenario: Scenario, spec: DirtSpec, estimator, models: dict, *
     q_mid = ik([-0.23, 0.14, table_z])
     builder = DiagramBuilder()
     sub = builder.AddSystem(station.diagram)
-    clean_check = None
-    if skip_clean:
-        from icub_drake.clean_table import CleanTableCheck
-
-        clean_check = CleanTableCheck(scenario)
-    look = builder.AddNamedSystem("frame_estimator", FrameEstimator(estimator, timing.period, uses_dirt=uses_dirt,
-                                                                    clean_check=clean_check))
-    source = builder.AddNamedSystem("trajectory_source", TpGmrTrajectorySource(
-        models, ik, station.home_positions, table_z, press_N, scenario.contact.sponge_hydroelastic_modulus, timing))
-    controller = builder.AddNamedSystem("diff_ik", DiffIkController(plant, joints, face, station.home_positions, q_nominal=q_mid))
-    press = builder.AddNamedSystem("press", PressFeedforward(plant, joints, face))
-    builder.Connect(sub.GetOutputPort("camera.rgb_image"), look.GetInputPort("rgb_image"))
-    builder.Connect(look.GetOutputPort("task_frames"), source.GetInputPort("task_frames"))
-    for name in ("X_WE_desired", "q_desired", "cartesian"):
-        builder.Connect(source.GetOutputPort(name), controller.GetInputPort(name))
-    builder.Connect(controller.GetOutputPort("position_commanded"), sub.GetInputPort("right_arm.position_commanded"))
-    builder.Connect(source.GetOutputPort("press_force"), press.GetInputPort("press_force"))
-    builder.Connect(sub.GetOutputPort("right_arm.position_measured"), press.GetInputPort("position_measured"))
-    builder.Connect(press.GetOutputPort("torque_feedforward"), sub.GetInputPort("right_arm.torque_feedforward"))
+    remaining = None
     if uses_dirt:
         remaining = builder.AddNamedSystem("remaining_dirt", RemainingDirt(
             spec.task, InkGrid.empty(scenario.arms), [b.index() for b in station.lentils], table_z, scenario.table.xyz[0]))
         builder.Connect(sub.GetOutputPort("table_dirt.ink"), remaining.GetInputPort("ink"))
         builder.Connect(sub.GetOutputPort("plant.body_poses"), remaining.GetInputPort("body_poses"))
-        builder.Connect(remaining.GetOutputPort("dirt"), look.GetInputPort("dirt"))
-    for name in ("table_dirt.ink_removed_fraction", "plant.contact_results", "plant.body_poses",
-                 "right_arm.position_measured", "camera.rgb_image"):
+    chains = {}
+    for side in arms:
+        clean_check = None
+        if skip_clean:
+            from icub_drake.clean_table import ArmCleanCheck, CleanTableCheck
+
+            clean_check = CleanTableCheck(scenario) if len(arms) == 1 else ArmCleanCheck(scenario, side)
+        prefix = "" if side == "right" else f"{side}_"
+        look = builder.AddNamedSystem(f"{prefix}frame_estimator", FrameEstimator(
+            estimators[side], timing.period, uses_dirt=uses_dirt, clean_check=clean_check))
+        source = builder.AddNamedSystem(f"{prefix}trajectory_source", TpGmrTrajectorySource(
+            models, ik, station.arm_home(side), table_z, press_N, scenario.contact.sponge_hydroelastic_modulus, timing,
+            after=bool(chains), mirrored=side == "left"))
+        controller = builder.AddNamedSystem(f"{prefix}diff_ik", DiffIkController(plant, joints, face, station.arm_home(side),
+                                                                                 q_nominal=q_mid))
+        press = builder.AddNamedSystem(f"{prefix}press", PressFeedforward(plant, joints, face))
+        builder.Connect(sub.GetOutputPort("camera.rgb_image"), look.GetInputPort("rgb_image"))
+        builder.Connect(look.GetOutputPort("task_frames"), source.GetInputPort("task_frames"))
+        for name in ("X_WE_desired", "q_desired", "cartesian"):
+            builder.Connect(source.GetOutputPort(name), controller.GetInputPort(name))
+        builder.Connect(controller.GetOutputPort("position_commanded"), sub.GetInputPort(f"{side}_arm.position_commanded"))
+        builder.Connect(source.GetOutputPort("press_force"), press.GetInputPort("press_force"))
+        builder.Connect(sub.GetOutputPort(f"{side}_arm.position_measured"), press.GetInputPort("position_measured"))
+        builder.Connect(press.GetOutputPort("torque_feedforward"), sub.GetInputPort(f"{side}_arm.torque_feedforward"))
+        if chains:  # the first arm's path and turn, for this one to wait on where they would meet
+            first = next(iter(chains.values())).source
+            builder.Connect(first.GetOutputPort("planned_path"), source.GetInputPort("other_path"))
+            builder.Connect(first.GetOutputPort("busy_until"), source.GetInputPort("other_busy_until"))
+        if remaining is not None:
+            builder.Connect(remaining.GetOutputPort("dirt"), look.GetInputPort("dirt"))
+        builder.ExportOutput(sub.GetOutputPort(f"{side}_arm.position_measured"), f"{side}_arm.position_measured")
+        builder.ExportOutput(source.GetOutputPort("X_WE_desired"), f"{prefix}trajectory_source.X_WE_desired")
+        builder.ExportOutput(source.GetOutputPort("planned_path"), f"{prefix}trajectory_source.planned_path")
+        builder.ExportOutput(look.GetOutputPort("task_frames"), f"{prefix}frame_estimator.task_frames")
+        chains[side] = ArmChain(side, look, source, controller, press)
+    for name in ("table_dirt.ink_removed_fraction", "plant.contact_results", "plant.body_poses", "camera.rgb_image"):
         builder.ExportOutput(sub.GetOutputPort(name), name)
     if overview:
         for view in VIDEO_VIEWS:
             builder.ExportOutput(sub.GetOutputPort(f"{view}_camera.rgb_image"), f"{view}_camera.rgb_image")
-    builder.ExportOutput(source.GetOutputPort("X_WE_desired"), "trajectory_source.X_WE_desired")
-    builder.ExportOutput(source.GetOutputPort("planned_path"), "trajectory_source.planned_path")
-    builder.ExportOutput(look.GetOutputPort("task_frames"), "frame_estimator.task_frames")
     visualizer = None
     if meshcat is not None:
         from pydrake.geometry import MeshcatVisualizer, MeshcatVisualizerParams
@@ -130,10 +184,17 @@ def build_episode(scenario: Scenario, spec: DirtSpec, estimator, models: dict, *
     diagram.set_name("episode")
     context = diagram.CreateDefaultContext()
     set_dirt(station, context, spec)
-    sponge_ids = frozenset(plant.GetCollisionGeometriesForBody(plant.GetBodyByName("sponge")))
+    sponges = {side: frozenset(plant.GetCollisionGeometriesForBody(plant.GetBodyByName("sponge", arm.tool_instance)))
+               for side, arm in station.robot.arms.items()}
     table_ids = frozenset(plant.GetCollisionGeometriesForBody(plant.GetBodyByName("table_top")))
+    arm_ids = {}
+    if len(arms) > 1:
+        arm_ids = {side: frozenset(g for body in arm_bodies(plant, station.robot, side)
+                                   for g in plant.GetCollisionGeometriesForBody(body)) for side in arms}
     rest = LentilRest(station) if rest_lentils and len(station.lentils) else None
-    return Episode(diagram, station, look, source, controller, spec, timing, context, visualizer, sponge_ids, table_ids, rest)
+    right = chains[arms[0]]
+    return Episode(diagram, station, right.estimator, right.source, right.controller, spec, timing, context, visualizer,
+                   sponges, table_ids, rest, chains, arm_ids)
 
 
 def eye_image(episode: Episode, context) -> np.ndarray:
@@ -163,42 +224,57 @@ def lentil_places(p: np.ndarray, scenario: Scenario) -> tuple[np.ndarray, np.nda
 
 @dataclass
 class PassRecord:
-    """What one pass did, sampled along the way."""
+    """What one pass did, sampled along the way; forces and tracking errors per working arm."""
 
-    frames: list
-    task: str
-    forces: list = field(default_factory=list)
-    tracking: list = field(default_factory=list)
+    frames: dict
+    tasks: dict
+    forces: dict = field(default_factory=dict)
+    tracking: dict = field(default_factory=dict)
     arm_table_contacts: int = 0
+    arm_contacts: int = 0
 
 
 def _contact_sample(episode: Episode, context, record: PassRecord) -> None:
-    """Sponge–table normal force, and any other robot body touching the table."""
+    """Each sponge's normal force on the table; any other robot body touching the table; the arms touching
+    each other (where both work: any contact between one arm's geometries and the other's)."""
     diagram, station = episode.diagram, episode.station
     results = diagram.GetOutputPort("plant.contact_results").Eval(context)
-    sponge, table = episode.sponge_geometries, episode.table_geometries
-    force = 0.0
+    table = episode.table_geometries
+    forces = dict.fromkeys(episode.sponge_geometries, 0.0)
+    right, left = (episode.arm_geometries.get(side, frozenset()) for side in ("right", "left"))
+    touching = False
     for i in range(results.num_hydroelastic_contacts()):
         info = results.hydroelastic_contact_info(i)
         surface = info.contact_surface()
         pair = {surface.id_M(), surface.id_N()}
-        if pair & sponge and pair & table:
-            force += abs(info.F_Ac_W().translational()[2])
+        for side, sponge in episode.sponge_geometries.items():
+            if pair & sponge and pair & table:
+                forces[side] += abs(info.F_Ac_W().translational()[2])
+        touching |= bool(pair & right and pair & left)
+    inspector = None
     for i in range(results.num_point_pair_contacts()):
         info = results.point_pair_contact_info(i)
         a, b = info.bodyA_index(), info.bodyB_index()
         names = {station.plant.get_body(a).name(), station.plant.get_body(b).name()}
         if "table_top" in names and not names & {"sponge", "lentil"}:
             record.arm_table_contacts += 1
-    record.forces.append(force)
+        if right:
+            pair = {info.point_pair().id_A, info.point_pair().id_B}
+            touching |= bool(pair & right and pair & left)
+    record.arm_contacts += int(touching)
+    for side, force in forces.items():
+        record.forces.setdefault(side, []).append(force)
 
 
-def _tracking_sample(episode: Episode, context, record: PassRecord) -> None:
+def _tracking_sample(episode: Episode, context, record: PassRecord, chain: ArmChain) -> None:
+    """The arm's sponge face against its set-point, in the arm's own frame."""
     station = episode.station
     plant_context = station.plant.GetMyContextFromRoot(context)
-    actual = sponge_face_frame(station).CalcPoseInWorld(plant_context).translation()
-    desired = episode.diagram.GetOutputPort("trajectory_source.X_WE_desired").Eval(context).translation()
-    record.tracking.append(float(np.linalg.norm(actual - desired)))
+    actual = sponge_face_frame(station, chain.side).CalcPoseInWorld(plant_context).translation()
+    if chain.mirrored:
+        actual = mirror_points(actual)
+    desired = episode.diagram.GetOutputPort(f"{chain.prefix}trajectory_source.X_WE_desired").Eval(context).translation()
+    record.tracking.setdefault(chain.side, []).append(float(np.linalg.norm(actual - desired)))
 
 
 NOT_FINITE = "the plant state is not finite"
@@ -227,6 +303,9 @@ def run_pass(episode: Episode, simulator: Simulator, k: int, sample_dt: float = 
     """Simulate pass k (0-based) to its end; returns its metrics (``skipped``: the look saw nothing left to
     clean; such a pass is not simulated past its look, since the arm rests at home and nothing moves).
 
+    Where both arms work, ``arms`` holds each arm's task, frames (in the root frame), tracking and whether it
+    rested; the pass's own figures are over both (the first working arm's task and frames, the worst
+    tracking and force) and ``arm_contacts`` counts the samples in which the arms touched each other.
     on_look(context) is called once the pass's look has latched its frames; on_sample(t) at every sample.
     """
     diagram, context = episode.diagram, simulator.get_mutable_context()
@@ -235,35 +314,52 @@ def run_pass(episode: Episode, simulator: Simulator, k: int, sample_dt: float = 
     simulator.AdvanceTo(t0 + LOOK_SETTLE)
     if on_look is not None:
         on_look(context)
-    task, frames = unpack_task_frames(diagram.GetOutputPort("frame_estimator.task_frames").Eval(context))
-    plan = episode.source.plan(episode.source.GetMyContextFromRoot(context))
-    record = PassRecord(frames=np.round(frames, 5).tolist(), task=task)
+    chains = episode.chains
+    tasks, frames, plans = {}, {}, {}
+    for side, chain in chains.items():
+        tasks[side], own = unpack_task_frames(diagram.GetOutputPort(f"{chain.prefix}frame_estimator.task_frames").Eval(context))
+        frames[side] = mirror_poses(own) if chain.mirrored else own
+        plans[side] = chain.source.plan(chain.source.GetMyContextFromRoot(context))
+    record = PassRecord(frames={side: np.round(f, 5).tolist() for side, f in frames.items()}, tasks=tasks)
+    working = [side for side in chains if tasks[side] != NOTHING]
     t = t0 + LOOK_SETTLE
     plant_context = episode.station.plant.GetMyMutableContextFromRoot(context)
-    while task != NOTHING and t < t0 + episode.timing.period - 1e-9:
+    while working and t < t0 + episode.timing.period - 1e-9:
         t = min(t + sample_dt, t0 + episode.timing.period)
         simulator.AdvanceTo(t)
         if episode.lentil_rest is not None:
             episode.lentil_rest.update(plant_context)
         _contact_sample(episode, context, record)
-        if plan.in_contact(t - t0):
-            _tracking_sample(episode, context, record)
+        for side, chain in chains.items():
+            if plans[side].in_contact(t - t0):
+                _tracking_sample(episode, context, record, chain)
         if on_sample is not None:
             on_sample(t)
     in_bin, off_table = lentil_fractions(episode, context)
-    contact_forces = [f for f in record.forces if f > 0.05]
+    lead = working[0] if working else next(iter(chains))
+    forces = [f for side in record.forces for f in record.forces[side]]
+    contact_forces = [f for f in forces if f > 0.05]
+    rms = {side: float(np.sqrt(np.mean(np.square(e)))) for side, e in record.tracking.items() if e}
     out = {
-        "task_predicted": task,
-        "frames_predicted": record.frames,
+        "task_predicted": tasks[lead],
+        "frames_predicted": record.frames[lead],
         "lentils_in_bin_fraction": in_bin,
         "lentils_off_table_fraction": off_table,
-        "max_contact_force_N": float(max(record.forces, default=0.0)),
+        "max_contact_force_N": float(max(forces, default=0.0)),
         "mean_contact_force_N": float(np.mean(contact_forces)) if contact_forces else 0.0,
-        "tracking_error_rms_m": float(np.sqrt(np.mean(np.square(record.tracking)))) if record.tracking else 0.0,
+        "tracking_error_rms_m": max(rms.values(), default=0.0),
         "arm_table_contact_samples": record.arm_table_contacts,
-        "path_clipped": plan.clipped,  # the frames or their path left REACH and were moved into it
-        "skipped": task == NOTHING,
+        "path_clipped": any(plan.clipped for plan in plans.values()),  # frames or path moved into REACH
+        "skipped": not working,
     }
+    if len(chains) > 1:
+        out["arm_contacts"] = record.arm_contacts
+        out["arms"] = {side: {"task_predicted": tasks[side], "frames_predicted": record.frames[side],
+                              "skipped": tasks[side] == NOTHING, "tracking_error_rms_m": rms.get(side, 0.0),
+                              "max_contact_force_N": float(max(record.forces.get(side, []), default=0.0)),
+                              "path_clipped": plans[side].clipped,
+                              "started_s": float(getattr(plans[side], "t_approach", 0.0))}
+                       for side in chains}
     if episode.spec.task == "wipe":
         out["ink_removed_fraction"] = float(diagram.GetOutputPort("table_dirt.ink_removed_fraction").Eval(context)[0])
     return out

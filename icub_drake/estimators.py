@@ -16,6 +16,12 @@ default scenario, the one every network here was trained on most.
 
 A network reads the task of the episode, not of the look (`EpisodeTask`, unless ``task_per_look``): the
 table holds ink or lentils from the first look to the last, so every look is evidence about one task.
+
+Where both arms work, each arm has its own estimator, in its own frame: the right arm's reads the right
+half of the table, the left arm's the left half mirrored through y = 0, as the right arm would see it
+(the arms are mirror images, `icub_drake.learning.mirror`), and returns frames in that mirrored frame. A
+network reads the arm's view (`CanonicalView.of(scenario, side=...)`), the teacher the arm's half of the
+dirt (`ArmDirt`); `make_estimator` then returns {side: estimator}.
 """
 
 from __future__ import annotations
@@ -44,11 +50,23 @@ def make_estimator(kind: str, task: str, scenario: Scenario, seed: int, checkpoi
     or "camera" (the camera's image as it is)."""
     if view not in VIEWS:
         raise ValueError(f"view = {view!r}; expected one of {', '.join(VIEWS)}")
+    if scenario.arms != ["right"]:
+        if view != "canonical":
+            raise ValueError(f"view = {view!r}: where both arms work each reads its arm's view; expected 'canonical'")
+        made = {side: _make_one(kind, task, scenario, seed, checkpoint, fixed_frames, task_per_look, side)
+                for side in scenario.arms}
+        return {side: estimator for side, (estimator, _) in made.items()}, made[scenario.arms[0]][1]
+    return _make_one(kind, task, scenario, seed, checkpoint, fixed_frames, task_per_look, None if view == "canonical" else "camera")
+
+
+def _make_one(kind, task, scenario, seed, checkpoint, fixed_frames, task_per_look, side):
+    """One estimator; side: None (the canonical view), "camera" (the image as it is), or an arm's."""
     table_z = scenario.table.xyz[2]
     if kind == "truth":
         from icub_drake.truth_frames import TruthEstimator
 
-        return TruthEstimator(task, table_z, seed), True
+        truth = TruthEstimator(task, table_z, seed)
+        return (truth if side in (None, "camera") else ArmDirt(truth, side)), True
     if kind == "blind":
         return BlindEstimator(task, blind_frames(task, table_z) if fixed_frames is None else fixed_frames), False
     if kind in ("cnn", "paper"):
@@ -57,10 +75,10 @@ def make_estimator(kind: str, task: str, scenario: Scenario, seed: int, checkpoi
         from icub_drake.perception.estimator import load_estimator
 
         network = load_estimator(DEFAULT_CHECKPOINT if checkpoint is None else checkpoint, num_threads=1)
-        if view == "canonical":
+        if side != "camera":
             from icub_drake.perception.canonical_view import CanonicalView
 
-            canonical = CanonicalView.of(scenario)
+            canonical = CanonicalView.of(scenario, side=side)
             if not canonical.identity:
                 network = ViewedNetwork(network, canonical)
         return (network if task_per_look else EpisodeTask(network)), False
@@ -82,6 +100,22 @@ class ViewedNetwork:
     def __call__(self, rgb: np.ndarray) -> tuple[str, np.ndarray]:
         prob, frames = self.read(rgb)
         return TASKS[int(np.argmax(prob))], frames
+
+
+class ArmDirt:
+    """A FrameEstimator callable (image, dirt) → (task, frames) that hands `estimator` arm `side`'s half of
+    the remaining dirt (`dirt.whole_table.split`), the left's mirrored into the right arm's frame."""
+
+    def __init__(self, estimator, side: str):
+        self.estimator, self.side = estimator, side
+
+    def __call__(self, rgb: np.ndarray, dirt=None) -> tuple[str, np.ndarray]:
+        from icub_drake.dirt.whole_table import mirror_spec, split
+
+        half = None if dirt is None else split(dirt)[self.side]
+        if half is not None and self.side == "left":
+            half = mirror_spec(half)
+        return self.estimator(rgb, half)
 
 
 class EpisodeTask:

@@ -5,7 +5,7 @@ every one at every 2 ms step whether the lentil moves or not: 30 lentils lying i
 scene twice as slow to step. Physics engines made for many bodies deactivate ("sleep") the ones at rest;
 here a lentil is locked (Drake's `Joint::Lock`: its velocities are held at zero and it leaves the
 solver's problem) while it lies still — slower than `REST_SPEED` and `REST_SPIN` — and farther than
-`WAKE_DISTANCE` from the sponge's box and `NEIGHBOUR` from any lentil that moves; it is unlocked as soon
+`WAKE_DISTANCE` from every sponge's box and `NEIGHBOUR` from any lentil that moves; it is unlocked as soon
 as either comes nearer. Between two updates (20 ms, the runner's sampling) the sponge moves 2–3 mm at
 the path's speed and a pushed lentil well under a centimetre, so nothing reaches a locked lentil
 unwoken; a falling lentil may land on one lying in the bin, which is as fixed as a lentil at rest is.
@@ -28,7 +28,8 @@ class LentilRest:
     def __init__(self, station):
         plant = station.plant
         self._plant = plant
-        self._sponge = plant.GetBodyByName("sponge", station.robot.tool_instance)
+        # Every working arm's sponge wakes the lentils near it.
+        self._sponges = [plant.GetBodyByName("sponge", arm.tool_instance) for arm in station.robot.arms.values()]
         by_child = {plant.get_joint(j).child_body().index(): plant.get_joint(j) for j in plant.GetJointIndices()}
         self._joints = [by_child[b.index()] for b in station.lentils]
         self._q = np.array([b.floating_positions_start() for b in station.lentils], dtype=int)  # qw qx qy qz x y z
@@ -49,9 +50,11 @@ class LentilRest:
         p = q[self._q[:, None] + np.arange(4, 7)]  # (n, 3) positions
         spin = np.linalg.norm(v[self._v[:, None] + np.arange(0, 3)], axis=1)
         speed = np.linalg.norm(v[self._v[:, None] + np.arange(3, 6)], axis=1)
-        X = plant.EvalBodyPoseInWorld(plant_context, self._sponge)
-        local = (p - X.translation()) @ X.rotation().matrix()
-        to_sponge = np.linalg.norm(np.maximum(np.abs(local) - SPONGE_HALF, 0.0), axis=1)
+        to_sponge = np.full(len(p), np.inf)
+        for sponge in self._sponges:
+            X = plant.EvalBodyPoseInWorld(plant_context, sponge)
+            local = (p - X.translation()) @ X.rotation().matrix()
+            to_sponge = np.minimum(to_sponge, np.linalg.norm(np.maximum(np.abs(local) - SPONGE_HALF, 0.0), axis=1))
         locked = self.locked(plant_context)
         moving = ~locked & ((speed > REST_SPEED) | (spin > REST_SPIN))
         near_moving = np.zeros(len(p), dtype=bool)

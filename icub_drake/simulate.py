@@ -93,22 +93,27 @@ class _Video:
 
 
 def eye_with_plan(episode: Episode, context, scenario: Scenario) -> tuple[np.ndarray, np.ndarray]:
-    """The eye's image now (240, 320, 3) uint8, and a copy with the latched frames and the planned path drawn
-    (the paper's Fig. 7), or "clean: pass skipped" where the look saw nothing left to clean."""
+    """The eye's image now (240, 320, 3) uint8, and a copy with each working arm's latched frames and planned
+    path drawn (the paper's Fig. 7), or "clean: pass skipped" where the look saw nothing left to clean."""
     import cv2
 
     from icub_drake.demonstrations.overlay import draw_overlay
+    from icub_drake.learning.mirror import mirror_poses
     from icub_drake.systems.frame_estimator import NOTHING, unpack_task_frames
 
     diagram = episode.diagram
     rgb = eye_image(episode, context)
-    task, frames = unpack_task_frames(diagram.GetOutputPort("frame_estimator.task_frames").Eval(context))
-    if task == NOTHING:
-        shown = rgb.copy()
-        cv2.putText(shown, "clean: pass skipped", (8, 18), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (0, 120, 0), 1, cv2.LINE_AA)
-    else:
-        path = diagram.GetOutputPort("trajectory_source.planned_path").Eval(context).reshape(-1, 3)
-        shown = draw_overlay(rgb, frames, path, scenario)
+    shown, resting = rgb.copy(), []
+    for side, chain in episode.chains.items():
+        task, frames = unpack_task_frames(diagram.GetOutputPort(f"{chain.prefix}frame_estimator.task_frames").Eval(context))
+        if task == NOTHING:
+            resting.append(side)
+            continue
+        path = diagram.GetOutputPort(f"{chain.prefix}trajectory_source.planned_path").Eval(context).reshape(-1, 3)
+        shown = draw_overlay(shown, mirror_poses(frames) if chain.mirrored else frames, path, scenario)
+    if resting:
+        text = "clean: pass skipped" if len(resting) == len(episode.chains) else f"{' and '.join(resting)}: clean, resting"
+        cv2.putText(shown, text, (8, 18), cv2.FONT_HERSHEY_SIMPLEX, 0.5, (0, 120, 0), 1, cv2.LINE_AA)
     return rgb, shown
 
 

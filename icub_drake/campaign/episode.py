@@ -1,6 +1,7 @@
 """One campaign episode, as a worker runs it: (task, condition, seed) -> a row of ``episodes.csv``.
 
-Conditions (`CONDITIONS`), all on the same dirt for a given seed (``sample_dirt(default_rng(seed), task)``):
+Conditions (`CONDITIONS`), all on the same dirt for a given seed (``episode_dirt(task, seed=seed, arms=...)``:
+the right arm's workspace, or the whole table where both arms work):
 
 - ``cnn`` — the shipped estimator (``models/estimator/default.safetensors``, or ``--ckpt``) reads the image.
 - ``paper`` — the paper's two-AlexNet configuration (a checkpoint of arch ``paper``, ``--paper-ckpt``).
@@ -18,8 +19,6 @@ import dataclasses
 import time
 import warnings
 from dataclasses import dataclass
-
-import numpy as np
 
 # The estimators live in icub_drake.estimators; campaigns and their tests name them from here too.
 from icub_drake.estimators import (  # noqa: F401
@@ -75,7 +74,7 @@ def run_episode(job: EpisodeJob) -> dict:
     start = time.perf_counter()
     try:
         from icub_drake.config import load_scenario
-        from icub_drake.dirt.sampling import sample_dirt
+        from icub_drake.dirt.sampling import episode_dirt
         from icub_drake.simulate import load_models, simulate_episode
 
         from icub_drake.appearance import episode_scene
@@ -83,7 +82,7 @@ def run_episode(job: EpisodeJob) -> dict:
         scenario = episode_scene(load_scenario(job.scenario), job.appearance, job.seed)
         estimator, uses_dirt = make_estimator(job.condition, job.task, scenario, job.seed, job.checkpoint,
                                               fixed_frames=job.blind_frames, task_per_look=job.task_per_look, view=job.view)
-        spec = sample_dirt(np.random.default_rng(job.seed), job.task)
+        spec = episode_dirt(job.task, None, job.seed, arms=scenario.arms)
         # The blind baseline cleans every pass: it must not see the image, not even to tell that it is clean.
         metrics = simulate_episode(scenario, spec, estimator, uses_dirt, load_models(job.tpgmm), passes=job.passes,
                                    seed=job.seed, progress=False, video=False, replay=False,
@@ -96,9 +95,15 @@ def run_episode(job: EpisodeJob) -> dict:
         from icub_drake.simulate import MAX_AUTO_PASSES
 
         metrics["passes"] += [metrics["passes"][-1]] * (MAX_AUTO_PASSES - len(metrics["passes"]))
-    return row_from_metrics(job.task, job.condition, job.seed, metrics)
+    row = row_from_metrics(job.task, job.condition, job.seed, metrics)
+    if "placement" in spec.meta:
+        row["placement"] = spec.meta["placement"]
+    return row
 
 
 def timing_dict(name: str) -> dict:
-    """The PassTiming of a `TIMINGS` name as a plain dict (for campaign.json)."""
-    return dataclasses.asdict(TIMINGS[name])
+    """The PassTiming of a `TIMINGS` name as a plain dict (for campaign.json). Its `turns` is left out: the
+    episode sets it from the scenario's arms, which campaign.json records as the scenario."""
+    timing = dataclasses.asdict(TIMINGS[name])
+    del timing["turns"]
+    return timing

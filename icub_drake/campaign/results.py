@@ -34,17 +34,19 @@ MAX_ERROR_CHARS = 500
 _HEAD = ("task", "condition", "seed", "status", "error")
 _TAIL = ("off_table", "max_force_N", "mean_force_N", "tracking_rms_mm", "arm_table_contacts", "task_correct",
          "realtime_factor", "wall_time_s")
-_INTS = {"seed", "arm_table_contacts"}
-_STRS = {"task", "condition", "status", "error"}
+# Where both arms work: where the dirt lay (dirt.whole_table.placement) and the samples the arms touched in.
+_ARMS = ("placement", "arm_contacts")
+_INTS = {"seed", "arm_table_contacts", "arm_contacts"}
+_STRS = {"task", "condition", "status", "error", "placement"}
 
 
 class ResultsError(ValueError):
     """An episodes.csv that cannot be read as this campaign's results, with the reason."""
 
 
-def columns(passes: int) -> tuple[str, ...]:
-    """The CSV header for a campaign of `passes` passes (at least pass1..pass3)."""
-    return _HEAD + tuple(f"pass{k}" for k in range(1, max(3, passes) + 1)) + _TAIL
+def columns(passes: int, both_arms: bool = False) -> tuple[str, ...]:
+    """The CSV header for a campaign of `passes` passes (at least pass1..pass3), with `both_arms` working."""
+    return _HEAD + tuple(f"pass{k}" for k in range(1, max(3, passes) + 1)) + _TAIL + (_ARMS if both_arms else ())
 
 
 def row_from_metrics(task: str, condition: str, seed: int, metrics: dict) -> dict:
@@ -63,6 +65,7 @@ def row_from_metrics(task: str, condition: str, seed: int, metrics: dict) -> dic
                 "mean_force_N": sum(p["mean_contact_force_N"] for p in passes) / len(passes),
                 "tracking_rms_mm": 1e3 * max(p["tracking_error_rms_m"] for p in passes),
                 "arm_table_contacts": sum(p["arm_table_contact_samples"] for p in passes),
+                **({"arm_contacts": sum(p["arm_contacts"] for p in passes)} if "arm_contacts" in passes[0] else {}),
                 "task_correct": all(t == task for t in metrics["task_predicted"] if t != SKIPPED)}
     return row | {"realtime_factor": metrics.get("realtime_factor"), "wall_time_s": metrics.get("wall_time_s")}
 
@@ -147,7 +150,7 @@ def read_episodes(path: str | Path, cols: tuple[str, ...] | None) -> list[dict]:
         return []
     header = tuple(next(csv.reader([lines[0]])))
     if cols is None:
-        cols = columns(sum(c.startswith("pass") for c in header))
+        cols = columns(sum(c.startswith("pass") for c in header), both_arms=_ARMS[0] in header)
     if header != cols:
         raise ResultsError(f"{path} has columns {list(header)}; expected {list(cols)} (another campaign's "
                            f"results, or a campaign with a different number of passes)")

@@ -63,7 +63,7 @@ def run(args) -> int:
 
     earlier_run = check_out(Path(args.out), args.overwrite)
     scenario = episode_scene(load_scenario(args.scenario), args.appearance, args.seed)
-    spec = episode_dirt(args.task, args.dirt, args.seed, name=f"--dirt {args.dirt}", task_name="--task")
+    spec = episode_dirt(args.task, args.dirt, args.seed, name=f"--dirt {args.dirt}", task_name="--task", arms=scenario.arms)
     models = load_models(args.tpgmm or DEFAULT_TPGMM)
     estimator, uses_dirt = make_estimator(args.frames, args.task, scenario, args.seed, args.checkpoint or DEFAULT_CHECKPOINT,
                                           task_per_look=args.task_per_look, view=args.view)

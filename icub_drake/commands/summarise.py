@@ -36,7 +36,7 @@ def run(args) -> int:
     except (json.JSONDecodeError, KeyError, TypeError, ValueError) as exc:
         raise CommandError(f"{record_path}: not a campaign record ({type(exc).__name__}: {exc}); "
                            f"expected settings.passes and command") from None
-    rows = results.read_episodes(csv_path, results.columns(passes))  # a bad file raises ResultsError (a ValueError)
+    rows = results.read_episodes(csv_path, None)  # its own header; a bad file raises ResultsError (a ValueError)
     if not rows:
         raise CommandError(f"{csv_path}: no episodes to summarise")
     ran = record.get("created", "?")[:10], record.get("updated", "?")[:10]

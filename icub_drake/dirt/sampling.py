@@ -213,23 +213,30 @@ def sample_dirt(rng: np.random.Generator, task: str, workspace: Workspace = WORK
     raise ValueError(f"task must be 'wipe' or 'sweep', got {task!r}")
 
 
-def as_dirt_spec(dirt) -> DirtSpec:
-    """A DirtSpec from a DirtSpec, a dict in the dirt-spec format or a JSON path (checked alike)."""
+def as_dirt_spec(dirt, workspace: Workspace = WORKSPACE) -> DirtSpec:
+    """A DirtSpec from a DirtSpec, a dict in the dirt-spec format or a JSON path (checked alike, inside
+    `workspace`)."""
     if isinstance(dirt, DirtSpec):
         return dirt
     if isinstance(dirt, dict):
-        return dirt_from_dict(dirt)
+        return dirt_from_dict(dirt, workspace)
     if isinstance(dirt, (str, Path)):
-        return load_dirt_spec(dirt)
+        return load_dirt_spec(dirt, workspace)
     raise TypeError(f"dirt = {dirt!r}; expected a DirtSpec, a dict in the dirt-spec format or a path")
 
 
-def episode_dirt(task: str, dirt=None, seed: int = 0, name: str = "dirt", task_name: str = "task") -> DirtSpec:
+def episode_dirt(task: str, dirt=None, seed: int = 0, name: str = "dirt", task_name: str = "task",
+                 arms=("right",)) -> DirtSpec:
     """The dirt of an episode of `task`: `dirt` (see `as_dirt_spec`) when given, which must be of that task,
-    else sampled from `seed`. `name` and `task_name` are what an error calls the two (the CLI's flags)."""
+    else sampled from `seed`. `name` and `task_name` are what an error calls the two (the CLI's flags).
+    Where both arms work (`arms`), the dirt lies anywhere across the whole table (`dirt.whole_table`)."""
+    whole = list(arms) != ["right"]
+    if whole:
+        from icub_drake.dirt.whole_table import WHOLE_TABLE, sample_whole_table
     if dirt is None:
-        return sample_dirt(np.random.default_rng(seed), task)
-    spec = as_dirt_spec(dirt)
+        rng = np.random.default_rng(seed)
+        return sample_whole_table(rng, task) if whole else sample_dirt(rng, task)
+    spec = as_dirt_spec(dirt, WHOLE_TABLE) if whole else as_dirt_spec(dirt)
     if spec.task != task:
         raise ValueError(f"{name} holds a {spec.task!r} spec but {task_name} is {task!r}")
     return spec

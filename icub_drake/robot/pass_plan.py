@@ -12,6 +12,7 @@ left to the controller.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -34,6 +35,9 @@ class PassTiming:
     speed: float = 0.12
     min_path: float = 1.5
     max_path: float = 5.0
+    # How many arms' passes fit one after the other in a period (2 where both arms work: where their paths
+    # would meet, the second waits until the first is home).
+    turns: int = 1
 
     @property
     def fixed(self) -> float:
@@ -42,7 +46,11 @@ class PassTiming:
     @property
     def period(self) -> float:
         """The longest pass: every pass is given this much time, so passes start at fixed times."""
-        return self.fixed + self.max_path
+        return self.look + self.turns * (self.fixed - self.look + self.max_path)
+
+    def waiting(self, delay: float) -> "PassTiming":
+        """This timing with the arm resting `delay` s longer at home after the look (its turn comes later)."""
+        return dataclasses.replace(self, look=self.look + delay)
 
 
 @dataclass

@@ -34,6 +34,10 @@ from icub_drake.systems.frame_estimator import NOTHING, TASK_FRAMES_SIZE, unpack
 REACH = Workspace(x=(-0.28, -0.135), y=(0.03, 0.26))
 N_PATH = 200
 REST_XY = (-0.23, 0.14)  # the Cartesian set-point reported (not tracked) while a skipped pass rests at home
+# Two arms' sponges whose contact paths come closer than this (m, centre to centre) take turns: each sponge
+# reaches 7 cm from its centre at the yaws the arms take (13 × 5 cm, turned by up to 55°), the wrists and
+# forearms lie farther out, and 2 cm are kept between the two.
+ARMS_CLEARANCE = 0.16
 
 
 def clip_to_reach(points: np.ndarray, reach: Workspace = REACH) -> tuple[np.ndarray, bool]:
@@ -75,12 +79,20 @@ class TpGmrTrajectorySource(LeafSystem):
     above a table 3 cm lower): the path is reproduced for the frames at `demo_table_z` and moved with the
     table, as a path on the table plane.
     Outputs: ``X_WE_desired`` RigidTransform, ``q_desired`` (7,), ``cartesian`` (1,), ``press_force``
-    (1,) N, ``planned_path`` (600,) the (200, 3) contact path row-major.
+    (1,) N, ``planned_path`` (600,) the (200, 3) contact path row-major, ``busy_until`` (1,) the pass time
+    (s) at which the arm is home again (0 for a pass that rests).
+
+    Where both arms work, each has a source in its own frame (the left arm's is the right arm's mirror
+    image, `icub_drake.learning.mirror`: the same models, IK and reach serve it). `after`: this source's
+    arm takes its turn after another arm's, whose path (in the root frame) and ``busy_until`` arrive on the
+    inputs ``other_path`` and ``other_busy_until``; `mirrored`: this source's frame is the mirror image of
+    the root frame. Where the two paths come within `ARMS_CLEARANCE` the pass waits at home until the
+    other arm is home (`PassTiming.waiting`); otherwise both arms clean at once.
     """
 
     def __init__(self, models: dict, ik, q_home, table_z: float, press_N: dict, modulus: float,
                  timing: PassTiming = PassTiming(), method: str = "product-then-gmr",
-                 demo_table_z: float = DEFAULT_TABLE_Z):
+                 demo_table_z: float = DEFAULT_TABLE_Z, after: bool = False, mirrored: bool = False):
         super().__init__()
         missing = sorted({"wipe", "sweep"} - set(models))
         if missing:
@@ -89,11 +101,18 @@ class TpGmrTrajectorySource(LeafSystem):
         self._table_z, self._press, self._modulus = table_z, press_N, modulus
         self._timing, self._method, self._demo_z = timing, method, float(demo_table_z)
         self._t = phase_time(N_PATH)
+        self._mirror = np.array([1.0, -1.0, 1.0]) if mirrored else np.ones(3)
         self._frames = self.DeclareVectorInputPort("task_frames", BasicVector(TASK_FRAMES_SIZE))
+        plan_inputs = {self.input_port_ticket(self._frames.get_index())}
+        self._other_path = self._other_busy = None
+        if after:
+            self._other_path = self.DeclareVectorInputPort("other_path", BasicVector(3 * N_PATH))
+            self._other_busy = self.DeclareVectorInputPort("other_busy_until", BasicVector(1))
+            plan_inputs |= {self.input_port_ticket(p.get_index()) for p in (self._other_path, self._other_busy)}
         self._plan = self.DeclareCacheEntry(
             "pass plan",
             ValueProducer(allocate=lambda: AbstractValue.Make(None), calc=self._calc_plan),
-            {self.input_port_ticket(self._frames.get_index())},
+            plan_inputs,
         )
         n = len(self._q_home)
         deps = {self._plan.ticket(), self.time_ticket()}
@@ -102,6 +121,7 @@ class TpGmrTrajectorySource(LeafSystem):
         self.DeclareVectorOutputPort("cartesian", BasicVector(1), self._calc_mode, deps)
         self.DeclareVectorOutputPort("press_force", BasicVector(1), self._calc_press, deps)
         self.DeclareVectorOutputPort("planned_path", BasicVector(3 * N_PATH), self._calc_path, {self._plan.ticket()})
+        self.DeclareVectorOutputPort("busy_until", BasicVector(1), self._calc_busy, {self._plan.ticket()})
 
     @property
     def period(self) -> float:
@@ -134,8 +154,21 @@ class TpGmrTrajectorySource(LeafSystem):
                           f"region x in {REACH.x}, y in {REACH.y} (narrower at x < −0.25); clipped to it", RuntimeWarning,
                           stacklevel=2)
         plan = PassPlan(clipped_path, self._ik, self._q_home, self._table_z, self._press[task], self._modulus,
-                        self._timing, clipped=moved_frames or moved_path)
+                        self._turn(context, clipped_path), clipped=moved_frames or moved_path)
         value.set_value(plan)
+
+    def _turn(self, context, path: np.ndarray) -> PassTiming:
+        """The pass's timing: waiting at home for the other arm where the two paths would meet."""
+        if self._other_path is None:
+            return self._timing
+        other = self._other_path.Eval(context).reshape(-1, 3)
+        if not np.isfinite(other).all():  # the other arm rests this pass
+            return self._timing
+        mine = path[:, :2] * self._mirror[:2]
+        gap = np.min(np.linalg.norm(mine[:, None, :] - other[None, :, :2], axis=-1))
+        if gap >= ARMS_CLEARANCE:
+            return self._timing
+        return self._timing.waiting(float(self._other_busy.Eval(context)[0]) - self._timing.look)
 
     def _setpoint(self, context):
         plan = self._plan.Eval(context)
@@ -155,4 +188,9 @@ class TpGmrTrajectorySource(LeafSystem):
         output.SetAtIndex(0, self._setpoint(context).press_N)
 
     def _calc_path(self, context, output):
-        output.SetFromVector(self._plan.Eval(context).path_W.ravel())
+        """The contact path in the root frame (the mirror image of this source's, for a mirrored one)."""
+        output.SetFromVector((self._plan.Eval(context).path_W * self._mirror).ravel())
+
+    def _calc_busy(self, context, output):
+        plan = self._plan.Eval(context)
+        output.SetAtIndex(0, getattr(plan, "duration", 0.0))
