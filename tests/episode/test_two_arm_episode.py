@@ -1,0 +1,128 @@
+"""The episode where both arms work (models/scenarios/both_arms.yaml): its wiring, each arm's estimator and
+half of the dirt, the lentils woken by either sponge, and (slow) whole episodes on left, middle and both-sided
+tables."""
+
+import numpy as np
+import pytest
+from pydrake.math import RigidTransform
+
+from icub_drake.config import load_scenario
+from icub_drake.dirt.spec import DirtSpec, Scribble
+from icub_drake.dirt.whole_table import sample_whole_table
+from icub_drake.episode import build_episode
+from icub_drake.estimators import ArmDirt, BlindEstimator, make_estimator
+from icub_drake.lentil_rest import LentilRest
+from icub_drake.simulate import load_models
+from icub_drake.station import build_station, sponge_face_frame
+
+FRAMES = np.array([[-0.25, 0.08, 1.2], [-0.22, 0.13, 1.0], [-0.21, 0.19, 1.4]])
+
+
+@pytest.fixture(scope="module")
+def both():
+    return load_scenario("both_arms")
+
+
+def test_each_working_arm_gets_its_chain_and_its_ports(both):
+    spec = sample_whole_table(np.random.default_rng(4), "wipe", "both")
+    blind = {side: BlindEstimator("wipe", FRAMES) for side in both.arms}
+    episode = build_episode(both, spec, blind, load_models(), skip_clean=False)
+    assert list(episode.chains) == ["right", "left"]
+    names = {episode.diagram.get_output_port(i).get_name() for i in range(episode.diagram.num_output_ports())}
+    for prefix in ("", "left_"):
+        assert {f"{prefix}frame_estimator.task_frames", f"{prefix}trajectory_source.planned_path"} <= names
+    assert episode.timing.period == pytest.approx(23.7)  # two turns: look 0.5 + 2 × 11.6 s
+    assert len(episode.arm_geometries["right"]) == len(episode.arm_geometries["left"]) == 6
+    with pytest.raises(ValueError, match=r"estimators for arms \['right'\]; scenario 'both_arms' works arms \['right', 'left'\]"):
+        build_episode(both, spec, BlindEstimator("wipe", FRAMES), load_models())
+
+
+def test_make_estimator_gives_each_arm_its_own(both):
+    estimators, uses_dirt = make_estimator("truth", "sweep", both, 3)
+    assert sorted(estimators) == ["left", "right"] and uses_dirt
+    assert all(isinstance(e, ArmDirt) for e in estimators.values())
+    networks, _ = make_estimator("cnn", "sweep", both, 3)
+    views = {side: networks[side].network.view for side in networks}  # EpisodeTask(ViewedNetwork)
+    assert views["left"].other_half is not None and not np.array_equal(views["left"].map_y, views["right"].map_y)
+    with pytest.raises(ValueError, match=r"view = 'camera': where both arms work each reads its arm's view"):
+        make_estimator("cnn", "sweep", both, 3, view="camera")
+
+
+def test_each_arm_is_handed_its_half_of_the_dirt_in_its_own_frame():
+    seen = {}
+
+    def remember(side):
+        return lambda rgb, dirt: seen.setdefault(side, dirt) and ("wipe", FRAMES)
+
+    stroke = np.array([[-0.22, -0.10], [-0.22, 0.08]])
+    spec = DirtSpec("wipe", scribble=Scribble((stroke,), 0.006))
+    for side in ("right", "left"):
+        ArmDirt(remember(side), side)(None, spec)
+    right, left = (seen[s].scribble.strokes[0] for s in ("right", "left"))
+    np.testing.assert_allclose(right, [[-0.22, 0.0], [-0.22, 0.08]], atol=1e-12)
+    np.testing.assert_allclose(left, [[-0.22, 0.10], [-0.22, 0.0]], atol=1e-12)  # mirrored to the right side
+
+
+def test_a_lentil_near_the_left_sponge_stays_awake(both):
+    station = build_station(both, camera=False, lentils=2)
+    context = station.diagram.CreateDefaultContext()
+    plant_context = station.plant.GetMyMutableContextFromRoot(context)
+    under_left = sponge_face_frame(station, "left").CalcPoseInWorld(plant_context).translation() - [0, 0, 0.01]
+    far = [-0.22, 0.0, both.table.xyz[2] + 0.001]
+    for body, p in zip(station.lentils, [under_left, far]):
+        station.plant.SetFreeBodyPose(plant_context, body, RigidTransform(p))
+    rest = LentilRest(station)
+    rest.update(plant_context)
+    assert rest.locked(plant_context).tolist() == [False, True]
+
+
+def _run(both, task, placement, seed, passes=1):
+    import icub_drake
+
+    return icub_drake.run_episode(task, seed=seed, frames="truth", passes=passes, scenario="both_arms",
+                                  dirt=sample_whole_table(np.random.default_rng(seed), task, placement).to_dict())
+
+
+@pytest.mark.slow
+def test_the_left_arm_cleans_a_left_table_as_the_right_arm_cleans_its_mirror_image(both):
+    """The left arm alone on a left table, against the right-arm station on the same dirt mirrored: the
+    same passes to half a point of ink and a tenth of a millimetre of tracking (the model's arms are
+    mirror images to 0.1 mm)."""
+    import icub_drake
+    from icub_drake.dirt.whole_table import mirror_spec
+
+    spec = sample_whole_table(np.random.default_rng(8), "wipe", "left")
+    left = icub_drake.run_episode("wipe", seed=8, frames="truth", passes=2, scenario="both_arms", dirt=spec.to_dict())
+    right = icub_drake.run_episode("wipe", seed=8, frames="truth", passes=2, dirt=mirror_spec(spec).to_dict())
+    arms = left.metrics["passes"][0]["arms"]
+    assert arms["right"]["skipped"] and not arms["left"]["skipped"]
+    assert left.status == right.status == "complete"
+    np.testing.assert_allclose(left.cleaned, right.cleaned, atol=0.005)
+    assert left.cleaned[-1] > 0.95
+    for a, b in zip(left.metrics["passes"], right.metrics["passes"]):
+        assert abs(a["tracking_error_rms_m"] - b["tracking_error_rms_m"]) < 1e-4
+        assert a["arm_contacts"] == 0
+
+
+@pytest.mark.slow
+def test_both_sides_are_cleaned_at_once_and_the_arms_never_touch(both):
+    result = _run(both, "sweep", "both", 5, passes=2)
+    first = result.metrics["passes"][0]
+    assert not first["arms"]["right"]["skipped"] and not first["arms"]["left"]["skipped"]
+    assert first["arms"]["left"]["started_s"] == first["arms"]["right"]["started_s"]  # at once: apart
+    assert all(p["arm_contacts"] == 0 for p in result.metrics["passes"])
+    assert result.status == "complete" and result.cleaned[-1] >= 0.9
+
+
+@pytest.mark.slow
+def test_a_stroke_across_the_middle_is_cleaned_by_one_arm_after_the_other(both):
+    stroke = np.array([[-0.23, -0.07], [-0.225, 0.0], [-0.23, 0.07]])
+    import icub_drake
+
+    result = icub_drake.run_episode("wipe", seed=1, frames="truth", passes=2, scenario="both_arms",
+                                    dirt={"task": "wipe", "scribble": {"strokes": [stroke.tolist()], "width": 0.006}})
+    arms = result.metrics["passes"][0]["arms"]
+    assert not arms["right"]["skipped"] and not arms["left"]["skipped"]
+    assert arms["left"]["started_s"] > arms["right"]["started_s"] + 5.0  # the left waited for the right
+    assert all(p["arm_contacts"] == 0 for p in result.metrics["passes"])
+    assert result.status == "complete" and result.cleaned[-1] >= 0.99
