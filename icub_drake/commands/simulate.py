@@ -101,6 +101,10 @@ def summary_line(task: str, metrics: dict) -> str:
 
     key = CLEANED_KEY[task]
     per_pass = ", ".join(f"{p[key]:.0%}" + (" (clean: skipped)" if p.get("skipped") else "") for p in passes)
+    arms = ""
+    if "arms" in passes[0]:  # both arms worked: which of them cleaned, and whether they ever touched
+        worked = [side for side in passes[0]["arms"] if any(not p["arms"][side]["skipped"] for p in passes)]
+        arms = f"arms cleaning: {', '.join(worked) or 'none'}; arm contacts {sum(p['arm_contacts'] for p in passes)}; "
     return (f"{task}: {key} after each pass: {per_pass}; {metrics.get('passes_used', len(passes))} passes made; "
-            f"peak force {max(p['max_contact_force_N'] for p in passes):.1f} N; "
+            f"peak force {max(p['max_contact_force_N'] for p in passes):.1f} N; {arms}"
             f"{metrics['realtime_factor']:.2f}x real time; {metrics['status']}")

@@ -17,6 +17,11 @@ Timeline (one sample every `dt`):
 
 A recording whose sponge-face tracking error exceeds `TRACKING_TOL`, or whose transfers come within the
 contact band of the table, is rejected with `RecordingError` (the dataset then retries slower).
+
+`Recorder(scenario, side="left")` records with the left arm of a both-arm scenario: the teacher plans in
+the right arm's frame, so its plan is carried to the left arm's side of the table (mirrored through y = 0)
+and executed by the left arm's own kinematics, IK and differential IK; the recording is the left arm's,
+in the root frame.
 """
 
 from __future__ import annotations
@@ -85,19 +90,21 @@ def flat_rotation(yaw: float) -> RotationMatrix:
 class Recorder:
     """Executes plans on a plant-only station (built once). `record(plan)` -> Recording."""
 
-    def __init__(self, scenario, rate_hz: float = RATE_HZ):
+    def __init__(self, scenario, rate_hz: float = RATE_HZ, side: str = "right"):
         from icub_drake.station import build_station, end_effector_frame, sponge_face_frame
 
-        self.scenario = scenario
+        self.scenario, self.side = scenario, side
         self.station = build_station(scenario, camera=False)
         self.plant = self.station.plant
         self.context = self.plant.CreateDefaultContext()
-        self.face = sponge_face_frame(self.station)
-        self.hand = end_effector_frame(self.station)
-        self.joints = self.station.robot.arm_joints
+        self.face = sponge_face_frame(self.station, side)
+        self.hand = end_effector_frame(self.station, side)
+        self.joints = self.station.robot.arms[side].joints
         self.dt = 1.0 / rate_hz
         self.table_z = float(scenario.table.xyz[2])
-        self.q_home = np.deg2rad(scenario.arm.home_deg)
+        self.q_home = self.station.arm_home(side)
+        # The teacher's plans are the right arm's: the left arm executes them on its side of the table.
+        self._to_side = np.array([1.0, -1.0, 1.0]) if side == "left" else np.ones(3)
         self.ik = SpongeDiffIk(self.plant, self.joints, self.face, self.dt)
 
     def on_table(self, scenario) -> "Recorder":
@@ -120,7 +127,8 @@ class Recorder:
         seeds = [q_seed, None] if q_seed is not None else [None]
         for seed in seeds:
             try:
-                return sponge_ik(self.plant, self.context, self.face, self.joints, np.asarray(p_W, float), q_seed=seed)
+                return sponge_ik(self.plant, self.context, self.face, self.joints, np.asarray(p_W, float), q_seed=seed,
+                                 side=self.side)
             except ValueError:
                 continue
         raise RecordingError(f"no flat sponge posture at {np.round(p_W, 4).tolist()} m")
@@ -144,10 +152,11 @@ class Recorder:
 
         n_hold = int(round(HOLD_S / self.dt))
         add(np.repeat(self.q_home[None], n_hold + 1, axis=0))
-        q_start = self.posture(plan.approach, np.deg2rad(TABLE_POSTURE_DEG))
+        q_start = self.posture(plan.approach * self._to_side, np.deg2rad(TABLE_POSTURE_DEG))
         add(self._transfer(self.q_home, q_start, plan.transfer_in_s))
 
         _, p_plan, phase_plan, ends = plan.sample(self.dt)
+        p_plan = p_plan * self._to_side
         # Null-space postures: IK at the end of each segment, applied while moving towards it.
         knot_idx = np.flatnonzero(ends)[1:]
         nominal, q_seed = [], q_start

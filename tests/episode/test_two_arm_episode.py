@@ -126,3 +126,21 @@ def test_a_stroke_across_the_middle_is_cleaned_by_one_arm_after_the_other(both):
     assert arms["left"]["started_s"] > arms["right"]["started_s"] + 5.0  # the left waited for the right
     assert all(p["arm_contacts"] == 0 for p in result.metrics["passes"])
     assert result.status == "complete" and result.cleaned[-1] >= 0.99
+
+
+@pytest.mark.slow
+def test_simulate_runs_a_whole_table_episode_from_the_command_line(tmp_path, capsys):
+    import json
+
+    from icub_drake.cli import main
+
+    out = tmp_path / "run"
+    assert main(["simulate", "--task", "wipe", "--scenario", "both_arms", "--seed", "4", "--passes", "1",
+                 "--frames", "truth", "--no-video", "--no-replay", "--no-progress", "--out", str(out)]) == 0
+    line = capsys.readouterr().out
+    assert "arms cleaning: right, left; arm contacts 0" in line
+    metrics = json.loads((out / "metrics.json").read_text())
+    assert metrics["scenario"] == "both_arms" and set(metrics["passes"][0]["arms"]) == {"right", "left"}
+    spec = json.loads((out / "dirt.json").read_text())
+    ys = [p[1] for stroke in spec["scribble"]["strokes"] for p in stroke]
+    assert min(ys) < 0 < max(ys)  # seed 4 draws dirt on both sides of the whole table
