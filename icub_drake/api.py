@@ -52,7 +52,12 @@ class EpisodeResult:
 def _estimator(frames, task: str, scenario, seed: int, checkpoint, task_per_look: bool, view: str):
     from icub_drake.estimators import CONDITIONS, make_estimator
 
+    if isinstance(frames, dict) and sorted(frames) == sorted(scenario.arms) and all(map(callable, frames.values())):
+        return frames, False  # one reader per working arm, each in its arm's frame
     if callable(frames):
+        if scenario.both_arms:
+            raise ValueError(f"frames is one callable; scenario {scenario.name!r} works arms {scenario.arms}: expected "
+                             f"{{side: callable}} for each, the left's reading the left half as the right arm would")
         return frames, False
     if frames not in CONDITIONS:
         raise ValueError(f"frames = {frames!r}; expected one of {', '.join(CONDITIONS)} or a callable image → (task, frames)")
@@ -67,7 +72,10 @@ def run_episode(task: str, *, seed: int = 0, dirt=None, frames="cnn", passes=3, 
 
     task: "wipe" or "sweep"; seed: the dirt's draw (when `dirt` is None) and the teacher's; dirt: a DirtSpec,
     a dict in the dirt-spec format or a JSON path; frames: "cnn", "truth", "blind", "paper" or a callable
-    image → (task, frames); scenario: a name in models/scenarios or a YAML path; out: a run folder to write (metrics.json,
+    image → (task, frames) (where both arms work, {"right": ..., "left": ...}, each in its arm's frame, the
+    left's the mirror image of the root frame); scenario: a name in models/scenarios or a YAML path
+    ("both_arms": both arms clean the whole table, the dirt drawn anywhere across it, each pass's metrics
+    holding each arm's under ``arms``); out: a run folder to write (metrics.json,
     the looks, with `video` the overview video and with `replay` the Meshcat replay), refused if it holds an
     earlier run unless `overwrite`; checkpoint, tpgmm: other model files than the shipped ones; task_per_look:
     a network reads each look's task alone (default: the task under all the episode's looks, `EpisodeTask`);

@@ -45,10 +45,27 @@ RIGHT_ARM_JOINTS = (
     "r_wrist_yaw",
 )
 # The iCub's arms mirror each other through the root's x-z plane with the same joint angles (the left
-# shoulder's pitch and yaw axes are the right's, mirrored; tests/robot/test_mirror.py measures it).
+# shoulder's pitch and yaw axes are the right's, mirrored; tests/test_two_arms.py measures it).
 LEFT_ARM_JOINTS = tuple("l_" + name[2:] for name in RIGHT_ARM_JOINTS)
 ARM_JOINTS = {"right": RIGHT_ARM_JOINTS, "left": LEFT_ARM_JOINTS}
-ARMS = tuple(ARM_JOINTS)  # the arms a scenario may put to work
+ARMS = tuple(ARM_JOINTS)
+ARM_KEYS = {"right": "arm", "left": "left_arm"}  # each arm's section of a scenario
+# The arms a scenario may put to work: the right (the paper's station), or the right and then the left,
+# which takes its turn after the right's where their paths would meet.
+ARM_SETS = (["right"], ["right", "left"])
+
+
+def require_one_arm(scenario: "Scenario", what: str) -> None:
+    """A ScenarioError naming `what` when both of the scenario's arms work: for what serves the right arm only."""
+    if scenario.both_arms:
+        raise ScenarioError(f"{what} serves the right arm only; scenario {scenario.name!r} works arms {scenario.arms}")
+
+
+def check_arm(side: str) -> str:
+    """`side` when it names an arm; else a ValueError naming it."""
+    if side not in ARMS:
+        raise ValueError(f"arm {side!r}; expected one of {list(ARMS)}")
+    return side
 
 
 # The table top's height (m, root frame) of the default scenario, where the shipped demonstrations were
@@ -185,7 +202,12 @@ class Scenario:
 
     def arm_config(self, side: str) -> ArmConfig:
         """The `ArmConfig` of arm `side` ("right" or "left")."""
-        return {"right": self.arm, "left": self.left_arm}[side]
+        return getattr(self, ARM_KEYS[check_arm(side)])
+
+    @property
+    def both_arms(self) -> bool:
+        """Whether the left arm works beside the right (the whole table)."""
+        return len(self.arms) > 1
 
     def model_path(self, relative: str) -> Path:
         path = Path(relative)
@@ -300,16 +322,16 @@ def validate(scenario: Scenario) -> Scenario:
                             f"turns the right eye by {pan:g}°; expected its pan (version − vergence / 2) in [-50, 50]")
     if not cam.far > cam.near:
         raise ScenarioError(f"camera.far: {cam.far!r}; expected a clipping distance beyond camera.near ({cam.near!r})")
-    if not scenario.arms or len(set(scenario.arms)) != len(scenario.arms) or not set(scenario.arms) <= set(ARMS):
-        raise ScenarioError(f"arms: {scenario.arms!r}; expected one or both of {list(ARMS)}, each once")
-    for side, key in (("right", "arm"), ("left", "left_arm")):
+    if scenario.arms not in ARM_SETS:
+        raise ScenarioError(f"arms: {scenario.arms!r}; expected one of {[list(a) for a in ARM_SETS]}")
+    for side, key in ARM_KEYS.items():
         _check_arm(scenario.arm_config(side), key, ARM_JOINTS[side])
     working = {name for side in scenario.arms for name in ARM_JOINTS[side]}
     arm_in_fixed = sorted(set(scenario.fixed_joints_deg) & working)
     if arm_in_fixed:
-        side, key = ("right", "arm") if arm_in_fixed[0] in RIGHT_ARM_JOINTS else ("left", "left_arm")
+        side = "right" if arm_in_fixed[0] in RIGHT_ARM_JOINTS else "left"
         raise ScenarioError(f"fixed_joints_deg.{arm_in_fixed[0]}: a {side}-arm joint cannot be fixed while the {side} "
-                            f"arm works (arms: {scenario.arms}); set {key}.home_deg")
+                            f"arm works (arms: {scenario.arms}); set {ARM_KEYS[side]}.home_deg")
     approx = scenario.contact.discrete_contact_approximation
     if approx not in ("sap", "lagged", "similar", "tamsi"):
         raise ScenarioError(f"contact.discrete_contact_approximation: expected sap, lagged, similar or tamsi, got {approx!r}")

@@ -79,7 +79,7 @@ def record_looks(seed: int, task: str, checkpoint: str | Path, out: str | Path |
     sweeps; the episode's status)."""
     from icub_drake.appearance import episode_scene
     from icub_drake.campaign.episode import TIMINGS
-    from icub_drake.config import load_scenario
+    from icub_drake.config import load_scenario, require_one_arm
     from icub_drake.demonstrations.overlay import draw_overlay, table_to_pixels
     from icub_drake.dirt.sampling import sample_dirt, sample_lentils
     from icub_drake.estimators import make_estimator
@@ -90,6 +90,7 @@ def record_looks(seed: int, task: str, checkpoint: str | Path, out: str | Path |
     if layout is not None and task != "sweep":
         raise ValueError(f"layout = {layout!r} with task {task!r}; a lentil layout is for sweeps")
     scene = episode_scene(load_scenario(scenario), appearance, seed)
+    require_one_arm(scene, "dagger-looks")
     reader, _ = make_estimator("cnn", task, scene, seed, checkpoint=checkpoint)
     shadow = Shadow(reader, scene.table.xyz[2], seed, redraws)
     rng = np.random.default_rng(seed)

@@ -57,16 +57,25 @@ class ArmChain:
 
     @property
     def mirrored(self) -> bool:
-        return self.side == "left"
+        return _mirrored(self.side)
 
     @property
     def prefix(self) -> str:
-        return "" if self.side == "right" else f"{self.side}_"
+        return _prefix(self.side)
+
+
+def _mirrored(side: str) -> bool:
+    return side == "left"
+
+
+def _prefix(side: str) -> str:
+    return "" if side == "right" else f"{side}_"
 
 
 @dataclass
 class Episode:
-    """A built episode: its diagram and the parts the runner measures."""
+    """A built episode: its diagram and the parts the runner measures (`estimator`, `source` and
+    `controller` are the right arm's, as in a single-arm episode; `chains` holds every working arm's)."""
 
     diagram: Diagram
     station: Station
@@ -100,6 +109,12 @@ def build_episode(scenario: Scenario, spec: DirtSpec, estimator, models: dict, *
     lock the lentils lying still away from the sponge between samples (`LentilRest`). Where both arms
     work, a pass gives them two turns (`PassTiming.turns`): they clean at once where their paths keep
     apart, the left after the right where they would meet. Returns an Episode whose context holds the dirt.
+
+    Exported ports: ``frame_estimator.task_frames``, ``trajectory_source.X_WE_desired`` and
+    ``trajectory_source.planned_path`` (the right arm's), and for the left arm the same with ``left_``
+    before them: its task frames and set-point in its own frame (the mirror image of the root frame), its
+    planned path in the root frame; ``<side>_arm.position_measured``, ``camera.rgb_image``, the plant's
+    contact results and body poses, ``table_dirt.ink_removed_fraction``.
     """
     if spec.binned is not None and len(spec.binned):
         # Every lentil body of an episode is dirt: its metrics count the ones that reach the bin.
@@ -110,7 +125,7 @@ def build_episode(scenario: Scenario, spec: DirtSpec, estimator, models: dict, *
     if sorted(estimators) != sorted(arms):
         raise ValueError(f"estimators for arms {sorted(estimators)}; scenario {scenario.name!r} works arms {arms}: "
                          f"expected one estimator per working arm (estimators.make_estimator makes them)")
-    if len(arms) > 1:
+    if scenario.both_arms:
         timing = dataclasses.replace(timing, turns=len(arms))
     n_lentils = 0 if spec.lentils is None else len(spec.lentils)
     station = build_station(scenario, lentils=n_lentils, overview=overview)
@@ -137,13 +152,13 @@ def build_episode(scenario: Scenario, spec: DirtSpec, estimator, models: dict, *
         if skip_clean:
             from icub_drake.clean_table import ArmCleanCheck, CleanTableCheck
 
-            clean_check = CleanTableCheck(scenario) if len(arms) == 1 else ArmCleanCheck(scenario, side)
-        prefix = "" if side == "right" else f"{side}_"
+            clean_check = ArmCleanCheck(scenario, side) if scenario.both_arms else CleanTableCheck(scenario)
+        prefix = _prefix(side)
         look = builder.AddNamedSystem(f"{prefix}frame_estimator", FrameEstimator(
             estimators[side], timing.period, uses_dirt=uses_dirt, clean_check=clean_check))
         source = builder.AddNamedSystem(f"{prefix}trajectory_source", TpGmrTrajectorySource(
             models, ik, station.arm_home(side), table_z, press_N, scenario.contact.sponge_hydroelastic_modulus, timing,
-            after=bool(chains), mirrored=side == "left"))
+            after=bool(chains), mirrored=_mirrored(side)))
         controller = builder.AddNamedSystem(f"{prefix}diff_ik", DiffIkController(plant, joints, face, station.arm_home(side),
                                                                                  q_nominal=q_mid))
         press = builder.AddNamedSystem(f"{prefix}press", PressFeedforward(plant, joints, face))
@@ -188,7 +203,7 @@ def build_episode(scenario: Scenario, spec: DirtSpec, estimator, models: dict, *
                for side, arm in station.robot.arms.items()}
     table_ids = frozenset(plant.GetCollisionGeometriesForBody(plant.GetBodyByName("table_top")))
     arm_ids = {}
-    if len(arms) > 1:
+    if scenario.both_arms:
         arm_ids = {side: frozenset(g for body in arm_bodies(plant, station.robot, side)
                                    for g in plant.GetCollisionGeometriesForBody(body)) for side in arms}
     rest = LentilRest(station) if rest_lentils and len(station.lentils) else None
@@ -358,7 +373,7 @@ def run_pass(episode: Episode, simulator: Simulator, k: int, sample_dt: float = 
                               "skipped": tasks[side] == NOTHING, "tracking_error_rms_m": rms.get(side, 0.0),
                               "max_contact_force_N": float(max(record.forces.get(side, []), default=0.0)),
                               "path_clipped": plans[side].clipped,
-                              "started_s": float(getattr(plans[side], "t_approach", 0.0))}
+                              "started_s": float(plans[side].t_approach)}
                        for side in chains}
     if episode.spec.task == "wipe":
         out["ink_removed_fraction"] = float(diagram.GetOutputPort("table_dirt.ink_removed_fraction").Eval(context)[0])

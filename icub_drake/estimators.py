@@ -47,26 +47,27 @@ def make_estimator(kind: str, task: str, scenario: Scenario, seed: int, checkpoi
     condition's (3, 3) frames (default: `blind_frames(task, table_z)`); seed: the teacher's draws (truth);
     task_per_look: a network's task from each look alone, as the paper reads it; view: what a network reads,
     "canonical" (the image carried to the default scenario's head pose and table height, `CanonicalView`)
-    or "camera" (the camera's image as it is)."""
+    or "camera" (the camera's image as it is). Where both arms work it returns ({side: estimator}, uses_dirt),
+    each in its arm's frame reading its arm's view (view must be "canonical")."""
     if view not in VIEWS:
         raise ValueError(f"view = {view!r}; expected one of {', '.join(VIEWS)}")
-    if scenario.arms != ["right"]:
+    if scenario.both_arms:
         if view != "canonical":
             raise ValueError(f"view = {view!r}: where both arms work each reads its arm's view; expected 'canonical'")
-        made = {side: _make_one(kind, task, scenario, seed, checkpoint, fixed_frames, task_per_look, side)
+        made = {side: _make_one(kind, task, scenario, seed, checkpoint, fixed_frames, task_per_look, view, side)
                 for side in scenario.arms}
         return {side: estimator for side, (estimator, _) in made.items()}, made[scenario.arms[0]][1]
-    return _make_one(kind, task, scenario, seed, checkpoint, fixed_frames, task_per_look, None if view == "canonical" else "camera")
+    return _make_one(kind, task, scenario, seed, checkpoint, fixed_frames, task_per_look, view, None)
 
 
-def _make_one(kind, task, scenario, seed, checkpoint, fixed_frames, task_per_look, side):
-    """One estimator; side: None (the canonical view), "camera" (the image as it is), or an arm's."""
+def _make_one(kind, task, scenario, seed, checkpoint, fixed_frames, task_per_look, view, side):
+    """One estimator reading `view`; side: None (the whole table), or the arm whose half it reads."""
     table_z = scenario.table.xyz[2]
     if kind == "truth":
         from icub_drake.truth_frames import TruthEstimator
 
         truth = TruthEstimator(task, table_z, seed)
-        return (truth if side in (None, "camera") else ArmDirt(truth, side)), True
+        return (truth if side is None else ArmDirt(truth, side)), True
     if kind == "blind":
         return BlindEstimator(task, blind_frames(task, table_z) if fixed_frames is None else fixed_frames), False
     if kind in ("cnn", "paper"):
@@ -75,7 +76,7 @@ def _make_one(kind, task, scenario, seed, checkpoint, fixed_frames, task_per_loo
         from icub_drake.perception.estimator import load_estimator
 
         network = load_estimator(DEFAULT_CHECKPOINT if checkpoint is None else checkpoint, num_threads=1)
-        if side != "camera":
+        if view == "canonical":
             from icub_drake.perception.canonical_view import CanonicalView
 
             canonical = CanonicalView.of(scenario, side=side)

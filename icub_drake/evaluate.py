@@ -321,7 +321,7 @@ def run_campaign(config: CampaignConfig, out, *, command: str = "", progress: bo
     scenario_yaml = yaml.safe_dump(scenario_to_dict(scenario), sort_keys=False)
     settings = campaign_settings(config, scenario.table.xyz[2], scenario_yaml)
     previous = _previous_campaign(out, settings)
-    cols = results.columns(column_passes(config.passes), both_arms=scenario.arms != ["right"])
+    cols = results.columns(column_passes(config.passes), both_arms=scenario.both_arms)
     done = _finished(csv_path, cols, config.retry_failed)
     planned = plan_jobs(config, settings)
     jobs = [j for j in planned if j.key not in done]

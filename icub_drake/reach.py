@@ -12,6 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from icub_drake.config import check_arm
+
 SPONGE_HALF = np.array([0.025, 0.065])  # m, half the face along the hand's x (fingers) and y
 # Sponge yaw (about +z, 0 = palm down, fingers forward) that the right arm takes flat on the table,
 # measured with sponge_ik over the reachable region: 0 on the right, up to ~50° near the robot on the
@@ -38,20 +40,14 @@ LIFTED_MIN_X = -0.295
 _EDGE_LIFT = ((0.003, 0.013, 0.04), (0.0, 0.02, 0.04))
 
 
-def _check_arm(arm: str) -> None:
-    if arm not in ("right", "left"):
-        raise ValueError(f"arm {arm!r}; expected 'right' or 'left'")
-
-
 def _own(y, arm: str):
     """Root y as the right arm's map reads it: the left arm's is the mirror image."""
-    _check_arm(arm)
-    return np.asarray(y, dtype=float) * (1.0 if arm == "right" else -1.0)
+    return np.asarray(y, dtype=float) * (1.0 if check_arm(arm) == "right" else -1.0)
 
 
 def yaw_range(arm: str = "right") -> np.ndarray:
     """(2,) the sponge yaws (rad, about +z) the arm takes flat on the table, low to high."""
-    return YAW_RANGE.copy() if _own(1.0, arm) > 0 else -YAW_RANGE[::-1]
+    return YAW_RANGE.copy() if check_arm(arm) == "right" else -YAW_RANGE[::-1]
 
 
 def edge_reach_x(y, arm: str = "right") -> np.ndarray:
@@ -62,7 +58,7 @@ def edge_reach_x(y, arm: str = "right") -> np.ndarray:
 def y_bounds(x, arm: str = "right") -> tuple[np.ndarray, np.ndarray]:
     """Reachable y interval of the flat sponge at root x (any shape)."""
     lo, hi = np.interp(x, _YB_X, _YB_LO), np.interp(x, _YB_X, _YB_HI)
-    return (lo, hi) if _own(1.0, arm) > 0 else (-hi, -lo)
+    return (lo, hi) if check_arm(arm) == "right" else (-hi, -lo)
 
 
 def reachable(p, table_z: float, arm: str = "right") -> np.ndarray:

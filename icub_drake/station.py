@@ -53,7 +53,7 @@ from pydrake.systems.primitives import (
 from pydrake.systems.sensors import CameraInfo, RgbdSensor
 
 from icub_drake.appearance import add_appearance, renderer_params
-from icub_drake.config import Scenario
+from icub_drake.config import Scenario, check_arm
 from icub_drake.robot.eye_camera import eye_pose, required_margin
 from icub_drake.robot.icub import (
     EYE_RENDERER,
@@ -257,14 +257,16 @@ def _add_arm(builder: DiagramBuilder, plant: MultibodyPlant, scenario: Scenario,
         sub.Connect(zero.get_output_port(), total.get_input_port(0))
     sub.ExportOutput(total.get_output_port(), "actuation")
 
-    # The robot instance's state holds every working arm's joints: this arm's positions, then velocities.
-    nq = plant.num_positions(robot.instance)
-    order = plant.GetPositionsFromArray(robot.instance, np.arange(plant.num_positions(), dtype=float)).astype(int)
-    local = {int(q): i for i, q in enumerate(order)}
-    pick_state = np.zeros((2 * n, 2 * nq))
+    # The robot instance's state holds every working arm's joints, [q, v] in the instance's order: this
+    # arm's positions, then its velocities.
+    nq, nv = plant.num_positions(robot.instance), plant.num_velocities(robot.instance)
+    q_order = plant.GetPositionsFromArray(robot.instance, np.arange(plant.num_positions(), dtype=float)).astype(int)
+    v_order = plant.GetVelocitiesFromArray(robot.instance, np.arange(plant.num_velocities(), dtype=float)).astype(int)
+    q_local, v_local = ({int(k): i for i, k in enumerate(order)} for order in (q_order, v_order))
+    pick_state = np.zeros((2 * n, nq + nv))
     for i, joint in enumerate(joints):
-        pick_state[i, local[joint.position_start()]] = 1.0
-        pick_state[n + i, nq + local[joint.position_start()]] = 1.0
+        pick_state[i, q_local[joint.position_start()]] = 1.0
+        pick_state[n + i, nq + v_local[joint.velocity_start()]] = 1.0
     state = sub.AddNamedSystem("arm_state", MatrixGain(pick_state))
     split = sub.AddNamedSystem("arm_state_split", Demultiplexer([n, n]))
     sub.Connect(state.get_output_port(), split.get_input_port())
@@ -462,6 +464,7 @@ def end_effector_frame(station: Station, side: str = "right"):
 
 
 def _arm(station: Station, side: str):
+    check_arm(side)
     if side not in station.robot.arms:
         raise ValueError(f"arm {side!r} does not work in scenario {station.scenario.name!r}; its arms: {list(station.robot.arms)}")
     return station.robot.arms[side]

@@ -54,7 +54,7 @@ def test_the_right_arm_station_has_no_left_arm_ports(station):
 
 @pytest.mark.parametrize("q_deg", [None, [-45.0, 30.0, 30.0, 70.0, 0.0, -20.0, 0.0], [-20.0, 55.0, 50.0, 90.0, 30.0, -10.0, 5.0]])
 def test_left_sponge_mirrors_the_right_one_at_equal_angles(both, q_deg):
-    """The model's arms, and the sponges welded to them, are mirror images through y = 0 (0.2 mm)."""
+    """The model's arms, and the sponges welded to them, are mirror images through y = 0 (to 1 µm)."""
     plant = both.plant
     context = plant.CreateDefaultContext()
     if q_deg is not None:
@@ -63,8 +63,8 @@ def test_left_sponge_mirrors_the_right_one_at_equal_angles(both, q_deg):
                 joint.set_angle(context, q)
     X_r = sponge_face_frame(both, "right").CalcPoseInWorld(context)
     X_l = sponge_face_frame(both, "left").CalcPoseInWorld(context)
-    np.testing.assert_allclose(X_l.translation(), X_r.translation() * [1, -1, 1], atol=2e-4)
-    np.testing.assert_allclose(X_l.rotation().matrix(), mirror_rotations(X_r.rotation().matrix()), atol=1e-3)
+    np.testing.assert_allclose(X_l.translation(), X_r.translation() * [1, -1, 1], atol=1e-5)
+    np.testing.assert_allclose(X_l.rotation().matrix(), mirror_rotations(X_r.rotation().matrix()), atol=1e-4)
     assert abs(X_r.translation()[1]) > 0.03  # off the middle: the check means something
 
 
@@ -149,9 +149,11 @@ def test_the_arms_may_touch_each_other_but_nothing_else_of_the_robot(both):
 
 
 @pytest.mark.parametrize("arms, match", [
-    (["right", "middle"], r"arms: \['right', 'middle'\]; expected one or both of \['right', 'left'\], each once"),
-    (["left", "left"], r"arms: \['left', 'left'\]; expected one or both"),
-    ([], r"arms: \[\]; expected one or both"),
+    (["right", "middle"], r"arms: \['right', 'middle'\]; expected one of \[\['right'\], \['right', 'left'\]\]"),
+    (["left", "left"], r"arms: \['left', 'left'\]; expected one of"),
+    (["left", "right"], r"arms: \['left', 'right'\]; expected one of"),
+    (["left"], r"arms: \['left'\]; expected one of"),
+    ([], r"arms: \[\]; expected one of"),
 ])
 def test_bad_arms_are_named(arms, match):
     data = scenario_to_dict(load_scenario("default"))

@@ -1,10 +1,13 @@
 """Which head pose shows the whole table that two arms clean, as large as it fits in the right eye's image.
 
 A grid search over neck pitch and yaw, eye tilt and version (the iCub's ranges), with the torso at zero:
-every point of the rectangle RECT (the union of both arms' flat-sponge reach with the sponge's half
-width around it) must project at least MARGIN pixels inside the 320 x 240 image, through the Lisbon
-calibration and its lens distortion; among those poses the one whose image of the rectangle is largest
-(in pixels: the network's resolution on the table) wins. Pure numpy; prints the ten best.
+every point of the rectangle RECT (both arms' flat-sponge reach, x in [-0.29, -0.15], y in [-0.27, 0.27];
+x to -0.14 and y to +-0.30 fit no pose) must project at least MARGIN pixels inside the 320 x 240 image,
+through the Lisbon calibration and its lens distortion, with the table's front edge below row LOW_EDGE
+(higher in the image, the eye sees the robot's legs under the table). Among those poses the one whose
+image of the rectangle is largest (in pixels: the network's resolution on the table) wins: neck pitch
+-32.5, yaw 8, eyes' tilt -27.5, version 5, models/scenarios/both_arms.yaml. That no part of the robot is
+in view there is checked by rendering (tests/test_two_arms.py). Pure numpy; prints the ten best.
 
     .venv/bin/python experiments/whole_table/gaze.py
 """
@@ -18,9 +21,10 @@ import numpy as np
 from icub_drake.config import load_scenario
 from icub_drake.robot.eye_camera import project, right_eye_pose
 
-RECT_X = (-0.30, -0.14)
-RECT_Y = (-0.30, 0.30)
+RECT_X = (-0.29, -0.15)
+RECT_Y = (-0.27, 0.27)
 MARGIN = 8  # px
+LOW_EDGE = 215  # px: the lowest row of the rectangle (its front edge) lies below this
 
 
 def projected(scenario, neck_pitch, neck_yaw, tilt, version, n=25):
@@ -50,10 +54,11 @@ def main():
             continue
         inside = (uv[..., 0].min() >= MARGIN and uv[..., 0].max() <= cam.width - MARGIN
                   and uv[..., 1].min() >= MARGIN and uv[..., 1].max() <= cam.height - MARGIN)
-        if inside:
+        if inside and uv[..., 1].max() > LOW_EDGE:
             rows.append((area(uv), pitch, yaw, tilt, version, uv[..., 1].min(), uv[..., 1].max()))
     rows.sort(reverse=True)
-    print(f"{len(rows)} poses show the whole rectangle x in {RECT_X}, y in {RECT_Y} with {MARGIN} px to spare")
+    print(f"{len(rows)} poses show the whole rectangle x in {RECT_X}, y in {RECT_Y} with {MARGIN} px to spare "
+          f"and its front edge below row {LOW_EDGE}")
     print("area px | neck pitch | neck yaw | eyes tilt | version | rows v")
     for a, p, y, t, v, v0, v1 in rows[:10]:
         print(f"{a:7.0f} | {p:6.1f} | {y:5.1f} | {t:6.1f} | {v:5.1f} | {v0:.0f}-{v1:.0f}")

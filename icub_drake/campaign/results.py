@@ -6,7 +6,9 @@ that did not run), off_table (lentils off the table elsewhere after the last pas
 over the passes), mean_force_N (mean of the passes' mean in-contact forces), tracking_rms_mm (the worst
 pass's RMS tracking error in contact), arm_table_contacts (samples, summed over the passes), task_correct
 (every pass that looked at dirt predicted the true task; a pass skipped on a clean table does not
-count), realtime_factor, wall_time_s.
+count; where both arms work, each arm's looks), realtime_factor, wall_time_s; where both arms work
+(`columns(passes, both_arms=True)`) also placement (where the dirt lay: right, left, middle or both, as
+`dirt.whole_table.sample_whole_table` drew it) and arm_contacts (samples in which the arms touched).
 
 status is ``complete``, ``diverged`` (the physics blew up; error holds Drake's message and the passes that
 ran are kept) or ``failed`` (an exception, a timeout, a worker that died; error says which). Every row is
@@ -66,7 +68,9 @@ def row_from_metrics(task: str, condition: str, seed: int, metrics: dict) -> dic
                 "tracking_rms_mm": 1e3 * max(p["tracking_error_rms_m"] for p in passes),
                 "arm_table_contacts": sum(p["arm_table_contact_samples"] for p in passes),
                 **({"arm_contacts": sum(p["arm_contacts"] for p in passes)} if "arm_contacts" in passes[0] else {}),
-                "task_correct": all(t == task for t in metrics["task_predicted"] if t != SKIPPED)}
+                # Every look's task: each arm's where both work (a look that rested reads SKIPPED).
+                "task_correct": all(t == task for t in metrics["task_predicted"] if t != SKIPPED)
+                and all(arm["task_predicted"] in (task, SKIPPED) for p in passes for arm in p.get("arms", {}).values())}
     return row | {"realtime_factor": metrics.get("realtime_factor"), "wall_time_s": metrics.get("wall_time_s")}
 
 

@@ -38,8 +38,9 @@ def render_station(scenario, out) -> list:
     station = build_station(scenario)
     diagram = station.diagram
     context = diagram.CreateDefaultContext()
-    diagram.GetInputPort("right_arm.position_commanded").FixValue(context, station.home_positions)
-    diagram.GetInputPort("right_arm.torque_feedforward").FixValue(context, np.zeros(7))
+    for side in station.robot.arms:
+        diagram.GetInputPort(f"{side}_arm.position_commanded").FixValue(context, station.arm_home(side))
+        diagram.GetInputPort(f"{side}_arm.torque_feedforward").FixValue(context, np.zeros(7))
     rgb = diagram.GetOutputPort("camera.rgb_image").Eval(context).data[:, :, :3]
     depth = diagram.GetOutputPort("camera.depth_image").Eval(context).data[:, :, 0]
     finite = np.isfinite(depth)

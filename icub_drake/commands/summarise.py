@@ -24,6 +24,7 @@ def run(args) -> int:
     import icub_drake
     from icub_drake.campaign import results
     from icub_drake.cli import CommandError
+    from icub_drake.config import load_scenario
     from icub_drake.evaluate import column_passes, write_summary
 
     record_path, csv_path = args.folder / "campaign.json", args.folder / "episodes.csv"
@@ -36,7 +37,10 @@ def run(args) -> int:
     except (json.JSONDecodeError, KeyError, TypeError, ValueError) as exc:
         raise CommandError(f"{record_path}: not a campaign record ({type(exc).__name__}: {exc}); "
                            f"expected settings.passes and command") from None
-    rows = results.read_episodes(csv_path, None)  # its own header; a bad file raises ResultsError (a ValueError)
+    scenario = args.folder / "scenario.yaml"
+    both_arms = scenario.is_file() and load_scenario(scenario).both_arms
+    # A bad file, or one of another number of passes, raises ResultsError (a ValueError).
+    rows = results.read_episodes(csv_path, results.columns(passes, both_arms=both_arms))
     if not rows:
         raise CommandError(f"{csv_path}: no episodes to summarise")
     ran = record.get("created", "?")[:10], record.get("updated", "?")[:10]

@@ -230,7 +230,7 @@ def episode_dirt(task: str, dirt=None, seed: int = 0, name: str = "dirt", task_n
     """The dirt of an episode of `task`: `dirt` (see `as_dirt_spec`) when given, which must be of that task,
     else sampled from `seed`. `name` and `task_name` are what an error calls the two (the CLI's flags).
     Where both arms work (`arms`), the dirt lies anywhere across the whole table (`dirt.whole_table`)."""
-    whole = list(arms) != ["right"]
+    whole = len(arms) > 1
     if whole:
         from icub_drake.dirt.whole_table import WHOLE_TABLE, sample_whole_table
     if dirt is None:

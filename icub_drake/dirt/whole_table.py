@@ -55,7 +55,9 @@ def sample_whole_table(rng: np.random.Generator, task: str, placement: str | Non
 
 
 def merge(specs: list[DirtSpec]) -> DirtSpec:
-    """One spec holding the dirt of `specs` (all of one task): their strokes (the widest pen) or lentils."""
+    """One spec holding the dirt of `specs` (all of one task): their strokes or their lentils. A spec holds
+    one pen, so the merged strokes take the widest of the specs' widths and a full line's ink (the
+    sampler's patches are fresh lines)."""
     tasks = {s.task for s in specs}
     if len(tasks) != 1:
         raise ValueError(f"cannot merge specs of tasks {sorted(tasks)}; expected one task")
@@ -64,19 +66,6 @@ def merge(specs: list[DirtSpec]) -> DirtSpec:
         strokes = tuple(stroke for s in specs for stroke in s.scribble.strokes)
         return DirtSpec("wipe", scribble=Scribble(strokes, max(s.scribble.width for s in specs)))
     return DirtSpec("sweep", lentils=np.concatenate([s.lentils for s in specs], axis=0))
-
-
-def placement(spec: DirtSpec, middle: float = 0.03) -> str:
-    """Where the dirt of `spec` lies: "right" or "left" (all of it on that side of |y| = `middle`),
-    "middle" (some of it within `middle` of y = 0) or "both" (on both sides, none in the middle)."""
-    y = spec.points()[:, 1]
-    if np.any(np.abs(y) < middle):
-        return "middle"
-    if np.all(y > 0):
-        return "right"
-    if np.all(y < 0):
-        return "left"
-    return "both"
 
 
 def split(spec: DirtSpec) -> dict[str, DirtSpec | None]:

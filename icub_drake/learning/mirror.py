@@ -1,7 +1,7 @@
 """The left arm's side of the table as the mirror image of the right's (pure numpy).
 
 The iCub is mirror-symmetric through the root frame's x-z plane (y = 0): at equal joint angles the left
-arm's hand is the right arm's reflected, ``p -> (x, -y, z)`` (the station's test measures it to 0.1 mm).
+arm's hand is the right arm's reflected, ``p -> (x, -y, z)`` (to 1 µm over 200 random postures; tests/test_two_arms.py).
 A right-arm skill therefore becomes a left-arm skill by reflecting everything it is written in:
 
 - table points (x, y) -> (x, -y); planar poses (x, y, θ) -> (x, -y, -θ);

@@ -29,6 +29,7 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
+from icub_drake.learning.mirror import mirror_points
 from icub_drake.robot.eye_camera import eye_pose, project, undistort
 
 # A ray that meets the table plane farther than this (m) is taken as seen at infinity.
@@ -70,10 +71,11 @@ class CanonicalView:
         if half:
             self.other_half = on_table & (point[..., 1] < 0)
             self.kept_table = on_table & ~self.other_half
+            if not self.kept_table.any():
+                raise ValueError("the reference view sees no table at y >= 0: an arm's view keeps nothing to read")
         point[..., 2] = table_z  # the same (x, y) on the real table top
         if mirror:
-            point[..., 1] *= -1.0
-            ray = ray * [1.0, -1.0, 1.0]
+            point, ray = mirror_points(point), mirror_points(ray)
         R_CW, p_WC = X_WC[:3, :3].T, X_WC[:3, 3]
         p_C = np.where(on_table[..., None], (point - p_WC) @ R_CW.T, ray @ R_CW.T)
         uv = project(p_C.reshape(-1, 3), cam.fx, cam.fy, cam.cx, cam.cy, k1, k2).reshape(*p_C.shape[:2], 2)

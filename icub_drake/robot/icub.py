@@ -21,7 +21,7 @@ from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import ModelInstanceIndex, PdControllerGains, RevoluteJoint
 from pydrake.common.eigen_geometry import AngleAxis
 
-from icub_drake.config import ARM_JOINTS, Scenario, ScenarioError
+from icub_drake.config import ARM_JOINTS, ARM_KEYS, Scenario, ScenarioError
 from icub_drake.robot.mesh_cache import cached_model
 
 END_EFFECTOR_FRAME = "r_hand_dh_frame"
@@ -126,7 +126,7 @@ def add_icub(plant: MultibodyPlant, parser: Parser, scenario: Scenario) -> Robot
 def _add_arm(plant: MultibodyPlant, instance: ModelInstanceIndex, scenario: Scenario, side: str,
              efforts: dict[str, float]) -> ArmHandles:
     """Check the arm's home pose against its limits, set its damping, actuate it, weld its sponge."""
-    config, key = scenario.arm_config(side), "arm" if side == "right" else "left_arm"
+    config, key = scenario.arm_config(side), ARM_KEYS[side]
     arm = [plant.GetJointByName(name, instance) for name in ARM_JOINTS[side]]
     for i, (joint, home) in enumerate(zip(arm, config.home_deg)):
         lower, upper = joint.position_lower_limit(), joint.position_upper_limit()

@@ -11,6 +11,8 @@ from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.inverse_kinematics import InverseKinematics
 from pydrake.solvers import Solve
 
+from icub_drake.config import check_arm
+
 # A posture with the palm down over the middle of the reachable band: a good IK seed and a
 # posture to stay near (shoulder pitch, roll, yaw, elbow, wrist prosup, pitch, yaw; degrees).
 TABLE_POSTURE_DEG = np.array([-45.0, 30.0, 30.0, 70.0, 0.0, -20.0, 0.0])
@@ -36,8 +38,7 @@ def sponge_ik(plant, plant_context, sponge_face, arm_joints, p_W: np.ndarray, *,
     cost alone turns the sponge by up to 60°. The seeds and the posture to stay near serve both arms, whose
     equal angles are mirror images. Raises ValueError naming the point when no in-limit solution is found.
     """
-    if side not in ("right", "left"):
-        raise ValueError(f"side = {side!r}; expected 'right' or 'left'")
+    check_arm(side)
     p_W = np.asarray(p_W, dtype=float)
     if p_W.shape != (3,) or not np.all(np.isfinite(p_W)):
         raise ValueError(f"p_W = {p_W!r}; expected 3 finite coordinates in metres")

@@ -43,10 +43,15 @@ class PassTiming:
     def fixed(self) -> float:
         return self.look + self.approach + self.descend + self.lift + self.ret
 
+    def __post_init__(self):
+        if isinstance(self.turns, bool) or not isinstance(self.turns, int) or self.turns < 1:
+            raise ValueError(f"turns = {self.turns!r}; expected a whole number of arms' turns, at least 1")
+
     @property
     def period(self) -> float:
         """The longest pass: every pass is given this much time, so passes start at fixed times."""
-        return self.look + self.turns * (self.fixed - self.look + self.max_path)
+        # Written so that one turn gives exactly fixed + max_path, the single arm's period, to the last bit.
+        return self.fixed + self.max_path + (self.turns - 1) * (self.fixed - self.look + self.max_path)
 
     def waiting(self, delay: float) -> "PassTiming":
         """This timing with the arm resting `delay` s longer at home after the look (its turn comes later)."""
@@ -144,11 +149,14 @@ class PassPlan:
 class RestPlan:
     """A pass with nothing to clean: the arm stays at home throughout (the look found the table clean).
 
-    What the trajectory source and the runner read of a `PassPlan`: `at`, `in_contact`, `clipped`, and
-    `path_W` (n_path, 3), NaN here (no path); `p_rest` is the Cartesian set-point reported while the arm
-    follows its joint set-point (unused by the controller)."""
+    What the trajectory source and the runner read of a `PassPlan`: `at`, `in_contact`, `clipped`,
+    `duration` and `t_approach` (0 here: the arm never leaves home), and `path_W` (n_path, 3), NaN here
+    (no path); `p_rest` is the Cartesian set-point reported while the arm follows its joint set-point
+    (unused by the controller)."""
 
     clipped = False
+    duration = 0.0
+    t_approach = 0.0
 
     def __init__(self, q_home: np.ndarray, p_rest: np.ndarray, n_path: int = 200):
         self.q_home = np.asarray(q_home, dtype=float)

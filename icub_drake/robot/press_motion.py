@@ -114,6 +114,9 @@ def motion_diagram(station, motion: PressMotion, camera_period: float | None = N
     from pydrake.systems.primitives import TrajectorySource, ZeroOrderHold
     from pydrake.systems.sensors import ImageRgba8U
 
+    from icub_drake.config import require_one_arm
+
+    require_one_arm(station.scenario, "motion_diagram")
     builder = DiagramBuilder()
     sub = builder.AddSystem(station.diagram)
     q_src = builder.AddNamedSystem("q_setpoints", TrajectorySource(motion.q))

@@ -20,6 +20,7 @@ from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 from icub_drake.config import DEFAULT_TABLE_Z
 from icub_drake.reach import clip_to_contact
 from icub_drake.dirt.spec import Workspace
+from icub_drake.learning.mirror import mirror_points
 from icub_drake.learning.postprocess import phase_time
 from icub_drake.learning.task_frames import task_frames as frames_to_tp
 from icub_drake.robot.ik import PALM_DOWN
@@ -64,12 +65,15 @@ class TpGmrTrajectorySource(LeafSystem):
         name: TpGmrTrajectorySource
         input_ports:
         - task_frames
+        - other_path (optional)
+        - other_busy_until (optional)
         output_ports:
         - X_WE_desired
         - q_desired
         - cartesian
         - press_force
         - planned_path
+        - busy_until
 
     models: {"wipe": TaskParameterizedGMM, "sweep": ...} fitted on data [t, x, y, z] with frames root +
     3 poses; ik: p_W (3,) → arm angles (7,); q_home (7,); table_z; press_N: {"wipe": N, "sweep": N};
@@ -101,7 +105,7 @@ class TpGmrTrajectorySource(LeafSystem):
         self._table_z, self._press, self._modulus = table_z, press_N, modulus
         self._timing, self._method, self._demo_z = timing, method, float(demo_table_z)
         self._t = phase_time(N_PATH)
-        self._mirror = np.array([1.0, -1.0, 1.0]) if mirrored else np.ones(3)
+        self._mirrored = mirrored
         self._frames = self.DeclareVectorInputPort("task_frames", BasicVector(TASK_FRAMES_SIZE))
         plan_inputs = {self.input_port_ticket(self._frames.get_index())}
         self._other_path = self._other_busy = None
@@ -164,7 +168,7 @@ class TpGmrTrajectorySource(LeafSystem):
         other = self._other_path.Eval(context).reshape(-1, 3)
         if not np.isfinite(other).all():  # the other arm rests this pass
             return self._timing
-        mine = path[:, :2] * self._mirror[:2]
+        mine = mirror_points(path[:, :2]) if self._mirrored else path[:, :2]
         gap = np.min(np.linalg.norm(mine[:, None, :] - other[None, :, :2], axis=-1))
         if gap >= ARMS_CLEARANCE:
             return self._timing
@@ -189,8 +193,8 @@ class TpGmrTrajectorySource(LeafSystem):
 
     def _calc_path(self, context, output):
         """The contact path in the root frame (the mirror image of this source's, for a mirrored one)."""
-        output.SetFromVector((self._plan.Eval(context).path_W * self._mirror).ravel())
+        path = self._plan.Eval(context).path_W
+        output.SetFromVector((mirror_points(path) if self._mirrored else path).ravel())
 
     def _calc_busy(self, context, output):
-        plan = self._plan.Eval(context)
-        output.SetAtIndex(0, getattr(plan, "duration", 0.0))
+        output.SetAtIndex(0, self._plan.Eval(context).duration)

@@ -10,7 +10,6 @@ from icub_drake.dirt.whole_table import (
     SIDE_WORKSPACES,
     WHOLE_TABLE,
     mirror_spec,
-    placement,
     sample_whole_table,
     split,
 )
@@ -33,7 +32,6 @@ def test_the_sampler_draws_every_placement_inside_the_whole_table(task):
         where = spec.meta["placement"]
         if where in ("right", "left"):
             assert SIDE_WORKSPACES[where].contains(spec.points()).all()
-            assert placement(spec) == where
         if where == "both":
             y = spec.points()[:, 1]
             assert (y > 0).any() and (y < 0).any()
@@ -74,9 +72,6 @@ def test_mirror_spec_is_its_own_inverse_and_carries_the_left_side_to_the_right()
     assert mirrored.scribble.width == spec.scribble.width
 
 
-def test_placement_names_where_the_dirt_lies():
-    one = lambda *p: DirtSpec("sweep", lentils=np.array(p, float))
-    assert placement(one([-0.2, 0.1])) == "right" and placement(one([-0.2, -0.1])) == "left"
-    assert placement(one([-0.2, 0.1], [-0.2, -0.1])) == "both" and placement(one([-0.2, 0.01])) == "middle"
+def test_a_bad_placement_is_named():
     with pytest.raises(ValueError, match=r"placement = 'centre'; expected one of \['right', 'left', 'middle', 'both'\]"):
         sample_whole_table(np.random.default_rng(0), "wipe", "centre")

@@ -87,7 +87,7 @@ def _run(both, task, placement, seed, passes=1):
 def test_the_left_arm_cleans_a_left_table_as_the_right_arm_cleans_its_mirror_image(both):
     """The left arm alone on a left table, against the right-arm station on the same dirt mirrored: the
     same passes to half a point of ink and a tenth of a millimetre of tracking (the model's arms are
-    mirror images to 0.1 mm)."""
+    mirror images to a micrometre)."""
     import icub_drake
     from icub_drake.dirt.whole_table import mirror_spec
 

@@ -23,7 +23,7 @@ def test_the_left_map_is_the_right_map_mirrored():
     assert 0.1 < left.mean() < 0.9  # some in, some out
     np.testing.assert_allclose(reach.clip_to_contact(p[:, :2], arm="left"), mirror_points(reach.clip_to_contact(mirror_points(p[:, :2]))))
     np.testing.assert_allclose(reach.yaw_range("left"), -reach.yaw_range("right")[::-1])
-    with pytest.raises(ValueError, match=r"arm 'middle'; expected 'right' or 'left'"):
+    with pytest.raises(ValueError, match=r"arm 'middle'; expected one of \['right', 'left'\]"):
         reach.y_bounds(-0.2, "middle")
 
 

@@ -59,7 +59,12 @@ def test_paths_apart_clean_at_once_paths_that_meet_take_turns(left):
     assert not at_home.cartesian and np.allclose(at_home.q, plan.q_home)
 
 
-def test_both_turns_fit_a_two_arm_period():
+def test_both_turns_fit_a_two_arm_period_and_one_turn_is_the_single_arms_period_to_the_bit():
+    from icub_drake.campaign.episode import TIMINGS
+
     one = PassTiming()
     assert TIMING.period == pytest.approx(one.look + 2 * (one.period - one.look))
-    assert PassTiming(turns=1).period == one.period
+    for timing in TIMINGS.values():  # the passes of single-arm episodes start where they always did
+        assert timing.period == timing.fixed + timing.max_path
+    with pytest.raises(ValueError, match=r"turns = 0; expected a whole number of arms' turns, at least 1"):
+        PassTiming(turns=0)
