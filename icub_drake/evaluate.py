@@ -30,10 +30,11 @@ from pathlib import Path
 import icub_drake
 from icub_drake.campaign import results, summary
 from icub_drake.campaign.episode import BLIND_PLANS, BLIND_SEED, CONDITIONS, TIMINGS, EpisodeJob, timing_dict
+from icub_drake.campaign.seeds import SEED_MAX, SEED_RANGE
 from icub_drake.config import DATA_ROOT, DEFAULT_CHECKPOINT, DEFAULT_TPGMM, REPO_ROOT  # noqa: F401 (re-exported)
 from icub_drake.io import sha256_file, write_atomic
 from icub_drake.signals import interrupts_as_keyboard_interrupt
-from icub_drake.tasks import TASKS
+from icub_drake.tasks import MAX_PASSES, TASKS
 
 FORMAT = "icub_drake.evaluate/1"
 
@@ -93,6 +94,11 @@ def validate(config: CampaignConfig) -> None:
     for flag, value, least in checks:
         if isinstance(value, bool) or not isinstance(value, int) or value < least:
             raise CampaignError(f"{flag} {value!r}; expected an integer >= {least}")
+    if config.passes != "auto" and config.passes > MAX_PASSES:
+        raise CampaignError(f"--passes {config.passes!r}; expected at most {MAX_PASSES} (or auto)")
+    if config.seed_start + config.episodes - 1 > SEED_MAX:
+        raise CampaignError(f"--seed-start {config.seed_start} with --episodes {config.episodes} runs seeds up to "
+                            f"{config.seed_start + config.episodes - 1}; expected seeds in {SEED_RANGE}")
     if config.passes == "auto" and "blind" in config.conditions:
         raise CampaignError("--passes auto looks again until the image shows a clean table; the blind condition "
                             "never looks at the image: give --passes N for it")

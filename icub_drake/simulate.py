@@ -37,12 +37,12 @@ from icub_drake.episode import NOT_FINITE, Episode, build_episode, eye_image, ru
 from icub_drake.io import write_atomic, write_png
 from icub_drake.station import VIDEO_VIEWS
 from icub_drake.systems.press_feedforward import SimulationDiverged
-from icub_drake.tasks import CLEANED_KEY
+from icub_drake.tasks import CLEANED_KEY, MAX_PASSES
 
 VIDEO_FPS = 10.0
 # What `_write_run` writes into a run folder: a reused folder is emptied of these, never mixed with a new run.
 RUN_FILES = ("metrics.json", "scenario.yaml", "dirt.json", "episode.mp4", "replay.html", "look_*.png", "pass_*.png")
-MAX_AUTO_PASSES = 6  # passes="auto" looks again until the table is clean or this many passes were made
+MAX_AUTO_PASSES = MAX_PASSES  # passes="auto" looks again until the table is clean or this many passes were made
 
 
 def load_models(path=DEFAULT_TPGMM) -> dict:
@@ -148,7 +148,7 @@ def simulate_episode(scenario: Scenario, spec: DirtSpec, estimator, uses_dirt: b
                      replace=(), looks: list | None = None, rest_lentils: bool = True) -> dict:
     """Simulate the dirt `spec`; write the run folder `out` (if given); return the metrics.
 
-    passes: a number, or "auto": look again after each pass until the eye sees a clean table or
+    passes: a number in [1, MAX_PASSES], or "auto": look again after each pass until the eye sees a clean table or
     `max_passes` passes were made. With a number, a look that sees a clean table skips its pass and the
     ones after it (recorded with ``skipped``: the arm rests and nothing moves); `skip_clean` False looks
     and cleans every pass whatever the image shows (the blind baseline). ``passes_used`` in the metrics
@@ -163,8 +163,9 @@ def simulate_episode(scenario: Scenario, spec: DirtSpec, estimator, uses_dirt: b
         if not skip_clean:
             raise ValueError("passes = 'auto' stops when a look sees a clean table; it needs skip_clean=True")
         passes = max_passes
-    if isinstance(passes, bool) or not isinstance(passes, (int, np.integer)) or passes < 1:
-        raise ValueError(f"passes = {passes!r}; expected a whole number of at least 1 or 'auto'")
+    if isinstance(passes, bool) or not isinstance(passes, (int, np.integer)) or not 1 <= passes <= MAX_PASSES:
+        raise ValueError(f"passes = {passes!r}; expected a whole number of at least 1 and at most {MAX_PASSES}, "
+                         f"or 'auto'")
     out = None if out is None else Path(out)
     meshcat = None
     if replay and out is not None:

@@ -346,6 +346,7 @@ OPTION_CASES = [
     (["evaluate", "--task", "wipe", "--episodes", "2", "--passes", "0"], "--passes"),
     (["evaluate", "--task", "wipe", "--episodes", "2", "--episode-timeout", "0"], "--episode-timeout"),
     (["evaluate", "--task", "wipe", "--episodes", "2", "--ckpt", "nowhere.safetensors"], "nowhere.safetensors"),
+    (["evaluate", "--task", "wipe", "--episodes", "3", "--seed-start", str(2**32 - 2)], "--seed-start"),  # last seed 2**32
     (["train", "--dataset", "nowhere", "--arch", "default", "--out", "net.safetensors"], "nowhere"),
     (["train", "--dataset", "nowhere", "--arch", "resnet", "--out", "net.safetensors"], "--arch"),
     (["train", "--dataset", "nowhere", "--arch", "default", "--out", "net.pt"], "--out"),
@@ -370,8 +371,38 @@ def test_a_bad_option_is_refused_naming_it(tmp_path, capsys, argv, word):
     _one_line_refusal(capsys, [*argv, *out], tmp_path, word)
 
 
+# Seeds and pass counts out of range: argparse's one line (exit 2, also under --debug), naming the option and the
+# range expected, before any work.
+RANGE_CASES = [
+    (["simulate", "--task", "wipe", "--passes", "99"], ["--passes", "at most 6"]),
+    (["evaluate", "--task", "wipe", "--episodes", "2", "--passes", "7"], ["--passes", "at most 6"]),
+    (["demo", "--passes", "99"], ["--passes", "at most 6"]),
+    (["simulate", "--task", "wipe", "--seed", "-1"], ["--seed", "2**32 - 1"]),
+    (["simulate", "--task", "wipe", "--seed", str(2**32)], ["--seed", "2**32 - 1"]),
+    (["evaluate", "--task", "wipe", "--episodes", "2", "--seed-start", "-1"], ["--seed-start", "2**32 - 1"]),
+    (["evaluate", "--task", "wipe", "--episodes", "2", "--seed-start", str(2**32)], ["--seed-start", "2**32 - 1"]),
+    (["demos", "--count", "10", "--seed", "-1"], ["--seed", "2**32 - 1"]),
+    (["train", "--dataset", "nowhere", "--out", "net.safetensors", "--seed", "-1"], ["--seed", "2**32 - 1"]),
+    (["tpgmm-study", "--synthetic", "--seed", "-1"], ["--seed", "2**32 - 1"]),
+    (["evaluate-estimator", "--dataset", "nowhere", "--ckpt", str(CHECKPOINT), "--tpgmm-seed", "-1"],
+     ["--tpgmm-seed", "2**32 - 1"]),
+    (["dagger-looks", "--task", "sweep", "--seeds", "-1"], ["--seeds"]),
+    (["dagger-looks", "--task", "sweep", "--seeds", f"0-{2**32}"], ["--seeds"]),
+    (["dagger-set", "--dataset", "nowhere", "--hold-out", str(2**32)], ["--hold-out"]),
+]
+
+
+@pytest.mark.parametrize("debug", [[], ["--debug"]], ids=["", "debug"])
+@pytest.mark.parametrize("argv, words", RANGE_CASES, ids=[" ".join(a[:1] + a[-2:]) for a, _ in RANGE_CASES])
+def test_a_seed_or_pass_count_out_of_range_is_refused_naming_the_option(tmp_path, capsys, argv, words, debug):
+    argv = [str(tmp_path / a) if a.startswith("net.") else a for a in argv]
+    out = [] if argv[0] == "train" else ["--out", str(tmp_path / "out")]
+    _one_line_refusal(capsys, [*argv, *debug, *out], tmp_path, *words)
+
+
 def test_the_corpus_has_at_least_150_cases():
-    n = (len(SCENARIO_CASES) + 9 + 3 + len(DIRT_CASES) + 6 + 2 + len(TPGMM_CASES) + 3 + 6 + 3 + len(OPTION_CASES))
+    n = (len(SCENARIO_CASES) + 9 + 3 + len(DIRT_CASES) + 6 + 2 + len(TPGMM_CASES) + 3 + 6 + 3 + len(OPTION_CASES)
+         + len(RANGE_CASES))
     assert n >= 150, n
 
 

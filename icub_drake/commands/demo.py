@@ -9,6 +9,9 @@ from __future__ import annotations
 
 import argparse
 
+from icub_drake.commands.simulate import passes_arg
+from icub_drake.tasks import MAX_PASSES
+
 DEMO_SEEDS = {"wipe": 11, "sweep": 12}
 
 
@@ -16,7 +19,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--scenario", default="default", help="scenario name or YAML path (default: default)")
     parser.add_argument("--out", default="runs/demo", help="run folder (default: runs/demo)")
     parser.add_argument("--frames", choices=("cnn", "truth"), default="cnn", help="cnn (default): the shipped estimator")
-    parser.add_argument("--passes", type=int, default=3, help="passes of each episode (default 3, the paper's)")
+    parser.add_argument("--passes", type=passes_arg, default=3, metavar="N|auto",
+                        help=f"passes of each episode, 1 to {MAX_PASSES} or auto (default 3, the paper's)")
     parser.add_argument("--station-only", action="store_true", help="only render the station (no episodes)")
 
 

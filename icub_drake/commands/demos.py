@@ -12,11 +12,12 @@ import argparse
 from pathlib import Path
 
 from icub_drake.appearance import FAMILIES_HELP
+from icub_drake.campaign.seeds import seed_arg
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--count", type=int, default=1000, help="number of demonstrations, even (default 1000)")
-    parser.add_argument("--seed", type=int, default=0, help="dataset seed (default 0)")
+    parser.add_argument("--seed", type=seed_arg, default=0, help="dataset seed (default 0)")
     parser.add_argument("--out", type=Path, required=True, metavar="DIR", help="dataset folder")
     parser.add_argument("--workers", type=int, default=2, help="worker processes (default 2)")
     parser.add_argument("--scenario", default="default", help="scenario name (default: default)")

@@ -14,7 +14,9 @@ import shlex
 from pathlib import Path
 
 from icub_drake.appearance import FAMILIES_HELP
+from icub_drake.campaign.seeds import seed_arg
 from icub_drake.commands.simulate import DIVERGED, passes_arg
+from icub_drake.tasks import MAX_PASSES
 
 CONDITION_HELP = ("cnn: the shipped estimator (--ckpt); truth: the teacher's frames for the remaining dirt; "
                   "blind: the true task and the mean training frames at the workspace centre, image ignored; "
@@ -24,7 +26,7 @@ CONDITION_HELP = ("cnn: the shipped estimator (--ckpt); truth: the teacher's fra
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--task", choices=("wipe", "sweep", "both"), required=True, help="the task of every episode")
     parser.add_argument("--episodes", type=int, required=True, help="episodes per task and condition")
-    parser.add_argument("--seed-start", type=int, default=0,
+    parser.add_argument("--seed-start", type=seed_arg, default=0,
                         help="episode e uses seed SEED_START + e for its dirt and estimator (default 0)")
     parser.add_argument("--conditions", default="cnn,truth,blind", help=f"comma-separated (default cnn,truth,blind); {CONDITION_HELP}")
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1,
@@ -39,7 +41,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--task-per-look", action="store_true",
                         help="a network reads each look's task alone, as the paper does (default: the task under all the episode's looks so far)")
     parser.add_argument("--passes", type=passes_arg, default=3, metavar="N|auto",
-                        help="passes per episode (default 3); auto: until the table looks clean, at most 6")
+                        help=f"passes per episode, 1 to {MAX_PASSES} (default 3); auto: until the table looks clean, "
+                             f"at most {MAX_PASSES}")
     parser.add_argument("--timing", choices=("default", "short"), default="default",
                         help="pass timing (default default); 'short' (5.7 s passes) is for smoke runs, not comparable figures")
     parser.add_argument("--scenario", default="default", help="scenario name or YAML path (default: default)")

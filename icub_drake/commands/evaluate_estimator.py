@@ -15,13 +15,15 @@ import argparse
 import json
 from pathlib import Path
 
+from icub_drake.campaign.seeds import seed_arg
+
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--dataset", type=Path, required=True, metavar="DIR", help="folder written by `icub-drake demos`")
     parser.add_argument("--split", default="test", help="split to evaluate (default test)")
     parser.add_argument("--ckpt", type=Path, required=True, help="checkpoint written by `icub-drake train`")
     parser.add_argument("--out", type=Path, default=None, metavar="DIR", help="output folder")
-    parser.add_argument("--tpgmm-seed", type=int, default=0, help="seed of the 70 demos per task the TP-GMM is fitted on (default 0)")
+    parser.add_argument("--tpgmm-seed", type=seed_arg, default=0, help="seed of the 70 demos per task the TP-GMM is fitted on (default 0)")
     parser.add_argument("--view", choices=("canonical", "camera"), default="canonical",
                         help="canonical (default): each image carried to the default head pose and table height, as "
                              "in an episode; camera: the image as the camera gave it")

@@ -7,6 +7,8 @@ import sys
 from pathlib import Path
 
 from icub_drake.appearance import FAMILIES_HELP
+from icub_drake.campaign.seeds import seed_arg
+from icub_drake.tasks import MAX_PASSES
 
 DIVERGED = 3  # exit status: the episode ran, and its physics diverged (a defect to report, not a result)
 
@@ -14,10 +16,10 @@ DIVERGED = 3  # exit status: the episode ran, and its physics diverged (a defect
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--task", choices=("wipe", "sweep"), required=True, help="the task the table is dirtied for")
     parser.add_argument("--dirt", help="dirt spec JSON (default: sampled from --seed)")
-    parser.add_argument("--seed", type=int, default=0, help="seeds the dirt and the ground-truth teacher (default 0)")
+    parser.add_argument("--seed", type=seed_arg, default=0, help="seeds the dirt and the ground-truth teacher (default 0)")
     parser.add_argument("--passes", type=passes_arg, default=3, metavar="N|auto",
-                        help="passes to make (default 3, the paper's); auto: look again after each pass until the "
-                             "table looks clean, at most 6")
+                        help=f"passes to make, 1 to {MAX_PASSES} (default 3, the paper's); auto: look again after each "
+                             f"pass until the table looks clean, at most {MAX_PASSES}")
     parser.add_argument("--frames", choices=("cnn", "truth"), default="cnn",
                         help="cnn (default): the estimator of --ckpt; truth: the frames the teacher would choose")
     parser.add_argument("--ckpt", "--checkpoint", dest="checkpoint",
@@ -79,15 +81,16 @@ def run(args) -> int:
 
 
 def passes_arg(text: str):
-    """--passes: a whole number ≥ 1 or 'auto'."""
+    """--passes: a whole number in [1, MAX_PASSES] or 'auto'."""
     if text == "auto":
         return text
     try:
         value = int(text)
     except ValueError:
         value = 0
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected a whole number of at least 1 or 'auto', got {text!r}")
+    if not 1 <= value <= MAX_PASSES:
+        raise argparse.ArgumentTypeError(f"expected a whole number of at least 1 or 'auto', and at most {MAX_PASSES} "
+                                         f"passes (12 s of simulated time each), got {text!r}")
     return value
 
 

@@ -13,6 +13,8 @@ import shlex
 import sys
 from pathlib import Path
 
+from icub_drake.campaign.seeds import seed_arg
+
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--dataset", type=Path, required=True, action="append", metavar="DIR",
@@ -21,7 +23,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--arch", choices=("paper", "default"), default="default", help="architecture (default: default)")
     parser.add_argument("--out", type=Path, required=True, metavar="CKPT", help="checkpoint path (.safetensors)")
     parser.add_argument("--epochs", type=int, default=None, help="epochs (default: the architecture's recipe)")
-    parser.add_argument("--seed", type=int, default=0, help="seed of initialisation, shuffling, dropout, augmentation (default 0)")
+    parser.add_argument("--seed", type=seed_arg, default=0, help="seed of initialisation, shuffling, dropout, augmentation (default 0)")
     parser.add_argument("--device", default="auto", help="auto (the default: CUDA when available), cpu, cuda, cuda:1, ...")
     parser.add_argument("--threads", type=int, default=None, help="torch CPU threads (default: torch's choice)")
     parser.add_argument("--train-split", default="fit", help="split to fit on (default fit: the paper's 500)")

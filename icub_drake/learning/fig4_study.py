@@ -28,6 +28,8 @@ from pathlib import Path
 
 import numpy as np
 
+from icub_drake.campaign.seeds import seed_arg
+
 DEFAULT_COUNTS = "5,10,20,30,50,70,100,150,200,300,500"
 SPLIT_KEYS = ("X_train", "A_train", "b_train", "X_val", "A_val", "b_val")
 
@@ -46,7 +48,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="product of the frames' Gaussians then GMR, or GMR per frame then the product "
                              "(default product-then-gmr)")
     parser.add_argument("--tolerance", type=float, default=0.05, help="relative margin to the best mean error (default 0.05)")
-    parser.add_argument("--seed", type=int, default=0, help="seed of the data generator and the draws (default 0)")
+    parser.add_argument("--seed", type=seed_arg, default=0, help="seed of the data generator and the draws (default 0)")
     parser.add_argument("--out", type=Path, required=True, metavar="DIR", help="output folder")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
 

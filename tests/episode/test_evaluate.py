@@ -389,6 +389,18 @@ def test_bad_arguments_are_one_clean_line(tmp_path, capsys, extra, message):
     assert not (tmp_path / "c").exists()
 
 
+def test_a_config_beyond_the_pass_or_seed_limits_is_refused_before_any_episode(tmp_path):
+    from icub_drake.evaluate import CampaignError
+
+    base = CampaignConfig(tasks=("wipe",), episodes=2, conditions=("truth",))
+    for config, message in [(dataclasses.replace(base, passes=7), r"--passes 7; expected at most 6"),
+                            (dataclasses.replace(base, seed_start=2**32 - 1), r"--seed-start 4294967295 with --episodes "
+                                                                               r"2 runs seeds up to 4294967296")]:
+        with pytest.raises(CampaignError, match=message):
+            run_campaign(config, tmp_path / "c", progress=False)
+        assert not (tmp_path / "c").exists()
+
+
 def test_an_out_that_is_a_file_is_refused(tmp_path, capsys):
     (tmp_path / "c").write_text("mine")
     assert evaluate(tmp_path, "--conditions", "truth") == 2

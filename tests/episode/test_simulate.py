@@ -217,6 +217,11 @@ def test_a_clean_table_skips_every_pass_and_auto_stops_at_the_first_look(scenari
         simulate_episode(scenario, faint_scribble(), Refusing(), False, models, passes=0)
 
 
+def test_more_passes_than_the_limit_are_refused_before_any_work(scenario, models):
+    with pytest.raises(ValueError, match=r"passes = 7; expected .* at most 6"):
+        simulate_episode(scenario, faint_scribble(), Refusing(), False, models, passes=7)
+
+
 def test_auto_passes_look_again_until_the_table_is_clean(scenario, models):
     # A tiny blob: the first wipe clears it, the second look sees a clean table and the episode ends.
     blob = DirtSpec("wipe", scribble=Scribble((np.array([[-0.23, 0.12], [-0.228, 0.125]]),), 0.006))
