@@ -292,6 +292,13 @@ def validate(scenario: Scenario) -> Scenario:
         placement = getattr(scenario, key)
         if len(placement.xyz) != 3:
             raise ScenarioError(f"{key}.xyz: expected 3 coordinates, got {placement.xyz}")
+    # The table's frame is its top surface, the bin's its rim (models/urdf/*.urdf): lentils swept over the
+    # table's edge fall in only over a rim at or below the top. Each placement is where the file says, so a
+    # lowered table is refused here rather than moving the bin the file placed (`appearance.moved` moves both).
+    top, rim = scenario.table.xyz[2], scenario.bin.xyz[2]
+    if rim > top:
+        raise ScenarioError(f"bin.xyz: the bin's rim at z = {rim:g} m stands above the table top at z = {top:g} m "
+                            f"(table.xyz); expected the rim at or below the top: lower the bin with the table")
     for key, rel in (("table.model", scenario.table.model), ("bin.model", scenario.bin.model),
                      ("tool_model", scenario.tool_model), ("lentil_model", scenario.lentil_model)):
         if not scenario.model_path(rel).is_file():

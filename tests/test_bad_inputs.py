@@ -75,9 +75,9 @@ SCENARIO_VALUES = {
     "fixed_joints_deg.neck_pitch": [NAN, 500.0, "down"],
     "fixed_joints_deg.r_elbow": [10.0],
     "fixed_joints_deg.no_such_joint": [0.0],
-    "table.xyz": [[-0.15, 0.0], [NAN, 0.0, -0.03], "here"],
+    "table.xyz": [[-0.15, 0.0], [NAN, 0.0, -0.03], "here", [-0.15, 0.0, -0.045]],  # the last: below the bin's rim
     "table.model": ["models/urdf/no_such_table.urdf", 3],
-    "bin.xyz": [[0.0]],
+    "bin.xyz": [[0.0], [-0.12, 0.18, -0.02]],
     "tool_model": ["nowhere/sponge.urdf"],
     "lentil_model": ["nowhere/lentil.urdf"],
     "robot": ["iCubNowhere", 7],

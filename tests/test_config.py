@@ -188,3 +188,25 @@ def test_a_home_angle_outside_the_joints_limits_is_named_when_building():
     scenario.arm.home_deg[3] = 500.0
     with pytest.raises(ScenarioError, match=r"arm\.home_deg\[3\] \(r_elbow\): 500\.00° is outside the joint's limits \[[-\d.]+, [-\d.]+\]°"):
         build_station(scenario, camera=False)
+
+
+@pytest.mark.parametrize("path, value", [(("table", "xyz"), [-0.15, 0.0, -0.045]), (("bin", "xyz"), [-0.12, 0.18, -0.025])])
+def test_a_bin_whose_rim_stands_above_the_table_top_is_refused_naming_both_heights(tmp_path, path, value):
+    # The table lowered 1.5 cm and not its bin (or the bin raised): swept lentils cannot fall in over its rim.
+    data = default_with(path, value)
+    rim, top = data["bin"]["xyz"][2], data["table"]["xyz"][2]
+    with pytest.raises(ScenarioError, match=rf"bin.xyz: the bin's rim at z = {rim:g} m stands above the table top "
+                                            rf"at z = {top:g} m \(table.xyz\)"):
+        load_scenario(write(tmp_path, data))
+
+
+def test_a_table_lowered_with_its_bin_is_accepted_as_moved_and_drawn_scenes_lower_them():
+    from icub_drake.appearance import RANDOM_RANGES, episode_scene, moved
+
+    default = load_scenario("default")
+    lowest = RANDOM_RANGES["table_dz_m"][0]
+    lower = scenario_from_dict(scenario_to_dict(moved(default, table_dz_m=lowest)))  # validated again
+    assert lower.table.xyz[2] == pytest.approx(default.table.xyz[2] + lowest)
+    for appearance in ("height", "all"):  # each drawn scene is validated as it is drawn
+        tables = {episode_scene(default, appearance, seed).table.xyz[2] for seed in range(20)}
+        assert len(tables) == 20 and min(tables) < default.table.xyz[2] + 0.7 * lowest
