@@ -259,13 +259,19 @@ def _tpgmm_variant(name: str) -> dict:
         m = arrays["sweep_means"].copy()
         m[0, 0, 1] = np.inf
         arrays["sweep_means"] = m
+    elif name == "complex means":
+        arrays["sweep_means"] = arrays["sweep_means"] + 1j
+    elif name == "numeral priors":
+        arrays["sweep_priors"] = priors.astype(str)
+    elif name == "misspelt array":
+        arrays["sweep_prior"] = priors
     return arrays
 
 
 TPGMM_CASES = ["negative prior", "zero priors", "priors not summing to 1", "nan prior", "asymmetric covariance",
                "indefinite covariance", "means of the wrong shape", "covariances of the wrong shape",
                "priors and means disagree", "missing covariances", "text arrays", "vector frame_z", "nan frame_z",
-               "infinite means"]
+               "infinite means", "complex means", "numeral priors", "misspelt array"]
 
 
 @pytest.mark.parametrize("name", TPGMM_CASES)

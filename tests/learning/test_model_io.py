@@ -51,6 +51,68 @@ def _missing(a):
     del a["sweep_covariances"]
 
 
+def _complex_means(a):
+    a["wipe_means"] = a["wipe_means"] + 0j  # np.asarray(..., float) would drop the imaginary part silently
+
+
+def _numerals(a):
+    a["sweep_priors"] = a["sweep_priors"].astype(str)  # "0.2": float() reads it
+
+
+def _boolean_frame_z(a):
+    a["frame_z"] = np.array(True)
+
+
+def _integer_covariances(a):
+    a["sweep_covariances"] = np.round(a["sweep_covariances"] * 1e4).astype(np.int64)
+
+
+def _float_demos(a):
+    a["wipe_demos"] = a["wipe_demos"].astype(float)
+
+
+def _matrix_demos(a):
+    a["wipe_demos"] = a["wipe_demos"].reshape(2, -1)
+
+
+def _negative_demo(a):
+    a["sweep_demos"][3] = -1
+
+
+def _unknown_array(a):
+    a["sweep_prior"] = a["sweep_priors"]  # a misspelt name: the file was not written by this format
+
+
+def _nan_covariance(a):
+    a["sweep_covariances"][2, 1, 3, 3] = np.nan
+
+
+def _ill_conditioned(a):
+    a["wipe_covariances"][0, 4] = np.diag([1.0, 1.0, 1.0, 1e-14])
+
+
+@pytest.mark.parametrize("corrupt, message", [
+    (_complex_means, r"wipe_means has dtype complex128; expected floating-point numbers"),
+    (_numerals, r"sweep_priors has dtype <U\d+; expected floating-point numbers"),
+    (_boolean_frame_z, r"frame_z has dtype bool; expected floating-point numbers"),
+    (_integer_covariances, r"sweep_covariances has dtype int64; expected floating-point numbers"),
+    (_float_demos, r"wipe_demos has dtype float64; expected integer demo indices"),
+    (_matrix_demos, r"wipe_demos has shape \(2, 35\); expected a vector of demo indices"),
+    (_negative_demo, r"sweep_demos holds -1; expected demo indices >= 0"),
+    (_unknown_array, r"holds an array 'sweep_prior'; expected only <task>_priors, <task>_means"),
+    (_nan_covariance, r"sweep holds non-finite values: sweep_covariances\[2, 1, 3, 3\] is nan; expected finite"),
+    (_ill_conditioned, r"wipe_covariances\[0, 4\] has condition number 1e\+14; expected one below 1e\+12"),
+])
+def test_an_array_of_another_dtype_shape_or_name_is_refused_naming_it(tmp_path, corrupt, message):
+    arrays = shipped_arrays()
+    corrupt(arrays)
+    path = tmp_path / "bad.npz"
+    np.savez(path, **arrays)
+    with pytest.raises(ValueError, match=message) as error:
+        load_tp_gmms(path)
+    assert str(error.value).startswith(f"TP-GMM file {path}")
+
+
 @pytest.mark.parametrize("corrupt, message", [
     (_negative_prior, r"sweep_priors are \[-.*\]; expected positive weights summing to 1"),
     (_unnormalised, r"wipe_priors are .*; expected positive weights summing to 1"),
