@@ -37,6 +37,11 @@ def installed(tmp_path_factory) -> Path:
     (wheel,) = (tmp / "dist").glob("icub_drake-*.whl")
     names = set(zipfile.ZipFile(wheel).namelist())
     assert {f"icub_drake/{f}" for f in SHIPPED} <= names, sorted(n for n in names if "/models/" in n)
+    # The licence and its notice on the iCub model, as the checkout has them, and named in the metadata.
+    (info,) = {n.split("/")[0] for n in names if n.split("/")[0].endswith(".dist-info")}
+    assert zipfile.ZipFile(wheel).read(f"{info}/licenses/LICENSE") == (REPO_ROOT / "LICENSE").read_bytes()
+    metadata = zipfile.ZipFile(wheel).read(f"{info}/METADATA").decode()
+    assert "License-Expression: BSD-3-Clause" in metadata and "License-File: LICENSE" in metadata
     subprocess.run([sys.executable, "-m", "pip", "install", str(wheel), "--no-deps", "--quiet",
                     "--target", str(tmp / "site")], check=True, timeout=600)
     return tmp / "site"
