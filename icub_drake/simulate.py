@@ -24,7 +24,9 @@ import datetime
 import json
 import math
 import platform
+import sys
 import time
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -167,11 +169,7 @@ def simulate_episode(scenario: Scenario, spec: DirtSpec, estimator, uses_dirt: b
         raise ValueError(f"passes = {passes!r}; expected a whole number of at least 1 and at most {MAX_PASSES}, "
                          f"or 'auto'")
     out = None if out is None else Path(out)
-    meshcat = None
-    if replay and out is not None:
-        from pydrake.geometry import Meshcat
-
-        meshcat = Meshcat()
+    meshcat = _replay_meshcat() if replay and out is not None else None
     from icub_drake.robot.pass_plan import PassTiming
 
     episode = build_episode(scenario, spec, estimator, models, uses_dirt=uses_dirt, overview=video and out is not None,
@@ -202,14 +200,37 @@ def simulate_episode(scenario: Scenario, spec: DirtSpec, estimator, uses_dirt: b
     return metrics
 
 
+def _replay_meshcat():
+    """The Meshcat the replay is recorded into. Drake's MeshcatVisualizer records its animation into a
+    Meshcat and `Meshcat.StaticHtml` writes the self-contained replay from it; Drake has no Meshcat without
+    its server, so one starts (on localhost), but its "listening for connections" line is held back: the
+    replay is the product, and nothing waits for a browser to connect."""
+    import logging
+
+    from pydrake.geometry import Meshcat
+
+    log = logging.getLogger("drake")
+    level = log.level
+    log.setLevel(logging.WARNING)
+    try:
+        return Meshcat()
+    finally:
+        log.setLevel(level)
+
+
 def _run_passes(episode: Episode, simulator, scenario: Scenario, passes: int, auto: bool, clip, images: list,
                 keep_images: bool, looks: list | None, progress: bool) -> tuple[list, str]:
     """Run up to `passes` passes (fewer when a look sees a clean table with `auto`); returns the pass records
     and the status: complete, interrupted or diverged (any other error propagates). Appends each look's
-    (image, overlay) to `images` when `keep_images`, and each look's image to `looks` when given."""
+    (image, overlay) to `images` when `keep_images`, and each look's image to `looks` when given. A warning
+    raised meanwhile (the trajectory source's frames clipped into reach, say) is one line of its own on
+    stderr, "pass k: ...", above the progress bar rather than a Python warning with its source line in it."""
     context = simulator.get_mutable_context()
     records, status = [], "complete"
     bar = _progress(passes * episode.timing.period, progress)
+
+    def notice(message, *_, **__):  # warnings.showwarning's place while the passes run
+        bar.write(f"pass {len(records) + 1}: {message}", file=sys.stderr)
 
     def on_sample(t):
         bar.update(t - bar.n)
@@ -223,13 +244,15 @@ def _run_passes(episode: Episode, simulator, scenario: Scenario, passes: int, au
             looks.append(images[-1][0] if keep_images else eye_image(episode, ctx))
 
     try:
-        for k in range(passes):
-            records.append(run_pass(episode, simulator, k, on_sample=on_sample, on_look=on_look))
-            if records[-1]["skipped"]:
-                # Clean: with "auto" the episode ends here; otherwise the later passes rest too.
-                if not auto:
-                    records += [dict(records[-1]) for _ in range(k + 1, passes)]
-                break
+        with warnings.catch_warnings():
+            warnings.showwarning = notice
+            for k in range(passes):
+                records.append(run_pass(episode, simulator, k, on_sample=on_sample, on_look=on_look))
+                if records[-1]["skipped"]:
+                    # Clean: with "auto" the episode ends here; otherwise the later passes rest too.
+                    if not auto:
+                        records += [dict(records[-1]) for _ in range(k + 1, passes)]
+                    break
     except KeyboardInterrupt:
         status = "interrupted"
     except SimulationDiverged as exc:
@@ -262,6 +285,9 @@ def _metrics(episode: Episode, records: list, status: str, sim_time: float, wall
         "final": final,
         "headline": {key: final.get(key)},
         "passes_used": sum(not r.get("skipped", False) for r in records),
+        # The passes (1-based) whose frames or path left the arm's reach and were moved into it (each pass's
+        # path_clipped); each also gave a "pass k: ..." line on stderr as it was planned.
+        "passes_clipped": [k + 1 for k, r in enumerate(records) if r.get("path_clipped")],
         "status": status,
         "sim_time_s": round(sim_time, 4),
         "wall_time_s": round(wall, 3),

@@ -74,6 +74,37 @@ def test_a_short_wipe_episode_removes_ink_and_writes_a_complete_run(tmp_path, sc
     assert at_start > 5 and at_end < 0.7 * at_start, (at_start, at_end)  # the replay's ink patches fade
 
 
+def test_frames_out_of_reach_are_a_line_of_their_own_and_a_field_of_the_metrics(scenario, models, capsys):
+    import warnings
+
+    class FarOff:
+        """Frames beyond the arm's reach (x −0.40 m, the table's far side): the trajectory source clips them."""
+
+        def __call__(self, rgb, dirt=None):
+            return "wipe", np.array([[-0.40, 0.05, 0.0], [-0.38, 0.10, 0.5], [-0.36, 0.15, 1.0]])
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        metrics = simulate_episode(scenario, small_scribble(), FarOff(), False, models, passes=1, timing=SHORT,
+                                   progress=True)
+    assert not [w for w in caught if issubclass(w.category, RuntimeWarning)], [str(w.message) for w in caught]
+    lines = [line for line in capsys.readouterr().err.splitlines() if "clipped to it" in line]
+    assert len(lines) == 1 and lines[0].startswith("pass 1: predicted frames [[-0.4, 0.05], "), lines
+    assert metrics["passes_clipped"] == [1] and metrics["passes"][0]["path_clipped"]
+
+
+def test_the_replays_meshcat_does_not_announce_a_server_nobody_waits_for(caplog):
+    import logging
+
+    from icub_drake.simulate import _replay_meshcat
+
+    with caplog.at_level(logging.INFO, logger="drake"):
+        meshcat = _replay_meshcat()
+        restored = logging.getLogger("drake").level == logging.INFO  # what the episode's Drake then logs at
+    assert meshcat.port() > 0 and not [r for r in caplog.records if "listening" in r.getMessage()], caplog.text
+    assert restored
+
+
 def test_interrupting_an_episode_leaves_a_valid_partial_run(tmp_path, scenario, models):
     class Interrupt:
         """Raises KeyboardInterrupt (as Ctrl-C does) on the second look, i.e. after pass 1."""
