@@ -295,16 +295,32 @@ def _previous_campaign(out: Path, settings: dict) -> dict | None:
     return previous
 
 
-def _finished(csv_path: Path, cols: tuple[str, ...], retry_failed: bool) -> set[tuple[str, str, int]]:
+def _finished(csv_path: Path, cols: tuple[str, ...], retry_failed: bool) -> tuple[set[tuple[str, str, int]], int]:
     """(task, condition, seed) of the episodes already in the CSV, after dropping a partial last line and,
-    with `retry_failed`, the failed rows (rewritten without them)."""
+    with `retry_failed`, the failed rows (rewritten without them); and the rows found before that rewrite."""
     if results.repair(csv_path):
         warnings.warn(f"{csv_path}: dropped a partial last line (a write cut short); that episode runs again")
     rows = results.read_episodes(csv_path, cols)
+    found = len(rows)
     if retry_failed and any(r["status"] == "failed" for r in rows):
         rows = [r for r in rows if r["status"] != "failed"]
         results.rewrite(csv_path, rows, cols)
-    return {results.key(r) for r in rows}
+    return {results.key(r) for r in rows}, found
+
+
+def _close_killed_runs(runs: list[dict], rows: int) -> list[dict]:
+    """`runs` (campaign.json's) with each entry that never recorded its end closed: its process was killed
+    outright (SIGKILL, a power cut), which no handler sees. Marked interrupted and killed, ``finished`` null
+    (unknown); ``ran`` is what episodes.csv tells, the rows it added (from its ``episodes_before`` to the
+    next run's, or to the `rows` found now), None for an entry from before runs recorded it."""
+    closed = [dict(run) for run in runs]
+    for k, run in enumerate(closed):
+        if "finished" in run:
+            continue
+        after = closed[k + 1].get("episodes_before") if k + 1 < len(closed) else rows
+        ran = after - run["episodes_before"] if after is not None and "episodes_before" in run else None
+        run |= {"ran": ran, "interrupted": True, "killed": True, "finished": None}
+    return closed
 
 
 def run_campaign(config: CampaignConfig, out, *, command: str = "", progress: bool = True,
@@ -328,7 +344,7 @@ def run_campaign(config: CampaignConfig, out, *, command: str = "", progress: bo
     settings = campaign_settings(config, scenario.table.xyz[2], scenario_yaml)
     previous = _previous_campaign(out, settings)
     cols = results.columns(column_passes(config.passes))
-    done = _finished(csv_path, cols, config.retry_failed)
+    done, found = _finished(csv_path, cols, config.retry_failed)
     planned = plan_jobs(config, settings)
     jobs = [j for j in planned if j.key not in done]
     result = CampaignResult(planned=len(planned), skipped=len(planned) - len(jobs))
@@ -338,9 +354,9 @@ def run_campaign(config: CampaignConfig, out, *, command: str = "", progress: bo
               "updated": _now()}
     # Each run keeps its own machine and commit: a resumed campaign may be finished elsewhere, and a sweep's
     # episodes do not repeat exactly on another CPU (README, "One sweep episode is one draw").
-    runs = [*(previous or {}).get("runs", []), {"date": _now(), "command": command, "planned": result.planned,
-                                                "skipped": result.skipped, "machine": record["machine"],
-                                                "source": record["source"]}]
+    runs = [*_close_killed_runs((previous or {}).get("runs", []), found),
+            {"date": _now(), "command": command, "planned": result.planned, "skipped": result.skipped,
+             "episodes_before": len(done), "machine": record["machine"], "source": record["source"]}]
     write_atomic(json_path, json.dumps({"format": FORMAT, **record, "runs": runs}, indent=1))
     write_atomic(out / "scenario.yaml", scenario_yaml)
 

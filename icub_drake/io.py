@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import glob
 import hashlib
 import os
 import tempfile
@@ -25,6 +26,17 @@ def write_atomic(path: str | Path, data: bytes | str) -> Path:
         Path(tmp).unlink(missing_ok=True)
         raise
     return path
+
+
+def remove_stale_temporaries(path: str | Path) -> list[Path]:
+    """Remove the temporaries `write_atomic` left beside `path` when a process writing it was killed outright
+    (SIGKILL, a power cut: its clean-up never ran); returns them. For the owner of `path`, before it writes
+    again: a temporary of a write in progress elsewhere would go too."""
+    path = Path(path)
+    stale = sorted(path.parent.glob(f".{glob.escape(path.name)}.*.tmp"))
+    for tmp in stale:
+        tmp.unlink(missing_ok=True)
+    return stale
 
 
 def write_png(path: str | Path, rgb) -> Path:

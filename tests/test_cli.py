@@ -111,6 +111,23 @@ def test_simulate_refuses_an_out_that_is_a_file_or_holds_an_earlier_run(tmp_path
     assert json.loads((run / "metrics.json").read_text())["passes_requested"] == 1
 
 
+def test_simulate_names_a_run_killed_before_its_metrics_an_unfinished_one(tmp_path, capsys):
+    from icub_drake.commands.simulate import check_out
+
+    run = tmp_path / "run"  # what a SIGKILL between scenario.yaml and metrics.json leaves
+    run.mkdir()
+    left = {"scenario.yaml": "name: default\n", "dirt.json": "{}", ".pass_1.png.k1ll3d.tmp": "half a png"}
+    for name, text in left.items():
+        _write(run / name, text)
+    args = ["simulate", "--task", "wipe", "--frames", "truth", "--passes", "1", "--no-video", "--no-replay"]
+    assert main([*args, "--out", str(run)]) == 2
+    assert ("holds an unfinished run (scenario.yaml, ... but no metrics.json: it was killed while writing); give "
+            "--overwrite to replace it") in capsys.readouterr().err
+    assert all((run / name).read_text() == text for name, text in left.items())
+    # --overwrite removes all of it when the new run is written, the hidden temporary too.
+    assert sorted(p.name for p in check_out(run, overwrite=True)) == sorted(left)
+
+
 @pytest.mark.parametrize("extra, message", [
     (["--device", "tpu"], "--device tpu: expected auto, cpu, mps, cuda or cuda:N"),
     (["--threads", "0"], "--threads 0: expected at least 1"),

@@ -44,16 +44,21 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def check_out(out: Path, overwrite: bool) -> list[Path]:
     """Refuse an --out that is a file, or a folder holding an earlier run's files unless `overwrite`;
-    returns those files (only those), which `simulate_episode` removes just before it writes the new run."""
+    returns those files (only those, with the hidden temporaries of a run killed while it wrote them), which
+    `simulate_episode` removes just before it writes the new run."""
     from icub_drake.simulate import RUN_FILES
 
     if out.exists() and not out.is_dir():
         raise ValueError(f"--out {out} is a file; expected a run folder")
     earlier = [path for pattern in RUN_FILES for path in sorted(out.glob(pattern))]
     if earlier and not overwrite:
+        # metrics.json is written last, also by a run stopped with Ctrl-C: without it the run was killed outright.
+        if not (out / "metrics.json").is_file():
+            raise ValueError(f"--out {out} holds an unfinished run ({earlier[0].name}, ... but no metrics.json: it "
+                             f"was killed while writing); give --overwrite to replace it, or another --out")
         raise ValueError(f"--out {out} holds an earlier run ({earlier[0].name}, ...); give --overwrite to replace it, "
                          f"or another --out")
-    return earlier
+    return earlier + [path for pattern in RUN_FILES for path in sorted(out.glob(f".{pattern}.*.tmp"))]
 
 
 def run(args) -> int:

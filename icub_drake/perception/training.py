@@ -1,7 +1,7 @@
 """Training loop for both architectures: seeded, resumable, with a validation curve (CSV + PNG).
 
 `train` fits on one split (default "fit", the paper's 500) and validates on another ("val", 200) after
-every epoch. After every epoch it writes, atomically, beside the checkpoint path ``out``:
+every epoch. After every epoch it writes, atomically (first removing the temporaries a killed run left), beside the checkpoint path ``out``:
 ``<stem>.resume.pt`` (model, optimiser, scheduler, curve; a `weights_only` torch file), ``<stem>.curve.csv``
 and ``<stem>.curve.png``; at the end ``out`` itself (`checkpoint.save_checkpoint`). Re-running with the
 same arguments resumes from the resume file, and the result equals an uninterrupted run: every epoch
@@ -29,7 +29,7 @@ import torch
 import torch.nn.functional as F
 from tqdm import tqdm
 
-from icub_drake.io import write_atomic
+from icub_drake.io import remove_stale_temporaries, write_atomic
 from icub_drake.learning.metrics import frame_errors
 from icub_drake.signals import raise_if_interrupted
 
@@ -201,6 +201,8 @@ def train(data: FrameData, arch_name: str, out, *, epochs: int | None = None, se
                 "val_split": val_split, "n_train": int(len(tr)), "n_val": int(len(va)), "data": _fingerprint(data, tr, va),
                 "command": command}
     resume = sidecar(out, ".resume.pt")
+    for path in (out, resume, sidecar(out, ".curve.csv"), sidecar(out, ".curve.png")):
+        remove_stale_temporaries(path)  # of a run of it killed while writing: a resume never reads them
     if resume.exists():
         try:
             state = torch.load(resume, map_location=dev, weights_only=True)

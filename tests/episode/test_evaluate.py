@@ -368,6 +368,28 @@ def test_retry_failed_reruns_only_the_failed_episodes(tmp_path, tiny):
     assert [j.key for j in more.jobs] == [("wipe", "truth", 2)]
 
 
+def test_a_campaign_killed_outright_has_its_run_closed_by_the_next_one(tmp_path, tiny):
+    config = dataclasses.replace(tiny, conditions=("truth",), episodes=3)
+    rows = InstantExecutor(lambda job: results.row_from_metrics(job.task, job.condition, job.seed,
+                                                                fake_metrics("wipe", [0.9])))
+    run_campaign(config, tmp_path, progress=False, executor=rows)
+    # What a SIGKILL after the first episode leaves: its row and half the next, and a run that never ended.
+    info = json.loads((tmp_path / "campaign.json").read_text())
+    for key in ("ran", "interrupted", "finished"):
+        del info["runs"][0][key]
+    (tmp_path / "campaign.json").write_text(json.dumps(info))
+    lines = (tmp_path / "episodes.csv").read_text().split("\n")
+    (tmp_path / "episodes.csv").write_text("\n".join(lines[:2]) + "\n" + lines[2][:10])
+    with pytest.warns(UserWarning, match="dropped a partial last line"):
+        assert run_campaign(config, tmp_path, progress=False, executor=InstantExecutor(rows.make_row)).ran == 2
+    killed, resumed = json.loads((tmp_path / "campaign.json").read_text())["runs"]
+    assert killed | {"date": None, "machine": None, "source": None} == {
+        "date": None, "command": "", "planned": 3, "skipped": 0, "episodes_before": 0, "machine": None, "source": None,
+        "ran": 1, "interrupted": True, "killed": True, "finished": None}
+    assert (resumed["episodes_before"], resumed["ran"], resumed["interrupted"]) == (1, 2, False) and resumed["finished"]
+    assert "killed" not in resumed
+
+
 # --- the command line ------------------------------------------------------------------------------------
 
 def evaluate(tmp_path, *extra):

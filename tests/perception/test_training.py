@@ -42,6 +42,18 @@ def test_resume_file_of_another_run_is_refused(tiny_data, tmp_path):
         train(other, "default", out, epochs=2, seed=0, progress=False)
 
 
+def test_a_training_removes_the_temporaries_a_killed_run_of_it_left(tiny_data, tmp_path):
+    out = tmp_path / "k.safetensors"
+    train(tiny_data, "default", out, epochs=2, seed=0, progress=False, max_epochs_this_run=1)
+    # What a SIGKILL in the middle of write_atomic leaves: the hidden temporaries it never renamed.
+    stale = [".k.resume.pt.a1b2c3.tmp", ".k.curve.csv.d4e5f6.tmp", ".k.curve.png.0x0x0x.tmp", ".k.safetensors.zz99.tmp"]
+    others = [".other.resume.pt.a1b2c3.tmp", "k.notes.tmp"]  # not this run's: they stay
+    for name in stale + others:
+        (tmp_path / name).write_bytes(b"half written")
+    assert train(tiny_data, "default", out, epochs=2, seed=0, progress=False)["finished"]
+    assert sorted(p.name for p in tmp_path.iterdir() if p.name.endswith(".tmp")) == sorted(others)
+
+
 @pytest.mark.parametrize("content", [b"", b"not a torch file", b"PK\x03\x04" + b"\x00" * 100])
 def test_a_corrupt_resume_file_is_one_line_naming_it(tiny_data, tmp_path, content):
     out = tmp_path / "c.safetensors"
