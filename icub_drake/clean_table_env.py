@@ -20,6 +20,10 @@ head's pose as ``--appearance`` does, from the reset's seed (or, without one, fr
 generator); ``env.scenario`` is the episode's drawn scenario.
 
 A policy is any function image → action; `cnn_policy` wraps the shipped estimator as one.
+
+Registered with gymnasium on ``import icub_drake``: ``gymnasium.make("icub_drake/CleanTable-v0", task="wipe")``
+(a `TimeLimit` of the default 3 passes; with ``max_passes=N`` give ``max_episode_steps=N`` too). Learners that
+take no `Dict` action (Stable-Baselines3) act through `FlatAction`, one `Box` in [-1, 1]^10.
 """
 
 from __future__ import annotations
@@ -30,7 +34,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from icub_drake.tasks import CLEANED_KEY, TASKS
+from icub_drake.tasks import CLEANED_KEY, PAPER_PASSES, TASKS
 from icub_drake.systems.tp_gmr_trajectory_source import REACH
 
 
@@ -45,7 +49,7 @@ class CleanTableEnv(gym.Env):
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 1}
 
-    def __init__(self, task: str = "any", *, max_passes: int = 3, scenario="default", tpgmm=None, timing=None,
+    def __init__(self, task: str = "any", *, max_passes: int = PAPER_PASSES, scenario="default", tpgmm=None, timing=None,
                  render_mode: str | None = None, appearance: str = "plain"):
         from icub_drake.appearance import appearance_families
         from icub_drake.clean_table import CleanTableCheck
@@ -156,6 +160,36 @@ class CleanTableEnv(gym.Env):
         self._episode = self._simulator = None
 
 
+class FlatAction(gym.ActionWrapper):
+    """`CleanTableEnv` acting on one flat `Box` action in [-1, 1]^10 (float32), for learners that take no `Dict`
+    (Stable-Baselines3): ``a[0]`` the task (< 0 wipe, >= 0 sweep), ``a[1:]`` the three frames (x, y, θ) row by
+    row, each mapped linearly from [-1, 1] to the env's frame bounds (x and y of `REACH`, θ in [-π, π]).
+
+        env = FlatAction(gymnasium.make("icub_drake/CleanTable-v0", task="wipe"))
+    """
+
+    def __init__(self, env: gym.Env):
+        super().__init__(env)
+        frames = env.action_space["frames"]
+        self._low, self._high = frames.low.ravel(), frames.high.ravel()
+        self.action_space = spaces.Box(-1.0, 1.0, (1 + self._low.size,), np.float32)
+
+    def action(self, action) -> dict:
+        """The flat action (10,) as the env's ``{"task", "frames" (3, 3)}``."""
+        a = np.asarray(action, dtype=float)
+        if a.shape != self.action_space.shape or not np.all(np.isfinite(a)):
+            raise ValueError(f"action has shape {a.shape} or non-finite values; expected {self.action_space.shape[0]} "
+                             f"finite numbers in [-1, 1] (the task, then x, y, θ of each frame)")
+        frames = self._low + (a[1:] + 1.0) / 2.0 * (self._high - self._low)
+        return {"task": int(a[0] >= 0.0), "frames": frames.reshape(3, 3)}
+
+    def flat(self, action: dict) -> np.ndarray:
+        """The env's action (a policy's, such as `cnn_policy`'s) as the flat one (10,) that `action` maps back."""
+        task, frames = _task_frames(action)
+        scaled = 2.0 * (frames.ravel() - self._low) / (self._high - self._low) - 1.0
+        return np.r_[0.5 if task == "sweep" else -0.5, scaled].astype(np.float32)
+
+
 def _task_frames(action) -> tuple[str, np.ndarray]:
     """The action as the FrameEstimator's (task, frames (3, 3)); refuses what is not an action."""
     if not isinstance(action, dict) or set(action) != {"task", "frames"}:
@@ -175,9 +209,10 @@ def cnn_policy(checkpoint=None, env=None):
     the observation alone, it reads each look's task by itself (as the paper does); `run_episode` and the
     CLI read the task under all of an episode's looks (`icub_drake.estimators.EpisodeTask`).
 
-    env: the `CleanTableEnv` the policy acts in; the network then reads each image carried to the default
-    head pose and table height from those of the env's present scene (`CanonicalView`), as an episode's
-    estimator does. Without it the image is read as it is: right for the default head and table only."""
+    env: the `CleanTableEnv` the policy acts in, or a wrapper of it (as `gymnasium.make` gives); the network
+    then reads each image carried to the default head pose and table height from those of the env's present
+    scene (`CanonicalView`), as an episode's estimator does. Without it the image is read as it is: right for
+    the default head and table only."""
     from icub_drake.perception.canonical_view import CanonicalView
     from icub_drake.perception.estimator import load_estimator
     from icub_drake.simulate import DEFAULT_CHECKPOINT
@@ -187,8 +222,9 @@ def cnn_policy(checkpoint=None, env=None):
 
     def policy(image: np.ndarray) -> dict:
         if env is not None:
-            if seen[0] is not env.scenario:
-                seen[:] = env.scenario, CanonicalView.of(env.scenario)
+            scene = env.unwrapped.scenario  # gymnasium's wrappers forward no attribute
+            if seen[0] is not scene:
+                seen[:] = scene, CanonicalView.of(scene)
             image = seen[1](image)
         task, frames = estimator(image)
         return {"task": TASKS.index(task), "frames": np.asarray(frames, dtype=np.float64)}

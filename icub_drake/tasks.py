@@ -7,3 +7,4 @@ CLEANED_KEY = {"wipe": "ink_removed_fraction", "sweep": "lentils_in_bin_fraction
 # The most passes an episode makes, and the limit of "auto" (look again until clean): the paper makes 3; each
 # pass is 12 s of simulated time, so a larger count plans minutes of simulation that cannot clean more.
 MAX_PASSES = 6
+PAPER_PASSES = 3  # the paper's: the gymnasium environment's pass limit, and its registered TimeLimit
