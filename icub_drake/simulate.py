@@ -24,7 +24,9 @@ import datetime
 import json
 import math
 import platform
+import sys
 import time
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -37,12 +39,12 @@ from icub_drake.episode import NOT_FINITE, Episode, build_episode, eye_image, ru
 from icub_drake.io import write_atomic, write_png
 from icub_drake.station import VIDEO_VIEWS
 from icub_drake.systems.press_feedforward import SimulationDiverged
-from icub_drake.tasks import CLEANED_KEY
+from icub_drake.tasks import CLEANED_KEY, MAX_PASSES
 
 VIDEO_FPS = 10.0
 # What `_write_run` writes into a run folder: a reused folder is emptied of these, never mixed with a new run.
 RUN_FILES = ("metrics.json", "scenario.yaml", "dirt.json", "episode.mp4", "replay.html", "look_*.png", "pass_*.png")
-MAX_AUTO_PASSES = 6  # passes="auto" looks again until the table is clean or this many passes were made
+MAX_AUTO_PASSES = MAX_PASSES  # passes="auto" looks again until the table is clean or this many passes were made
 
 
 def load_models(path=DEFAULT_TPGMM) -> dict:
@@ -153,7 +155,7 @@ def simulate_episode(scenario: Scenario, spec: DirtSpec, estimator, uses_dirt: b
                      replace=(), looks: list | None = None, rest_lentils: bool = True) -> dict:
     """Simulate the dirt `spec`; write the run folder `out` (if given); return the metrics.
 
-    passes: a number, or "auto": look again after each pass until the eye sees a clean table or
+    passes: a number in [1, MAX_PASSES], or "auto": look again after each pass until the eye sees a clean table or
     `max_passes` passes were made. With a number, a look that sees a clean table skips its pass and the
     ones after it (recorded with ``skipped``: the arm rests and nothing moves); `skip_clean` False looks
     and cleans every pass whatever the image shows (the blind baseline). ``passes_used`` in the metrics
@@ -168,14 +170,11 @@ def simulate_episode(scenario: Scenario, spec: DirtSpec, estimator, uses_dirt: b
         if not skip_clean:
             raise ValueError("passes = 'auto' stops when a look sees a clean table; it needs skip_clean=True")
         passes = max_passes
-    if isinstance(passes, bool) or not isinstance(passes, (int, np.integer)) or passes < 1:
-        raise ValueError(f"passes = {passes!r}; expected a whole number of at least 1 or 'auto'")
+    if isinstance(passes, bool) or not isinstance(passes, (int, np.integer)) or not 1 <= passes <= MAX_PASSES:
+        raise ValueError(f"passes = {passes!r}; expected a whole number of at least 1 and at most {MAX_PASSES}, "
+                         f"or 'auto'")
     out = None if out is None else Path(out)
-    meshcat = None
-    if replay and out is not None:
-        from pydrake.geometry import Meshcat
-
-        meshcat = Meshcat()
+    meshcat = _replay_meshcat() if replay and out is not None else None
     from icub_drake.robot.pass_plan import PassTiming
 
     episode = build_episode(scenario, spec, estimator, models, uses_dirt=uses_dirt, overview=video and out is not None,
@@ -206,14 +205,37 @@ def simulate_episode(scenario: Scenario, spec: DirtSpec, estimator, uses_dirt: b
     return metrics
 
 
+def _replay_meshcat():
+    """The Meshcat the replay is recorded into. Drake's MeshcatVisualizer records its animation into a
+    Meshcat and `Meshcat.StaticHtml` writes the self-contained replay from it; Drake has no Meshcat without
+    its server, so one starts (on localhost), but its "listening for connections" line is held back: the
+    replay is the product, and nothing waits for a browser to connect."""
+    import logging
+
+    from pydrake.geometry import Meshcat
+
+    log = logging.getLogger("drake")
+    level = log.level
+    log.setLevel(logging.WARNING)
+    try:
+        return Meshcat()
+    finally:
+        log.setLevel(level)
+
+
 def _run_passes(episode: Episode, simulator, scenario: Scenario, passes: int, auto: bool, clip, images: list,
                 keep_images: bool, looks: list | None, progress: bool) -> tuple[list, str]:
     """Run up to `passes` passes (fewer when a look sees a clean table with `auto`); returns the pass records
     and the status: complete, interrupted or diverged (any other error propagates). Appends each look's
-    (image, overlay) to `images` when `keep_images`, and each look's image to `looks` when given."""
+    (image, overlay) to `images` when `keep_images`, and each look's image to `looks` when given. A warning
+    raised meanwhile (the trajectory source's frames clipped into reach, say) is one line of its own on
+    stderr, "pass k: ...", above the progress bar rather than a Python warning with its source line in it."""
     context = simulator.get_mutable_context()
     records, status = [], "complete"
     bar = _progress(passes * episode.timing.period, progress)
+
+    def notice(message, *_, **__):  # warnings.showwarning's place while the passes run
+        bar.write(f"pass {len(records) + 1}: {message}", file=sys.stderr)
 
     def on_sample(t):
         bar.update(t - bar.n)
@@ -227,13 +249,15 @@ def _run_passes(episode: Episode, simulator, scenario: Scenario, passes: int, au
             looks.append(images[-1][0] if keep_images else eye_image(episode, ctx))
 
     try:
-        for k in range(passes):
-            records.append(run_pass(episode, simulator, k, on_sample=on_sample, on_look=on_look))
-            if records[-1]["skipped"]:
-                # Clean: with "auto" the episode ends here; otherwise the later passes rest too.
-                if not auto:
-                    records += [dict(records[-1]) for _ in range(k + 1, passes)]
-                break
+        with warnings.catch_warnings():
+            warnings.showwarning = notice
+            for k in range(passes):
+                records.append(run_pass(episode, simulator, k, on_sample=on_sample, on_look=on_look))
+                if records[-1]["skipped"]:
+                    # Clean: with "auto" the episode ends here; otherwise the later passes rest too.
+                    if not auto:
+                        records += [dict(records[-1]) for _ in range(k + 1, passes)]
+                    break
     except KeyboardInterrupt:
         status = "interrupted"
     except SimulationDiverged as exc:
@@ -266,6 +290,9 @@ def _metrics(episode: Episode, records: list, status: str, sim_time: float, wall
         "final": final,
         "headline": {key: final.get(key)},
         "passes_used": sum(not r.get("skipped", False) for r in records),
+        # The passes (1-based) whose frames or path left the arm's reach and were moved into it (each pass's
+        # path_clipped); each also gave a "pass k: ..." line on stderr as it was planned.
+        "passes_clipped": [k + 1 for k, r in enumerate(records) if r.get("path_clipped")],
         "status": status,
         "sim_time_s": round(sim_time, 4),
         "wall_time_s": round(wall, 3),

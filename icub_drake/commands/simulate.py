@@ -7,6 +7,8 @@ import sys
 from pathlib import Path
 
 from icub_drake.appearance import FAMILIES_HELP
+from icub_drake.campaign.seeds import seed_arg
+from icub_drake.tasks import MAX_PASSES
 
 DIVERGED = 3  # exit status: the episode ran, and its physics diverged (a defect to report, not a result)
 
@@ -14,10 +16,10 @@ DIVERGED = 3  # exit status: the episode ran, and its physics diverged (a defect
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--task", choices=("wipe", "sweep"), required=True, help="the task the table is dirtied for")
     parser.add_argument("--dirt", help="dirt spec JSON (default: sampled from --seed)")
-    parser.add_argument("--seed", type=int, default=0, help="seeds the dirt and the ground-truth teacher (default 0)")
+    parser.add_argument("--seed", type=seed_arg, default=0, help="seeds the dirt and the ground-truth teacher (default 0)")
     parser.add_argument("--passes", type=passes_arg, default=3, metavar="N|auto",
-                        help="passes to make (default 3, the paper's); auto: look again after each pass until the "
-                             "table looks clean, at most 6")
+                        help=f"passes to make, 1 to {MAX_PASSES} (default 3, the paper's); auto: look again after each "
+                             f"pass until the table looks clean, at most {MAX_PASSES}")
     parser.add_argument("--frames", choices=("cnn", "truth"), default="cnn",
                         help="cnn (default): the estimator of --ckpt; truth: the frames the teacher would choose")
     parser.add_argument("--ckpt", "--checkpoint", dest="checkpoint",
@@ -42,16 +44,21 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def check_out(out: Path, overwrite: bool) -> list[Path]:
     """Refuse an --out that is a file, or a folder holding an earlier run's files unless `overwrite`;
-    returns those files (only those), which `simulate_episode` removes just before it writes the new run."""
+    returns those files (only those, with the hidden temporaries of a run killed while it wrote them), which
+    `simulate_episode` removes just before it writes the new run."""
     from icub_drake.simulate import RUN_FILES
 
     if out.exists() and not out.is_dir():
         raise ValueError(f"--out {out} is a file; expected a run folder")
     earlier = [path for pattern in RUN_FILES for path in sorted(out.glob(pattern))]
     if earlier and not overwrite:
+        # metrics.json is written last, also by a run stopped with Ctrl-C: without it the run was killed outright.
+        if not (out / "metrics.json").is_file():
+            raise ValueError(f"--out {out} holds an unfinished run ({earlier[0].name}, ... but no metrics.json: it "
+                             f"was killed while writing); give --overwrite to replace it, or another --out")
         raise ValueError(f"--out {out} holds an earlier run ({earlier[0].name}, ...); give --overwrite to replace it, "
                          f"or another --out")
-    return earlier
+    return earlier + [path for pattern in RUN_FILES for path in sorted(out.glob(f".{pattern}.*.tmp"))]
 
 
 def run(args) -> int:
@@ -79,15 +86,16 @@ def run(args) -> int:
 
 
 def passes_arg(text: str):
-    """--passes: a whole number ≥ 1 or 'auto'."""
+    """--passes: a whole number in [1, MAX_PASSES] or 'auto'."""
     if text == "auto":
         return text
     try:
         value = int(text)
     except ValueError:
         value = 0
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected a whole number of at least 1 or 'auto', got {text!r}")
+    if not 1 <= value <= MAX_PASSES:
+        raise argparse.ArgumentTypeError(f"expected a whole number of at least 1 or 'auto', and at most {MAX_PASSES} "
+                                         f"passes (12 s of simulated time each), got {text!r}")
     return value
 
 

@@ -368,6 +368,28 @@ def test_retry_failed_reruns_only_the_failed_episodes(tmp_path, tiny):
     assert [j.key for j in more.jobs] == [("wipe", "truth", 2)]
 
 
+def test_a_campaign_killed_outright_has_its_run_closed_by_the_next_one(tmp_path, tiny):
+    config = dataclasses.replace(tiny, conditions=("truth",), episodes=3)
+    rows = InstantExecutor(lambda job: results.row_from_metrics(job.task, job.condition, job.seed,
+                                                                fake_metrics("wipe", [0.9])))
+    run_campaign(config, tmp_path, progress=False, executor=rows)
+    # What a SIGKILL after the first episode leaves: its row and half the next, and a run that never ended.
+    info = json.loads((tmp_path / "campaign.json").read_text())
+    for key in ("ran", "interrupted", "finished"):
+        del info["runs"][0][key]
+    (tmp_path / "campaign.json").write_text(json.dumps(info))
+    lines = (tmp_path / "episodes.csv").read_text().split("\n")
+    (tmp_path / "episodes.csv").write_text("\n".join(lines[:2]) + "\n" + lines[2][:10])
+    with pytest.warns(UserWarning, match="dropped a partial last line"):
+        assert run_campaign(config, tmp_path, progress=False, executor=InstantExecutor(rows.make_row)).ran == 2
+    killed, resumed = json.loads((tmp_path / "campaign.json").read_text())["runs"]
+    assert killed | {"date": None, "machine": None, "source": None} == {
+        "date": None, "command": "", "planned": 3, "skipped": 0, "episodes_before": 0, "machine": None, "source": None,
+        "ran": 1, "interrupted": True, "killed": True, "finished": None}
+    assert (resumed["episodes_before"], resumed["ran"], resumed["interrupted"]) == (1, 2, False) and resumed["finished"]
+    assert "killed" not in resumed
+
+
 # --- the command line ------------------------------------------------------------------------------------
 
 def evaluate(tmp_path, *extra):
@@ -387,6 +409,18 @@ def test_bad_arguments_are_one_clean_line(tmp_path, capsys, extra, message):
     err = capsys.readouterr().err
     assert err.startswith("icub-drake evaluate: error:") and message in err and err.count("\n") == 1
     assert not (tmp_path / "c").exists()
+
+
+def test_a_config_beyond_the_pass_or_seed_limits_is_refused_before_any_episode(tmp_path):
+    from icub_drake.evaluate import CampaignError
+
+    base = CampaignConfig(tasks=("wipe",), episodes=2, conditions=("truth",))
+    for config, message in [(dataclasses.replace(base, passes=7), r"--passes 7; expected at most 6"),
+                            (dataclasses.replace(base, seed_start=2**32 - 1), r"--seed-start 4294967295 with --episodes "
+                                                                               r"2 runs seeds up to 4294967296")]:
+        with pytest.raises(CampaignError, match=message):
+            run_campaign(config, tmp_path / "c", progress=False)
+        assert not (tmp_path / "c").exists()
 
 
 def test_an_out_that_is_a_file_is_refused(tmp_path, capsys):
