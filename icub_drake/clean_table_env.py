@@ -53,7 +53,7 @@ class CleanTableEnv(gym.Env):
                  render_mode: str | None = None, appearance: str = "plain"):
         from icub_drake.appearance import appearance_families
         from icub_drake.clean_table import CleanTableCheck
-        from icub_drake.config import load_scenario
+        from icub_drake.config import load_scenario, require_one_arm
         from icub_drake.robot.pass_plan import PassTiming
         from icub_drake.simulate import DEFAULT_TPGMM, load_models
 
@@ -67,6 +67,7 @@ class CleanTableEnv(gym.Env):
         self._families = appearance_families(appearance)
         self.appearance = appearance
         self._base = self.scenario = load_scenario(scenario)
+        require_one_arm(self.scenario, "CleanTableEnv")  # its action is one arm's task and frames
         self._models = load_models(DEFAULT_TPGMM if tpgmm is None else tpgmm)
         self._timing = PassTiming() if timing is None else timing
         # A drawn scene gets its own clean check at each reset.

@@ -176,14 +176,15 @@ def test_the_flat_env_passes_stable_baselines3s_env_checker(flat_env):
 
 
 @pytest.mark.slow
-def test_ppo_trains_on_the_flat_env_for_two_hundred_passes(flat_env):
+def test_ppo_trains_on_the_flat_env_for_a_hundred_passes(flat_env):
     import torch
     from stable_baselines3 import PPO
 
-    model = PPO("CnnPolicy", flat_env, n_steps=100, batch_size=50, n_epochs=2, seed=0, device="cpu")
+    # Each step is a simulated pass (~5 s of wall time here): a hundred keep the slow suite within CI's time.
+    model = PPO("CnnPolicy", flat_env, n_steps=50, batch_size=25, n_epochs=2, seed=0, device="cpu")
     before = [p.detach().clone() for p in model.policy.parameters()]
-    model.learn(total_timesteps=200)
-    assert model.num_timesteps >= 200
+    model.learn(total_timesteps=100)
+    assert model.num_timesteps >= 100
     assert any(not torch.equal(a, b) for a, b in zip(before, model.policy.parameters()))  # it updated
     image, _ = flat_env.reset(seed=9)
     action, _ = model.predict(image, deterministic=True)

@@ -144,3 +144,15 @@ def test_simulate_runs_a_whole_table_episode_from_the_command_line(tmp_path, cap
     spec = json.loads((out / "dirt.json").read_text())
     ys = [p[1] for stroke in spec["scribble"]["strokes"] for p in stroke]
     assert min(ys) < 0 < max(ys)  # seed 4 draws dirt on both sides of the whole table
+
+
+def test_what_serves_the_right_arm_only_says_so():
+    from icub_drake.clean_table_env import CleanTableEnv
+    from icub_drake.config import ScenarioError
+
+    with pytest.raises(ScenarioError, match=r"CleanTableEnv serves the right arm only; scenario 'both_arms' works arms"):
+        CleanTableEnv(task="wipe", scenario="both_arms")
+    import icub_drake
+
+    with pytest.raises(ValueError, match=r"frames is one callable; scenario 'both_arms' works arms \['right', 'left'\]"):
+        icub_drake.run_episode("wipe", frames=lambda rgb: ("wipe", FRAMES), scenario="both_arms", video=False, replay=False)
