@@ -28,7 +28,7 @@ from icub_drake.systems.frame_estimator import NOTHING, FrameEstimator, unpack_t
 from icub_drake.systems.meshcat_ink_visualizer import MeshcatInkVisualizer
 from icub_drake.systems.press_feedforward import PressFeedforward
 from icub_drake.systems.remaining_dirt import RemainingDirt, lentils_on_table
-from icub_drake.systems.tp_gmr_trajectory_source import TpGmrTrajectorySource
+from icub_drake.systems.tp_gmr_trajectory_source import ARMS_CLEARANCE, TpGmrTrajectorySource
 
 # The press of each task (N): a firm wipe that removes marker, a light sweep that pushes lentils without
 # pinning them under the sponge. Both well inside the 2–10 N the sponge model is made for.
@@ -97,7 +97,8 @@ class Episode:
 
 def build_episode(scenario: Scenario, spec: DirtSpec, estimator, models: dict, *, uses_dirt: bool = False,
                   timing: PassTiming = PassTiming(), overview: bool = False, press_N: dict = PRESS_N,
-                  meshcat=None, skip_clean: bool = True, rest_lentils: bool = True) -> Episode:
+                  meshcat=None, skip_clean: bool = True, rest_lentils: bool = True,
+                  arms_clearance: float = ARMS_CLEARANCE) -> Episode:
     """The episode diagram for the dirt `spec`.
 
     estimator: image → (task, frames (3, 3)) (with ``uses_dirt``: (image, remaining DirtSpec) → ...), or
@@ -108,7 +109,8 @@ def build_episode(scenario: Scenario, spec: DirtSpec, estimator, models: dict, *
     `ArmCleanCheck`; off for an estimator that must not see the image, the blind baseline); `rest_lentils`:
     lock the lentils lying still away from the sponge between samples (`LentilRest`). Where both arms
     work, a pass gives them two turns (`PassTiming.turns`): they clean at once where their paths keep
-    apart, the left after the right where they would meet. Returns an Episode whose context holds the dirt.
+    `arms_clearance` apart, the left after the right where they would meet (infinity: always in turns).
+    Returns an Episode whose context holds the dirt.
 
     Exported ports: ``frame_estimator.task_frames``, ``trajectory_source.X_WE_desired`` and
     ``trajectory_source.planned_path`` (the right arm's), and for the left arm the same with ``left_``
@@ -158,7 +160,7 @@ def build_episode(scenario: Scenario, spec: DirtSpec, estimator, models: dict, *
             estimators[side], timing.period, uses_dirt=uses_dirt, clean_check=clean_check))
         source = builder.AddNamedSystem(f"{prefix}trajectory_source", TpGmrTrajectorySource(
             models, ik, station.arm_home(side), table_z, press_N, scenario.contact.sponge_hydroelastic_modulus, timing,
-            after=bool(chains), mirrored=_mirrored(side)))
+            after=bool(chains), mirrored=_mirrored(side), clearance=arms_clearance))
         controller = builder.AddNamedSystem(f"{prefix}diff_ik", DiffIkController(plant, joints, face, station.arm_home(side),
                                                                                  q_nominal=q_mid))
         press = builder.AddNamedSystem(f"{prefix}press", PressFeedforward(plant, joints, face))
@@ -369,6 +371,7 @@ def run_pass(episode: Episode, simulator: Simulator, k: int, sample_dt: float = 
     }
     if len(chains) > 1:
         out["arm_contacts"] = record.arm_contacts
+        out["busy_s"] = max(plan.duration for plan in plans.values())  # until the last arm is home again
         out["arms"] = {side: {"task_predicted": tasks[side], "frames_predicted": record.frames[side],
                               "skipped": tasks[side] == NOTHING, "tracking_error_rms_m": rms.get(side, 0.0),
                               "max_contact_force_N": float(max(record.forces.get(side, []), default=0.0)),

@@ -43,7 +43,14 @@ def area(uv):
     return float(np.abs(d1[..., 0] * d2[..., 1] - d1[..., 1] * d2[..., 0]).sum())
 
 
-def main():
+def main(argv=None):
+    import argparse
+
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--margin", type=float, default=MARGIN, help=f"px the rectangle keeps inside the image (default {MARGIN})")
+    parser.add_argument("--low-edge", type=float, default=LOW_EDGE,
+                        help=f"the row the table's front edge must lie below (default {LOW_EDGE})")
+    args = parser.parse_args(argv)
     scenario = load_scenario()
     cam = scenario.camera
     rows = []
@@ -52,13 +59,14 @@ def main():
         uv = projected(scenario, pitch, yaw, tilt, version)
         if not np.isfinite(uv).all():
             continue
-        inside = (uv[..., 0].min() >= MARGIN and uv[..., 0].max() <= cam.width - MARGIN
-                  and uv[..., 1].min() >= MARGIN and uv[..., 1].max() <= cam.height - MARGIN)
-        if inside and uv[..., 1].max() > LOW_EDGE:
+        m = args.margin
+        inside = (uv[..., 0].min() >= m and uv[..., 0].max() <= cam.width - m
+                  and uv[..., 1].min() >= m and uv[..., 1].max() <= cam.height - m)
+        if inside and uv[..., 1].max() > args.low_edge:
             rows.append((area(uv), pitch, yaw, tilt, version, uv[..., 1].min(), uv[..., 1].max()))
     rows.sort(reverse=True)
-    print(f"{len(rows)} poses show the whole rectangle x in {RECT_X}, y in {RECT_Y} with {MARGIN} px to spare "
-          f"and its front edge below row {LOW_EDGE}")
+    print(f"{len(rows)} poses show the whole rectangle x in {RECT_X}, y in {RECT_Y} with {args.margin:g} px to spare "
+          f"and its front edge below row {args.low_edge:g}")
     print("area px | neck pitch | neck yaw | eyes tilt | version | rows v")
     for a, p, y, t, v, v0, v1 in rows[:10]:
         print(f"{a:7.0f} | {p:6.1f} | {y:5.1f} | {t:6.1f} | {v:5.1f} | {v0:.0f}-{v1:.0f}")

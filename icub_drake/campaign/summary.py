@@ -18,6 +18,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from icub_drake.dirt.whole_table import PLACEMENTS
+
 # The paper's and the project's targets for a cleaned table after the last pass.
 SUCCESS_THRESHOLD = {"wipe": 0.95, "sweep": 0.90}
 TASK_ORDER = ("wipe", "sweep")
@@ -99,8 +101,20 @@ def summarise(rows: list[dict], passes: int) -> list[dict]:
                              for r in sorted(group, key=lambda r: r["seed"]) if r["status"] != "complete"],
         }
         summary |= {name: stats([r.get(name) for r in complete]) for name in _METRICS}
+        if any(r.get("placement") for r in group):  # both arms: where the dirt lay, and the arms' touches
+            summary["arm_contacts"] = sum(r.get("arm_contacts") or 0 for r in complete)
+            summary["by_placement"] = {place: _placement_summary([r for r in group if r.get("placement") == place], passes)
+                                       for place in PLACEMENTS if any(r.get("placement") == place for r in group)}
         out.append(summary)
     return out
+
+
+def _placement_summary(group: list[dict], passes: int) -> dict:
+    wins = sum(succeeded(r, passes) for r in group)
+    complete = [r for r in group if r["status"] == "complete"]
+    return {"n": len(group), "successes": wins, "success_ci95": list(wilson_interval(wins, len(group))),
+            "cleaned_last": stats([r.get(f"pass{passes}") for r in complete]),
+            "arm_contacts": sum(r.get("arm_contacts") or 0 for r in complete)}
 
 
 def _num(value, fmt: str = ".3f") -> str:
@@ -137,6 +151,16 @@ def summary_markdown(summaries: list[dict], passes: int, command: str, note: str
     if intervals:
         lines += ["", f"Median cleaned after pass {passes}, with its 95 % bootstrap interval (10 000 resamples of the "
                   "complete episodes, seeded): " + "; ".join(intervals) + "."]
+    split = [s for s in summaries if s.get("by_placement")]
+    if split:
+        lines += ["", "By where the dirt lay (both arms):", "",
+                  f"| task | condition | placement | n | successes (95 % CI) | cleaned after pass {passes}, median | arm contacts |",
+                  "|---|---|---|---|---|---|---|"]
+        for s in split:
+            for place, p in s["by_placement"].items():
+                lo, hi = p["success_ci95"]
+                lines.append(f"| {s['task']} | {s['condition']} | {place} | {p['n']} | {p['successes']} ({lo:.0%}–{hi:.0%}) | "
+                             f"{_num(p['cleaned_last']['median'])} | {p['arm_contacts']} |")
     failures = [(s, f) for s in summaries for f in s["not_complete"]]
     if failures:
         lines += ["", "Not complete:", ""]

@@ -90,13 +90,15 @@ class TpGmrTrajectorySource(LeafSystem):
     image, `icub_drake.learning.mirror`: the same models, IK and reach serve it). `after`: this source's
     arm takes its turn after another arm's, whose path (in the root frame) and ``busy_until`` arrive on the
     inputs ``other_path`` and ``other_busy_until``; `mirrored`: this source's frame is the mirror image of
-    the root frame. Where the two paths come within `ARMS_CLEARANCE` the pass waits at home until the
-    other arm is home (`PassTiming.waiting`); otherwise both arms clean at once.
+    the root frame. Where the two paths come within `clearance` (default `ARMS_CLEARANCE`; infinity: always
+    in turns) the pass waits at home until the other arm is home (`PassTiming.waiting`); otherwise both
+    arms clean at once.
     """
 
     def __init__(self, models: dict, ik, q_home, table_z: float, press_N: dict, modulus: float,
                  timing: PassTiming = PassTiming(), method: str = "product-then-gmr",
-                 demo_table_z: float = DEFAULT_TABLE_Z, after: bool = False, mirrored: bool = False):
+                 demo_table_z: float = DEFAULT_TABLE_Z, after: bool = False, mirrored: bool = False,
+                 clearance: float = ARMS_CLEARANCE):
         super().__init__()
         missing = sorted({"wipe", "sweep"} - set(models))
         if missing:
@@ -105,7 +107,7 @@ class TpGmrTrajectorySource(LeafSystem):
         self._table_z, self._press, self._modulus = table_z, press_N, modulus
         self._timing, self._method, self._demo_z = timing, method, float(demo_table_z)
         self._t = phase_time(N_PATH)
-        self._mirrored = mirrored
+        self._mirrored, self._clearance = mirrored, float(clearance)
         self._frames = self.DeclareVectorInputPort("task_frames", BasicVector(TASK_FRAMES_SIZE))
         plan_inputs = {self.input_port_ticket(self._frames.get_index())}
         self._other_path = self._other_busy = None
@@ -170,7 +172,7 @@ class TpGmrTrajectorySource(LeafSystem):
             return self._timing
         mine = mirror_points(path[:, :2]) if self._mirrored else path[:, :2]
         gap = np.min(np.linalg.norm(mine[:, None, :] - other[None, :, :2], axis=-1))
-        if gap >= ARMS_CLEARANCE:
+        if gap >= self._clearance:
             return self._timing
         return self._timing.waiting(float(self._other_busy.Eval(context)[0]) - self._timing.look)
 

@@ -156,3 +156,23 @@ def test_what_serves_the_right_arm_only_says_so():
 
     with pytest.raises(ValueError, match=r"frames is one callable; scenario 'both_arms' works arms \['right', 'left'\]"):
         icub_drake.run_episode("wipe", frames=lambda rgb: ("wipe", FRAMES), scenario="both_arms", video=False, replay=False)
+
+
+def test_a_both_arm_campaigns_summary_splits_by_where_the_dirt_lay():
+    from icub_drake.campaign.summary import summarise, summary_markdown
+
+    def row(seed, placement, cleaned, contacts=0):
+        return {"task": "wipe", "condition": "cnn", "seed": seed, "status": "complete", "error": "", "pass1": cleaned,
+                "pass2": cleaned, "pass3": cleaned, "off_table": 0.0, "max_force_N": 7.0, "mean_force_N": 5.0,
+                "tracking_rms_mm": 3.0, "arm_table_contacts": 0, "task_correct": True, "realtime_factor": 1.0,
+                "placement": placement, "arm_contacts": contacts}
+
+    rows = [row(1, "left", 0.99), row(2, "middle", 0.80), row(3, "middle", 0.99, 2), row(4, "both", 0.97)]
+    (s,) = summarise(rows, 3)
+    assert list(s["by_placement"]) == ["left", "middle", "both"]
+    assert s["by_placement"]["middle"]["n"] == 2 and s["by_placement"]["middle"]["successes"] == 1
+    assert s["arm_contacts"] == 2 and s["by_placement"]["middle"]["arm_contacts"] == 2
+    text = summary_markdown([s], 3, "cmd")
+    assert "| wipe | cnn | middle | 2 | 1 (" in text and "By where the dirt lay" in text
+    (single,) = summarise([{**r, "placement": ""} for r in rows], 3)
+    assert "by_placement" not in single  # a single-arm campaign's summary is as it was
