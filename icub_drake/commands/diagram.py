@@ -15,17 +15,16 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def episode_diagram(scenario):
-    """The episode diagram on a sample wipe, with the ground-truth estimator (no network is loaded)."""
-    import numpy as np
-
-    from icub_drake.dirt.sampling import sample_dirt
+    """The episode diagram on a sample wipe, with the ground-truth estimator (no network is loaded): one per
+    working arm."""
+    from icub_drake.dirt.sampling import episode_dirt
     from icub_drake.episode import build_episode
+    from icub_drake.estimators import make_estimator
     from icub_drake.simulate import load_models
-    from icub_drake.truth_frames import TruthEstimator
 
-    spec = sample_dirt(np.random.default_rng(0), "wipe")
-    estimator = TruthEstimator("wipe", scenario.table.xyz[2])
-    return build_episode(scenario, spec, estimator, load_models(), uses_dirt=True).diagram
+    spec = episode_dirt("wipe", seed=0, arms=scenario.arms)
+    estimator, uses_dirt = make_estimator("truth", "wipe", scenario, 0)
+    return build_episode(scenario, spec, estimator, load_models(), uses_dirt=uses_dirt).diagram
 
 
 def run(args) -> int:
