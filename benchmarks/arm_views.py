@@ -25,6 +25,7 @@ import numpy as np
 from icub_drake.config import DEFAULT_CHECKPOINT, load_scenario
 from icub_drake.dirt.whole_table import mirror_spec, sample_whole_table, split
 from icub_drake.eye_view import EyeView
+from icub_drake.io import write_atomic
 from icub_drake.learning.metrics import frame_errors
 from icub_drake.perception.canonical_view import CanonicalView
 from icub_drake.perception.estimator import load_estimator
@@ -65,9 +66,7 @@ def main(argv=None) -> int:
                                  TASKS[int(np.argmax(prob))] == task))
     elapsed = time.time() - start
     text = _report(rows, args, elapsed)
-    tmp = args.out.with_suffix(".tmp")
-    tmp.write_text(text)
-    os.replace(tmp, args.out)
+    write_atomic(args.out, text)
     print(text)
     return 0
 

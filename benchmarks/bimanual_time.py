@@ -25,6 +25,7 @@ from icub_drake.config import load_scenario
 from icub_drake.dirt.whole_table import sample_whole_table
 from icub_drake.episode import build_episode, run_pass, watch_for_divergence
 from icub_drake.estimators import make_estimator
+from icub_drake.io import write_atomic
 from icub_drake.simulate import load_models
 from icub_drake.systems.tp_gmr_trajectory_source import ARMS_CLEARANCE
 from icub_drake.tasks import CLEANED_KEY
@@ -79,9 +80,7 @@ def main(argv=None) -> int:
                      f"{100 * t['cleaned']:.1f} % | {a['arm_contacts']} / {t['arm_contacts']} | {a['rtf']:.2f} |")
     lines += ["", f"Median ratio {np.median(ratios):.2f} (range {ratios.min():.2f}–{ratios.max():.2f})."]
     text = "\n".join(lines) + "\n"
-    tmp = args.out.with_suffix(".tmp")
-    tmp.write_text(text)
-    os.replace(tmp, args.out)
+    write_atomic(args.out, text)
     print(text)
     return 0
 

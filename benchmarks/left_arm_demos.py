@@ -28,6 +28,7 @@ from icub_drake.config import DEFAULT_TPGMM, load_scenario
 from icub_drake.demonstrations.recording import Recorder, RecordingError, postprocess
 from icub_drake.demonstrations.teacher import Teacher
 from icub_drake.dirt.sampling import sample_dirt
+from icub_drake.io import write_atomic
 from icub_drake.learning.metrics import trajectory_error
 from icub_drake.learning.mirror import mirror_points
 from icub_drake.learning.model_io import load_tp_gmms
@@ -97,9 +98,7 @@ def main(argv=None) -> int:
             first = f"{1e3 * gap.max():.4f} mm ({1e3 * gap.mean():.4f} mm)" if i == 0 else ""
             lines.append(f"| {task if i == 0 else ''} | {first} | {name} | {100 * ame:.3f} cm |")
     text = "\n".join(lines).replace("{elapsed}", f"{time.time() - start:.0f}") + "\n"
-    tmp = args.out.with_suffix(".tmp")
-    tmp.write_text(text)
-    os.replace(tmp, args.out)
+    write_atomic(args.out, text)
     print(text)
     return 0
 
