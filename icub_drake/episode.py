@@ -268,7 +268,6 @@ def _contact_sample(episode: Episode, context, record: PassRecord) -> None:
             if pair & sponge and pair & table:
                 forces[side] += abs(info.F_Ac_W().translational()[2])
         touching |= bool(pair & right and pair & left)
-    inspector = None
     for i in range(results.num_point_pair_contacts()):
         info = results.point_pair_contact_info(i)
         a, b = info.bodyA_index(), info.bodyB_index()

@@ -395,17 +395,19 @@ def _bin_half_inside(path: str) -> tuple[float, float]:
     """Half the inside (x, y) of a bin model, m: the inner faces of its walls (collisions named wall_*)."""
     import xml.etree.ElementTree as ET
 
-    half = {}
+    axes = {"wall_table_side": 0, "wall_robot_side": 0, "wall_left": 1, "wall_right": 1}
+    half, found = {}, []
     for collision in ET.parse(path).getroot().iter("collision"):
         name = collision.get("name", "")
-        if name.startswith("wall_"):
+        if name in axes:
+            found.append(name)
+            axis = axes[name]
             origin = [float(v) for v in collision.find("origin").get("xyz").split()]
             size = [float(v) for v in collision.find("geometry/box").get("size").split()]
-            axis = 0 if name in ("wall_table_side", "wall_robot_side") else 1
             # Rounded to the µm the model is written in: 0.0325 − 0.0025 is 0.03, not 0.030000000000000002.
             half.setdefault(axis, round(abs(origin[axis]) - size[axis] / 2, 6))
     if set(half) != {0, 1}:
-        raise ValueError(f"bin model {path}: expected wall_table_side/wall_robot_side and wall_left/wall_right collisions")
+        raise ValueError(f"bin model {path} has the walls {found}; expected box collisions named {sorted(axes)}")
     return half[0], half[1]
 
 
