@@ -54,14 +54,17 @@ def make_estimator(kind: str, task: str, scenario: Scenario, seed: int, checkpoi
     if scenario.both_arms:
         if view != "canonical":
             raise ValueError(f"view = {view!r}: where both arms work each reads its arm's view; expected 'canonical'")
-        made = {side: _make_one(kind, task, scenario, seed, checkpoint, fixed_frames, task_per_look, view, side)
+        shared: dict = {}  # the network's weights and the blind frames, made once for both arms
+        made = {side: _make_one(kind, task, scenario, seed, checkpoint, fixed_frames, task_per_look, view, side, shared)
                 for side in scenario.arms}
         return {side: estimator for side, (estimator, _) in made.items()}, made[scenario.arms[0]][1]
     return _make_one(kind, task, scenario, seed, checkpoint, fixed_frames, task_per_look, view, None)
 
 
-def _make_one(kind, task, scenario, seed, checkpoint, fixed_frames, task_per_look, view, side):
-    """One estimator reading `view`; side: None (the whole table), or the arm whose half it reads."""
+def _make_one(kind, task, scenario, seed, checkpoint, fixed_frames, task_per_look, view, side, shared=None):
+    """One estimator reading `view`; side: None (the whole table), or the arm whose half it reads; `shared`:
+    what estimators of the same episode may share, filled on first use (a network's read only)."""
+    shared = {} if shared is None else shared
     table_z = scenario.table.xyz[2]
     if kind == "truth":
         from icub_drake.truth_frames import TruthEstimator
@@ -69,13 +72,17 @@ def _make_one(kind, task, scenario, seed, checkpoint, fixed_frames, task_per_loo
         truth = TruthEstimator(task, table_z, seed)
         return (truth if side is None else ArmDirt(truth, side)), True
     if kind == "blind":
-        return BlindEstimator(task, blind_frames(task, table_z) if fixed_frames is None else fixed_frames), False
+        if fixed_frames is None and "blind" not in shared:
+            shared["blind"] = blind_frames(task, table_z)
+        return BlindEstimator(task, shared["blind"] if fixed_frames is None else fixed_frames), False
     if kind in ("cnn", "paper"):
         if checkpoint is None and kind == "paper":
             raise ValueError("the paper condition needs the paper-architecture checkpoint; got None")
         from icub_drake.perception.estimator import load_estimator
 
-        network = load_estimator(DEFAULT_CHECKPOINT if checkpoint is None else checkpoint, num_threads=1)
+        if "network" not in shared:
+            shared["network"] = load_estimator(DEFAULT_CHECKPOINT if checkpoint is None else checkpoint, num_threads=1)
+        network = shared["network"]
         if view == "canonical":
             from icub_drake.perception.canonical_view import CanonicalView
 

@@ -176,3 +176,9 @@ def test_a_both_arm_campaigns_summary_splits_by_where_the_dirt_lay():
     assert "| wipe | cnn | middle | 2 | 1 (" in text and "By where the dirt lay" in text
     (single,) = summarise([{**r, "placement": ""} for r in rows], 3)
     assert "by_placement" not in single  # a single-arm campaign's summary is as it was
+
+
+def test_both_arms_share_one_network():
+    estimators, _ = make_estimator("cnn", "wipe", load_scenario("both_arms"), 0)
+    right, left = (estimators[side].network.network for side in ("right", "left"))  # EpisodeTask(ViewedNetwork)
+    assert right is left

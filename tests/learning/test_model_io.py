@@ -91,6 +91,17 @@ def _ill_conditioned(a):
     a["wipe_covariances"][0, 4] = np.diag([1.0, 1.0, 1.0, 1e-14])
 
 
+def _refused(tmp_path, corrupt, message):
+    """The shipped models, corrupted by `corrupt`, saved and loaded: refused with `message`, naming the file."""
+    arrays = shipped_arrays()
+    corrupt(arrays)
+    path = tmp_path / "bad.npz"
+    np.savez(path, **arrays)
+    with pytest.raises(ValueError, match=message) as error:
+        load_tp_gmms(path)
+    assert str(error.value).startswith(f"TP-GMM file {path}")
+
+
 @pytest.mark.parametrize("corrupt, message", [
     (_complex_means, r"wipe_means has dtype complex128; expected floating-point numbers"),
     (_numerals, r"sweep_priors has dtype <U\d+; expected floating-point numbers"),
@@ -104,13 +115,7 @@ def _ill_conditioned(a):
     (_ill_conditioned, r"wipe_covariances\[0, 4\] has condition number 1e\+14; expected one below 1e\+12"),
 ])
 def test_an_array_of_another_dtype_shape_or_name_is_refused_naming_it(tmp_path, corrupt, message):
-    arrays = shipped_arrays()
-    corrupt(arrays)
-    path = tmp_path / "bad.npz"
-    np.savez(path, **arrays)
-    with pytest.raises(ValueError, match=message) as error:
-        load_tp_gmms(path)
-    assert str(error.value).startswith(f"TP-GMM file {path}")
+    _refused(tmp_path, corrupt, message)
 
 
 @pytest.mark.parametrize("corrupt, message", [
@@ -124,10 +129,4 @@ def test_an_array_of_another_dtype_shape_or_name_is_refused_naming_it(tmp_path, 
     (_missing, r"lacks 'sweep_covariances'"),
 ])
 def test_a_model_gmr_cannot_use_is_refused_naming_the_array(tmp_path, corrupt, message):
-    arrays = shipped_arrays()
-    corrupt(arrays)
-    path = tmp_path / "bad.npz"
-    np.savez(path, **arrays)
-    with pytest.raises(ValueError, match=message) as error:
-        load_tp_gmms(path)
-    assert str(error.value).startswith(f"TP-GMM file {path}")
+    _refused(tmp_path, corrupt, message)
