@@ -20,7 +20,7 @@ from icub_drake.dirt.spec import DirtSpec, DirtSpecError
 from icub_drake.learning.mirror import mirror_points, mirror_poses
 from icub_drake.lentil_rest import LentilRest
 from icub_drake.robot.icub import arm_bodies
-from icub_drake.robot.ik import sponge_ik
+from icub_drake.robot.ik import sponge_fk, sponge_ik
 from icub_drake.robot.pass_plan import PassTiming
 from icub_drake.station import VIDEO_VIEWS, Station, bin_half_inside, build_station, set_dirt, sponge_face_frame
 from icub_drake.systems.diff_ik_controller import DiffIkController
@@ -108,8 +108,9 @@ def build_episode(scenario: Scenario, spec: DirtSpec, estimator, models: dict, *
     a look whose image shows nothing left to clean skips its pass (`CleanTableCheck`, an arm's half:
     `ArmCleanCheck`; off for an estimator that must not see the image, the blind baseline); `rest_lentils`:
     lock the lentils lying still away from the sponge between samples (`LentilRest`). Where both arms
-    work, a pass gives them two turns (`PassTiming.turns`): they clean at once where their paths keep
-    `arms_clearance` apart, the left after the right where they would meet (infinity: always in turns).
+    work, a pass gives them two turns (`PassTiming.turns`): the right arm leaves home at the look, the left
+    after the smallest delay that keeps the two sponges `arms_clearance` apart at every instant (0: always
+    at once; infinity: always after the right arm is home again; `TpGmrTrajectorySource`).
     Returns an Episode whose context holds the dirt.
 
     Exported ports: ``frame_estimator.task_frames``, ``trajectory_source.X_WE_desired`` and
@@ -138,6 +139,9 @@ def build_episode(scenario: Scenario, spec: DirtSpec, estimator, models: dict, *
     def ik(p_W):
         return sponge_ik(plant, ik_context, face, joints, np.asarray(p_W, float))
 
+    # Each arm's timeline, to time the left arm's pass against the right's.
+    fk = sponge_fk(plant, face, joints) if scenario.both_arms else None
+
     table_z = scenario.table.xyz[2]
     q_mid = ik([-0.23, 0.14, table_z])
     builder = DiagramBuilder()
@@ -160,7 +164,7 @@ def build_episode(scenario: Scenario, spec: DirtSpec, estimator, models: dict, *
             estimators[side], timing.period, uses_dirt=uses_dirt, clean_check=clean_check))
         source = builder.AddNamedSystem(f"{prefix}trajectory_source", TpGmrTrajectorySource(
             models, ik, station.arm_home(side), table_z, press_N, scenario.contact.sponge_hydroelastic_modulus, timing,
-            after=bool(chains), mirrored=_mirrored(side), clearance=arms_clearance))
+            after=bool(chains), mirrored=_mirrored(side), clearance=arms_clearance, fk=fk))
         controller = builder.AddNamedSystem(f"{prefix}diff_ik", DiffIkController(plant, joints, face, station.arm_home(side),
                                                                                  q_nominal=q_mid))
         press = builder.AddNamedSystem(f"{prefix}press", PressFeedforward(plant, joints, face))
@@ -172,9 +176,9 @@ def build_episode(scenario: Scenario, spec: DirtSpec, estimator, models: dict, *
         builder.Connect(source.GetOutputPort("press_force"), press.GetInputPort("press_force"))
         builder.Connect(sub.GetOutputPort(f"{side}_arm.position_measured"), press.GetInputPort("position_measured"))
         builder.Connect(press.GetOutputPort("torque_feedforward"), sub.GetInputPort(f"{side}_arm.torque_feedforward"))
-        if chains:  # the first arm's path and turn, for this one to wait on where they would meet
+        if chains:  # the first arm's timeline, for this one to time its pass against
             first = next(iter(chains.values())).source
-            builder.Connect(first.GetOutputPort("planned_path"), source.GetInputPort("other_path"))
+            builder.Connect(first.GetOutputPort("planned_track"), source.GetInputPort("other_track"))
             builder.Connect(first.GetOutputPort("busy_until"), source.GetInputPort("other_busy_until"))
         if remaining is not None:
             builder.Connect(remaining.GetOutputPort("dirt"), look.GetInputPort("dirt"))
@@ -375,7 +379,7 @@ def run_pass(episode: Episode, simulator: Simulator, k: int, sample_dt: float = 
                               "skipped": tasks[side] == NOTHING, "tracking_error_rms_m": rms.get(side, 0.0),
                               "max_contact_force_N": float(max(record.forces.get(side, []), default=0.0)),
                               "path_clipped": plans[side].clipped,
-                              "started_s": float(plans[side].t_approach)}
+                              "started_s": float(plans[side].t_approach), "home_s": float(plans[side].duration)}
                        for side in chains}
     if episode.spec.task == "wipe":
         out["ink_removed_fraction"] = float(diagram.GetOutputPort("table_dirt.ink_removed_fraction").Eval(context)[0])

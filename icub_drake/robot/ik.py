@@ -69,6 +69,19 @@ def sponge_ik(plant, plant_context, sponge_face, arm_joints, p_W: np.ndarray, *,
     return result.GetSolution(q)[indices]
 
 
+def sponge_fk(plant, sponge_face, arm_joints):
+    """Forward kinematics of the sponge: a function arm angles (7,) → the sponge face centre (3,) in the
+    world, the rest of the robot at its default posture (its own context: it leaves no other one changed)."""
+    context = plant.CreateDefaultContext()
+
+    def fk(q: np.ndarray) -> np.ndarray:
+        for joint, angle in zip(arm_joints, q):
+            joint.set_angle(context, float(angle))
+        return sponge_face.CalcPoseInWorld(context).translation()
+
+    return fk
+
+
 def palm_down_pose(p_W: np.ndarray) -> RigidTransform:
     """X_WE with the palm down and the fingers forward (−x of the root), at `p_W` (3,)."""
     return RigidTransform(RotationMatrix(PALM_DOWN), np.asarray(p_W, dtype=float))

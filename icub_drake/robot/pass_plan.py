@@ -12,6 +12,7 @@ left to the controller.
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 from dataclasses import dataclass
 
@@ -116,6 +117,14 @@ class PassPlan:
     def duration(self) -> float:
         return self.t_home
 
+    def waiting(self, delay: float) -> "PassPlan":
+        """This plan started `delay` s later: the same set-points, the arm resting at home until then."""
+        plan = copy.copy(self)
+        plan.timing = self.timing.waiting(delay)
+        for name in ("t_approach", "t_descend", "t_path", "t_lift", "t_return", "t_home"):
+            setattr(plan, name, getattr(self, name) + delay)
+        return plan
+
     def in_contact(self, t: float) -> bool:
         """Whether the sponge is meant to be on the table (path and its press ramps) at pass time t."""
         return self.t_path <= t <= self.t_lift
@@ -168,6 +177,23 @@ class RestPlan:
 
     def at(self, t: float) -> Setpoint:
         return Setpoint(False, self.q_home, self.p_rest, 0.0)
+
+
+def track(plan, times: np.ndarray, fk) -> np.ndarray:
+    """Where the sponge face is meant to be (len(times), 3) at the pass times `times` (s) of `plan` (a
+    PassPlan or a RestPlan): its Cartesian set-point near the table, ``fk(q)`` (q (7,) → (3,)) of its joint
+    set-point on the way to and from home."""
+    points, known = np.empty((len(times), 3)), {}
+    for k, t in enumerate(times):
+        setpoint = plan.at(float(t))
+        if setpoint.cartesian:
+            points[k] = setpoint.p_W
+            continue
+        key = setpoint.q.tobytes()  # home is reached at most samples: one forward kinematics for all of them
+        if key not in known:
+            known[key] = np.asarray(fk(setpoint.q), float)
+        points[k] = known[key]
+    return points
 
 
 def _above(p_contact: np.ndarray, table_z: float, hover: float, ik) -> tuple[np.ndarray, np.ndarray]:

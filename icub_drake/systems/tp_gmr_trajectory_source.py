@@ -24,7 +24,7 @@ from icub_drake.learning.mirror import mirror_points
 from icub_drake.learning.postprocess import phase_time
 from icub_drake.learning.task_frames import task_frames as frames_to_tp
 from icub_drake.robot.ik import PALM_DOWN
-from icub_drake.robot.pass_plan import PassPlan, PassTiming, RestPlan
+from icub_drake.robot.pass_plan import PassPlan, PassTiming, RestPlan, track
 from icub_drake.systems.frame_estimator import NOTHING, TASK_FRAMES_SIZE, unpack_task_frames
 
 # Where the sponge centre can follow a path with the face flat (differential IK tracks 20 cm lines
@@ -35,10 +35,13 @@ from icub_drake.systems.frame_estimator import NOTHING, TASK_FRAMES_SIZE, unpack
 REACH = Workspace(x=(-0.28, -0.135), y=(0.03, 0.26))
 N_PATH = 200
 REST_XY = (-0.23, 0.14)  # the Cartesian set-point reported (not tracked) while a skipped pass rests at home
-# Two arms' sponges whose contact paths come closer than this (m, centre to centre) take turns: each sponge
-# reaches 7 cm from its centre at the yaws the arms take (13 × 5 cm, turned by up to 55°), the wrists and
-# forearms lie farther out, and 2 cm are kept between the two.
+# Two arms' sponges are kept at least this far apart (m, centre to centre, in the table's plane) at every
+# instant: each sponge reaches 7 cm from its centre at the yaws the arms take (13 × 5 cm, turned by up to
+# 55°), the wrists and forearms lie farther out, and 2 cm are kept between the two.
 ARMS_CLEARANCE = 0.16
+# The sampling of the arms' timelines (s) when they are compared: a sponge moves at most 1 cm between two
+# samples (at the joint-space approach's peak speed, tests/systems/test_arm_turns.py), within the 2 cm kept.
+TRACK_DT = 0.02
 
 
 def clip_to_reach(points: np.ndarray, reach: Workspace = REACH) -> tuple[np.ndarray, bool]:
@@ -57,6 +60,17 @@ def clip_to_reach(points: np.ndarray, reach: Workspace = REACH) -> tuple[np.ndar
     return clipped, bool(np.any(np.abs(clipped - points) > 1e-12))
 
 
+def clear_shift(mine: np.ndarray, other: np.ndarray, clearance: float, latest: int) -> int | None:
+    """The smallest shift j ≤ `latest` (samples) for which timeline `mine` (n, 2), delayed by j samples
+    (resting at ``mine[0]`` until then), keeps at least `clearance` from timeline `other` (n, 2) at every
+    sample; None where none does."""
+    for j in range(max(0, latest) + 1):
+        delayed = np.concatenate([np.repeat(mine[:1], j, axis=0), mine[:len(mine) - j]])
+        if np.min(np.linalg.norm(delayed - other, axis=1)) >= clearance:
+            return j
+    return None
+
+
 class TpGmrTrajectorySource(LeafSystem):
     """Desired sponge-face pose, joint set-point, mode and press along the passes.
 
@@ -65,7 +79,7 @@ class TpGmrTrajectorySource(LeafSystem):
         name: TpGmrTrajectorySource
         input_ports:
         - task_frames
-        - other_path (optional)
+        - other_track (optional)
         - other_busy_until (optional)
         output_ports:
         - X_WE_desired
@@ -73,6 +87,7 @@ class TpGmrTrajectorySource(LeafSystem):
         - cartesian
         - press_force
         - planned_path
+        - planned_track (optional)
         - busy_until
 
     models: {"wipe": TaskParameterizedGMM, "sweep": ...} fitted on data [t, x, y, z] with frames root +
@@ -87,18 +102,22 @@ class TpGmrTrajectorySource(LeafSystem):
     (s) at which the arm is home again (0 for a pass that rests).
 
     Where both arms work, each has a source in its own frame (the left arm's is the right arm's mirror
-    image, `icub_drake.learning.mirror`: the same models, IK and reach serve it). `after`: this source's
-    arm takes its turn after another arm's, whose path (in the root frame) and ``busy_until`` arrive on the
-    inputs ``other_path`` and ``other_busy_until``; `mirrored`: this source's frame is the mirror image of
-    the root frame. Where the two paths come within `clearance` (default `ARMS_CLEARANCE`; infinity: always
-    in turns) the pass waits at home until the other arm is home (`PassTiming.waiting`); otherwise both
-    arms clean at once.
+    image, `icub_drake.learning.mirror`: the same models, IK and reach serve it). `fk`: arm angles (7,) →
+    the sponge face's position (3,) in this source's frame; with it, ``planned_track`` (3 n,) gives the
+    pass's timeline, where the sponge is meant to be (n, 3) in the root frame every `TRACK_DT` s from the
+    pass start to its period (n = period / TRACK_DT + 1). `after`: this source's arm times its pass against
+    another arm's, whose timeline and ``busy_until`` arrive on ``other_track`` and ``other_busy_until``:
+    the pass leaves home after the smallest delay (a multiple of TRACK_DT) that keeps the two sponges
+    `clearance` apart (default `ARMS_CLEARANCE`; 0: always at once) at every sample of the pass, so both
+    arms clean at once where they keep apart and one waits only as long as their paths would meet; where
+    no delay within the period does (infinity), it waits until the other arm is home. `mirrored`: this
+    source's frame is the mirror image of the root frame.
     """
 
     def __init__(self, models: dict, ik, q_home, table_z: float, press_N: dict, modulus: float,
                  timing: PassTiming = PassTiming(), method: str = "product-then-gmr",
                  demo_table_z: float = DEFAULT_TABLE_Z, after: bool = False, mirrored: bool = False,
-                 clearance: float = ARMS_CLEARANCE):
+                 clearance: float = ARMS_CLEARANCE, fk=None):
         super().__init__()
         missing = sorted({"wipe", "sweep"} - set(models))
         if missing:
@@ -108,13 +127,19 @@ class TpGmrTrajectorySource(LeafSystem):
         self._timing, self._method, self._demo_z = timing, method, float(demo_table_z)
         self._t = phase_time(N_PATH)
         self._mirrored, self._clearance = mirrored, float(clearance)
+        if after and fk is None:
+            raise ValueError("after=True needs fk (arm angles → sponge position): the pass is timed against the "
+                             "other arm's timeline, which joint-space moves are part of")
+        self._fk = fk
+        self._track_t = TRACK_DT * np.arange(int(round(timing.period / TRACK_DT)) + 1)  # (n,) s
+        n_track = len(self._track_t)
         self._frames = self.DeclareVectorInputPort("task_frames", BasicVector(TASK_FRAMES_SIZE))
         plan_inputs = {self.input_port_ticket(self._frames.get_index())}
-        self._other_path = self._other_busy = None
+        self._other_track = self._other_busy = None
         if after:
-            self._other_path = self.DeclareVectorInputPort("other_path", BasicVector(3 * N_PATH))
+            self._other_track = self.DeclareVectorInputPort("other_track", BasicVector(3 * n_track))
             self._other_busy = self.DeclareVectorInputPort("other_busy_until", BasicVector(1))
-            plan_inputs |= {self.input_port_ticket(p.get_index()) for p in (self._other_path, self._other_busy)}
+            plan_inputs |= {self.input_port_ticket(p.get_index()) for p in (self._other_track, self._other_busy)}
         self._plan = self.DeclareCacheEntry(
             "pass plan",
             ValueProducer(allocate=lambda: AbstractValue.Make(None), calc=self._calc_plan),
@@ -127,6 +152,8 @@ class TpGmrTrajectorySource(LeafSystem):
         self.DeclareVectorOutputPort("cartesian", BasicVector(1), self._calc_mode, deps)
         self.DeclareVectorOutputPort("press_force", BasicVector(1), self._calc_press, deps)
         self.DeclareVectorOutputPort("planned_path", BasicVector(3 * N_PATH), self._calc_path, {self._plan.ticket()})
+        if fk is not None:
+            self.DeclareVectorOutputPort("planned_track", BasicVector(3 * n_track), self._calc_track, {self._plan.ticket()})
         self.DeclareVectorOutputPort("busy_until", BasicVector(1), self._calc_busy, {self._plan.ticket()})
 
     @property
@@ -160,21 +187,24 @@ class TpGmrTrajectorySource(LeafSystem):
                           f"region x in {REACH.x}, y in {REACH.y} (narrower at x < −0.25); clipped to it", RuntimeWarning,
                           stacklevel=2)
         plan = PassPlan(clipped_path, self._ik, self._q_home, self._table_z, self._press[task], self._modulus,
-                        self._turn(context, clipped_path), clipped=moved_frames or moved_path)
-        value.set_value(plan)
+                        self._timing, clipped=moved_frames or moved_path)
+        value.set_value(self._take_turn(context, plan))
 
-    def _turn(self, context, path: np.ndarray) -> PassTiming:
-        """The pass's timing: waiting at home for the other arm where the two paths would meet."""
-        if self._other_path is None:
-            return self._timing
-        other = self._other_path.Eval(context).reshape(-1, 3)
-        if not np.isfinite(other).all():  # the other arm rests this pass
-            return self._timing
-        mine = mirror_points(path[:, :2]) if self._mirrored else path[:, :2]
-        gap = np.min(np.linalg.norm(mine[:, None, :] - other[None, :, :2], axis=-1))
-        if gap >= self._clearance:
-            return self._timing
-        return self._timing.waiting(float(self._other_busy.Eval(context)[0]) - self._timing.look)
+    def track(self, plan) -> np.ndarray:
+        """The timeline of `plan` (n, 3): where the sponge is meant to be every TRACK_DT s, root frame."""
+        points = track(plan, self._track_t, self._fk)
+        return mirror_points(points) if self._mirrored else points
+
+    def _take_turn(self, context, plan: PassPlan) -> PassPlan:
+        """`plan` started after the smallest delay that keeps this arm's sponge clear of the other's."""
+        if self._other_track is None:
+            return plan
+        other = self._other_track.Eval(context).reshape(-1, 3)
+        latest = int(np.floor((self._timing.period - plan.duration) / TRACK_DT + 1e-9))  # the pass must fit
+        shift = clear_shift(self.track(plan)[:, :2], other[:, :2], self._clearance, latest)
+        if shift is None:
+            return plan.waiting(max(0.0, float(self._other_busy.Eval(context)[0]) - plan.t_approach))
+        return plan.waiting(shift * TRACK_DT) if shift else plan
 
     def _setpoint(self, context):
         plan = self._plan.Eval(context)
@@ -197,6 +227,9 @@ class TpGmrTrajectorySource(LeafSystem):
         """The contact path in the root frame (the mirror image of this source's, for a mirrored one)."""
         path = self._plan.Eval(context).path_W
         output.SetFromVector((mirror_points(path) if self._mirrored else path).ravel())
+
+    def _calc_track(self, context, output):
+        output.SetFromVector(self.track(self._plan.Eval(context)).ravel())
 
     def _calc_busy(self, context, output):
         output.SetAtIndex(0, self._plan.Eval(context).duration)

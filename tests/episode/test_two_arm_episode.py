@@ -115,7 +115,7 @@ def test_both_sides_are_cleaned_at_once_and_the_arms_never_touch(both):
 
 
 @pytest.mark.slow
-def test_a_stroke_across_the_middle_is_cleaned_by_one_arm_after_the_other(both):
+def test_a_stroke_across_the_middle_is_cleaned_by_both_arms_the_left_delayed_as_long_as_they_would_meet(both):
     stroke = np.array([[-0.23, -0.07], [-0.225, 0.0], [-0.23, 0.07]])
     import icub_drake
 
@@ -123,7 +123,8 @@ def test_a_stroke_across_the_middle_is_cleaned_by_one_arm_after_the_other(both):
                                     dirt={"task": "wipe", "scribble": {"strokes": [stroke.tolist()], "width": 0.006}})
     arms = result.metrics["passes"][0]["arms"]
     assert not arms["right"]["skipped"] and not arms["left"]["skipped"]
-    assert arms["left"]["started_s"] > arms["right"]["started_s"] + 5.0  # the left waited for the right
+    # The left waited for the right to clear the middle, not for it to be home again.
+    assert arms["right"]["started_s"] + 1.0 < arms["left"]["started_s"] < arms["right"]["home_s"] - 2.0
     assert all(p["arm_contacts"] == 0 for p in result.metrics["passes"])
     assert result.status == "complete" and result.cleaned[-1] >= 0.99
 
