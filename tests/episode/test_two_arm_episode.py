@@ -146,12 +146,12 @@ def test_simulate_runs_a_whole_table_episode_from_the_command_line(tmp_path, cap
     assert min(ys) < 0 < max(ys)  # seed 4 draws dirt on both sides of the whole table
 
 
-def test_what_serves_the_right_arm_only_says_so():
-    from icub_drake.clean_table_env import CleanTableEnv
+def test_what_serves_the_right_arm_only_says_so(both):
     from icub_drake.config import ScenarioError
+    from icub_drake.robot.press_motion import motion_diagram
 
-    with pytest.raises(ScenarioError, match=r"CleanTableEnv serves the right arm only; scenario 'both_arms' works arms"):
-        CleanTableEnv(task="wipe", scenario="both_arms")
+    with pytest.raises(ScenarioError, match=r"motion_diagram serves the right arm only; scenario 'both_arms' works arms"):
+        motion_diagram(build_station(both), None)  # refused before it reads the motion
     import icub_drake
 
     with pytest.raises(ValueError, match=r"frames is one callable; scenario 'both_arms' works arms \['right', 'left'\]"):
