@@ -2,6 +2,7 @@
 in one step, an arm that rests, the whole-table draw, the flat action of both arms, the CNN as both arms'
 policy, and the actions it refuses."""
 
+import gymnasium
 import numpy as np
 import pytest
 from gymnasium import spaces
@@ -43,8 +44,10 @@ def test_its_action_holds_each_arms_task_and_frames_within_that_arms_reach(env):
 
 def test_it_passes_gymnasiums_checks_of_its_spaces_resets_and_a_step():
     # check_env's own steps are real passes (two minutes for both arms: the slow test below); here its checks of the
-    # spaces and resets, and one step in which both arms rest.
-    env = icub_drake.CleanTableEnv(task="wipe", scenario="both_arms", timing=SHORT)
+    # spaces and resets, and one step in which both arms rest. Made by gymnasium, so that its spec has the
+    # checker compare the seeded resets' images.
+    env = gymnasium.make(icub_drake.ENV_ID, task="wipe", scenario="both_arms", timing=SHORT).unwrapped
+    assert env.spec is not None and env.arms == ("right", "left")
     env_checker.check_action_space(env.action_space)
     env_checker.check_observation_space(env.observation_space)
     env_checker.check_reset_return_type(env)
