@@ -28,13 +28,14 @@ each arm's task 0 (wipe), 1 (sweep) or 2 (`REST`) and its frames in the root fra
 table: the right arm's in y [0.03, 0.26], the left's in y [−0.26, −0.03] (`ARM_REACH`; x in [−0.28, −0.135]
 for both), frames beyond them clipped as one arm's are (``info["arms"][side]["path_clipped"]``). Each arm
 cleans its side of y = 0. The left arm works in the mirror image of the root frame (`learning.mirror`), so
-its frames reach its TP-GMM as (x, −y, −θ), as the episodes' left-arm estimators hand them over. A pass gives
-the arms two turns: they clean at once where their paths keep apart, one after the other where they would
-meet. ``reset(seed=S)`` draws whole-table dirt as ``icub-drake simulate --scenario both_arms --seed S`` does
+its frames reach its TP-GMM as (x, −y, −θ), as the episodes' left-arm estimators hand them over. Both arms
+act in the same pass, as in the episodes (`episode.build_episode`): at once where their paths keep apart, in
+turns where they would meet. ``reset(seed=S)`` draws whole-table dirt as ``icub-drake simulate --scenario both_arms --seed S`` does
 (``info["placement"]``: right, left, middle or both); ``options={"dirt": ...}`` may lie anywhere in
 `dirt.whole_table.WHOLE_TABLE`. Reward: the gain in the whole table's cleaned fraction; ``info["arms"]``
-holds each arm's task, frames (root frame), ``skipped`` (it rested), ``path_clipped``, tracking and peak
-force, ``info["arm_contacts"]`` the samples in which the arms touched. Terminated when neither arm's half
+holds each arm's task, frames (root frame), ``skipped`` (it rested), ``path_clipped``, tracking, peak force
+and ``cleaned``, the fraction cleaned of the dirt that lay on its side at reset (None: none lay there);
+``info["arm_contacts"]`` counts the samples in which the arms touched. Terminated when neither arm's half
 shows dirt (`clean_table.ArmCleanCheck`).
 
 A policy is any function image → action; `cnn_policy` wraps the shipped estimator as one (for both arms,
