@@ -41,9 +41,29 @@ RANDOM_RANGES = {
     "texture": ("", *TEXTURES),
     "texture_size_m": (0.1, 0.4),
     "table_color_jitter": 0.1,  # each channel × U(1 − j, 1)
-    "light_tilt_deg": 45.0,  # the light's direction within this of the eye's optical axis
-    "light_intensity": (0.5, 1.5),
-    "light_kelvin": (3000.0, 7500.0),
+    # A room's lights, in the root frame, placed from the table's `light_point`: a distant source (a
+    # directional light: a window, a ceiling panel) or a lamp (a point light), 1 to 3 of them.
+    "lights": (1, 3),  # one window or lamp alone, up to a ceiling light, a window and a desk lamp at once
+    "lamp_share": 0.5,  # the chance that a light is a lamp rather than a distant source
+    # Where a light comes from above the table's horizon, from any side (behind the robot, its right, the
+    # far end of the table, its left: the azimuth is uniform). A distant source: from a window's low sun
+    # (15°; lower, the top catches almost nothing and the robot's own body would shade it) to a ceiling
+    # panel straight above (90°).
+    "light_elevation_deg": (15.0, 90.0),
+    # A lamp: from a desk lamp's head 30 cm above the table half a metre aside (30°; lower, the lamp
+    # lights the near half of the band twice as much as the far half, the whole band falling below half
+    # the default's brightness) to a ceiling lamp straight above, 0.5 m (a desk lamp) to 2 m away.
+    "lamp_elevation_deg": (30.0, 90.0),
+    "lamp_distance_m": (0.5, 2.0),
+    "light_kelvin": (2700.0, 7500.0),  # a warm bulb (2700 K) to an overcast sky through a window (7500 K)
+    "light_weight": (0.3, 1.0),  # each light's share of the table's light: a fill a third of the key light
+    # All the lights' intensities scaled together so that the white table's brightest channel is this
+    # fraction of full white at the brightest of the `light_points` (the band the eye sees): rooms differ
+    # tenfold in lux and the camera's auto exposure takes most of that away. 1.0 is the most before white clips (the table's 0.96 times
+    # 255 is 245 at 1.0); 0.65 keeps the table's luminance under the warmest light (its luma 0.72 of its
+    # red) above half the default headlight's (215 of 255: its 0.88 on the table, the optical axis 28°
+    # off the table's normal), measured with experiments/room_lights/brightness.py.
+    "light_exposure": (0.7, 1.0),
     "distractors": (0, 2),
     "neck_deg": 3.0,  # neck pitch and yaw each ± this
     "eye_tilt_deg": 2.0,
@@ -302,6 +322,79 @@ def kelvin_rgb(kelvin: float) -> list[float]:
     return [float(c) for c in rgb / rgb.max()]
 
 
+# The band of the table top in front of the robot that the arms clean (from the front edge, m): drawn lights
+# are placed from its middle and measured where the eye sees it.
+LIGHT_BAND_X, LIGHT_BAND_Y = (-0.14, 0.0), (-0.27, 0.27)
+
+
+def light_points(scenario: Scenario, n: int = 9) -> np.ndarray:
+    """(m, 3) points of `scenario`'s table top (root frame, m), an n × n grid over the light band, those the
+    right eye sees (inside its pinhole image, which its barrel distortion only widens): where the
+    camera's exposure is set. All n² where it sees none of them."""
+    from icub_drake.robot.eye_camera import eye_pose, project
+
+    x, y, z = scenario.table.xyz
+    gx, gy = np.meshgrid(x + np.linspace(*LIGHT_BAND_X, n), y + np.linspace(*LIGHT_BAND_Y, n))
+    points = np.column_stack([gx.ravel(), gy.ravel(), np.full(gx.size, z)])
+    X_CW = np.linalg.inv(eye_pose(scenario))
+    c = scenario.camera
+    uv = project(points @ X_CW[:3, :3].T + X_CW[:3, 3], c.fx, c.fy, c.cx, c.cy)
+    seen = np.isfinite(uv).all(1) & (uv[:, 0] >= 0) & (uv[:, 0] <= c.width) & (uv[:, 1] >= 0) & (uv[:, 1] <= c.height)
+    return points[seen] if seen.any() else points
+
+
+def light_point(scenario: Scenario) -> np.ndarray:
+    """(3,) the middle of the light band on `scenario`'s table top (root frame, m)."""
+    x, y, z = scenario.table.xyz
+    return np.array([x + np.mean(LIGHT_BAND_X), y + np.mean(LIGHT_BAND_Y), z])
+
+
+def table_light(lights, points: np.ndarray) -> np.ndarray:
+    """(n, 3) the light (r, g, b) that world-frame `lights` (LightConfigs) cast on the table top at `points`
+    (n, 3), in units of a white light of intensity 1 straight above: the renderer's diffuse shading sums
+    intensity × colour × the cosine between the top's normal and the way to the light (no falloff with
+    distance, no ambient term)."""
+    points = np.atleast_2d(np.asarray(points, float))
+    total = np.zeros((len(points), 3))
+    for light in lights:
+        if light.frame != "world":
+            raise ValueError(f"table_light: a light in the {light.frame!r} frame; expected world-frame lights")
+        if light.type == "point":
+            to_light = np.asarray(light.position, float) - points
+        else:
+            to_light = np.broadcast_to(-np.asarray(light.direction, float), points.shape)
+        cosine = np.clip(to_light[:, 2] / np.linalg.norm(to_light, axis=1), 0.0, None)
+        total += light.intensity * cosine[:, None] * np.asarray(light.color, float)[None, :]
+    return total
+
+
+def random_lights(rng: np.random.Generator, scenario: Scenario) -> list[LightConfig]:
+    """1 to 3 room lights drawn from `RANDOM_RANGES` around `scenario`'s `light_point`: each a directional
+    light from the upper hemisphere or a point light (a lamp) above the table, with its colour
+    temperature and weight; then all intensities scaled together so that the brightest channel of
+    `table_light` over the `light_points` is the drawn exposure."""
+    R = RANDOM_RANGES
+    p = light_point(scenario)
+    lights = []
+    for _ in range(int(rng.integers(R["lights"][0], R["lights"][1] + 1))):
+        lamp = bool(rng.random() < R["lamp_share"])
+        elevation = np.deg2rad(rng.uniform(*R["lamp_elevation_deg" if lamp else "light_elevation_deg"]))
+        azimuth = rng.uniform(0, 2 * np.pi)
+        toward = np.array([np.cos(elevation) * np.cos(azimuth), np.cos(elevation) * np.sin(azimuth), np.sin(elevation)])
+        light = LightConfig(frame="world", color=kelvin_rgb(float(rng.uniform(*R["light_kelvin"]))),
+                            intensity=float(rng.uniform(*R["light_weight"])))
+        if lamp:
+            light.type = "point"
+            light.position = [float(v) for v in p + rng.uniform(*R["lamp_distance_m"]) * toward]
+        else:
+            light.direction = [float(v) for v in -toward]
+        lights.append(light)
+    scale = float(rng.uniform(*R["light_exposure"])) / table_light(lights, light_points(scenario)).max()
+    for light in lights:
+        light.intensity = float(light.intensity * scale)
+    return lights
+
+
 def random_appearance(rng: np.random.Generator, families=("texture", "light", "distractors"),
                       scenario: Scenario | None = None) -> AppearanceConfig:
     """An AppearanceConfig drawn from `RANDOM_RANGES` for the named families (the others left plain), its
@@ -315,11 +408,7 @@ def random_appearance(rng: np.random.Generator, families=("texture", "light", "d
         j = R["table_color_jitter"]
         a.table_color = [float(c) for c in rng.uniform(1 - j, 1.0, 3)]
     if "light" in families:
-        tilt, azimuth = np.deg2rad(rng.uniform(0, R["light_tilt_deg"])), rng.uniform(0, 2 * np.pi)
-        direction = [float(np.sin(tilt) * np.cos(azimuth)), float(np.sin(tilt) * np.sin(azimuth)), float(np.cos(tilt))]
-        a.lights = [LightConfig(type="directional", frame="camera", direction=direction,
-                                intensity=float(rng.uniform(*R["light_intensity"])),
-                                color=kelvin_rgb(float(rng.uniform(*R["light_kelvin"]))))]
+        a.lights = random_lights(rng, scenario)
     if "distractors" in families:
         for _ in range(int(rng.integers(R["distractors"][0], R["distractors"][1] + 1))):
             kind = str(rng.choice(list(DISTRACTORS)))

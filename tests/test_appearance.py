@@ -7,9 +7,10 @@ import dataclasses
 import numpy as np
 import pytest
 
-from icub_drake.appearance import (DISTRACTORS, FAMILIES, RANDOM_RANGES, TEXTURES, episode_scene, kelvin_rgb,
-                                   parse_families, randomize, texture_image)
-from icub_drake.config import ScenarioError, scenario_from_dict, scenario_to_dict
+from icub_drake.appearance import (DISTRACTORS, FAMILIES, RANDOM, RANDOM_RANGES, TEXTURES, episode_scene, kelvin_rgb,
+                                   light_point, light_points, parse_families, random_lights, randomize, renderer_params,
+                                   scene_record, table_light, texture_image)
+from icub_drake.config import LightConfig, ScenarioError, load_scenario, scenario_from_dict, scenario_to_dict
 from icub_drake.dirt.spec import DirtSpec, Scribble
 
 
@@ -57,8 +58,8 @@ def test_draws_repeat_with_their_seed_stay_in_their_ranges_and_keep_to_their_fam
         scene = randomize(scenario, np.random.default_rng(seed))
         assert abs(scene.fixed_joints_deg["neck_pitch"] - scenario.fixed_joints_deg["neck_pitch"]) <= RANDOM_RANGES["neck_deg"]
         assert abs(scene.camera.eyes_tilt_deg - scenario.camera.eyes_tilt_deg) <= RANDOM_RANGES["eye_tilt_deg"]
-        (light,) = scene.appearance.lights
-        assert 0.5 <= light.intensity <= 1.5 and np.degrees(np.arccos(light.direction[2])) <= 45 + 1e-9
+        lights = scene.appearance.lights
+        assert 1 <= len(lights) <= 3 and all(light.frame == "world" and 0 < light.intensity <= 10 for light in lights)
         assert len(scene.appearance.distractors) <= 2
     only_light = randomize(scenario, np.random.default_rng(1), ("light",))
     assert only_light.appearance.lights and not only_light.appearance.table_texture
@@ -91,6 +92,87 @@ def test_the_table_height_moves_the_top_and_the_bin_together_and_the_other_famil
         drops.append(dz)
     assert min(drops) < -0.025 and max(drops) > -0.005
     assert randomize(scenario, np.random.default_rng(0), ("pose",)).table.xyz == scenario.table.xyz
+
+
+def elevation_deg(light, scenario):
+    """Where a drawn light comes from, in degrees above the table's horizon seen from its `light_point`."""
+    to_light = np.asarray(light.position) - light_point(scenario) if light.type == "point" else -np.asarray(light.direction)
+    return np.degrees(np.arcsin(to_light[2] / np.linalg.norm(to_light)))
+
+
+def test_drawn_lights_are_a_rooms_one_to_three_of_both_kinds_from_every_side_warm_to_cold(scenario):
+    R = RANDOM_RANGES
+    blue_over_red = lambda color: color[2] / color[0]  # noqa: E731 rises with the colour temperature
+    warmest, coldest = blue_over_red(kelvin_rgb(R["light_kelvin"][0])), blue_over_red(kelvin_rgb(R["light_kelvin"][1]))
+    counts, kinds, sides, colours, exposures = set(), set(), set(), [], []
+    points = light_points(scenario)
+    for seed in range(300):
+        lights = random_lights(np.random.default_rng(seed), scenario)
+        counts.add(len(lights))
+        for light in lights:
+            kinds.add(light.type)
+            assert light.frame == "world" and 0 < light.intensity <= 10, light
+            lo, hi = R["lamp_elevation_deg" if light.type == "point" else "light_elevation_deg"]
+            assert lo - 1e-9 <= elevation_deg(light, scenario) <= hi + 1e-9, (seed, light)
+            if light.type == "point":
+                distance = np.linalg.norm(np.asarray(light.position) - light_point(scenario))
+                assert R["lamp_distance_m"][0] - 1e-9 <= distance <= R["lamp_distance_m"][1] + 1e-9, (seed, light)
+                toward = np.asarray(light.position) - light_point(scenario)
+            else:
+                toward = -np.asarray(light.direction)
+            # Behind the robot (+x), on its right (+y), beyond the table (−x), on its left (−y).
+            sides.add(int(np.round(np.arctan2(toward[1], toward[0]) / (np.pi / 2))) % 4)
+            assert max(light.color) == pytest.approx(1.0) and warmest - 1e-9 <= blue_over_red(light.color) <= coldest + 1e-9
+            colours.append(blue_over_red(light.color))
+        exposures.append(table_light(lights, points).max())
+    assert counts == {1, 2, 3} and kinds == {"directional", "point"} and sides == {0, 1, 2, 3}
+    assert min(colours) < blue_over_red(kelvin_rgb(3000)) and max(colours) > blue_over_red(kelvin_rgb(6500))
+    assert R["light_exposure"][0] - 1e-9 <= min(exposures) and max(exposures) <= R["light_exposure"][1] + 1e-9
+    again = random_lights(np.random.default_rng(7), scenario)
+    assert again == random_lights(np.random.default_rng(7), scenario) != random_lights(np.random.default_rng(8), scenario)
+
+
+def test_the_light_on_the_table_is_the_sum_of_each_lights_intensity_colour_and_cosine(scenario):
+    above = LightConfig(direction=[0, 0, -1], intensity=0.5, color=[1.0, 0.5, 0.25])
+    slant = LightConfig(direction=[0, -1, -1], intensity=1.0)
+    points = light_points(scenario)
+    assert np.allclose(table_light([above], points), [0.5, 0.25, 0.125])
+    assert np.allclose(table_light([above, slant], points), 0.5 * np.array([1.0, 0.5, 0.25]) + np.sqrt(0.5))
+    lamp = LightConfig(type="point", position=list(light_point(scenario) + [0, 0, 1]))
+    assert table_light([lamp], light_point(scenario))[0] == pytest.approx([1, 1, 1])
+    with pytest.raises(ValueError, match="a light in the 'camera' frame; expected world-frame lights"):
+        table_light([LightConfig(frame="camera")], points)
+
+
+def table_luma(image, mask):
+    """The median luma of `image`'s `mask` pixels and the share of them with a channel at 255."""
+    return float(np.median(image[mask].astype(float) @ [0.299, 0.587, 0.114])), float((image[mask] == 255).any(-1).mean())
+
+
+def test_under_drawn_lights_the_table_is_neither_black_nor_saturated(scenario):
+    from icub_drake.clean_table import CleanTableCheck
+
+    mask = CleanTableCheck(scenario).mask  # the top the arm cleans
+    default, clipped = table_luma(eye(scenario), mask)
+    assert 200 < default < 235 and clipped == 0
+    for seed in range(5):  # seed 3: a warm lamp low on the robot's left, the darkest of seeds 0-39
+        scene = episode_scene(scenario, "light", seed)
+        median, clipped = table_luma(eye(scene), mask)
+        assert 0.5 * default <= median <= 1.5 * default and clipped == 0, (seed, median, default, scene.appearance.lights)
+
+
+def test_a_drawn_scene_s_record_gives_back_its_lights(scenario):
+    import json
+
+    scene = randomize(scenario, np.random.default_rng(4), RANDOM)
+    record = json.loads(json.dumps(scene_record(scene, RANDOM)))  # as a demo.json holds it
+    assert record["families"] == list(RANDOM) and {light.type for light in scene.appearance.lights} == {"point", "directional"}
+    again = scenario_from_dict({**scenario_to_dict(scenario), "appearance": record["appearance"]})
+    assert again.appearance == scene.appearance
+    fields = ("type", "frame", "direction", "position", "intensity", "color")
+    drawn, rebuilt = renderer_params(scene).lights, renderer_params(again).lights
+    assert [[np.asarray(getattr(light, f)).tolist() for f in fields] for light in drawn] == \
+           [[np.asarray(getattr(light, f)).tolist() for f in fields] for light in rebuilt]
 
 
 def test_warm_light_is_red_and_daylight_white():
