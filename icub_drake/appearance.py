@@ -50,19 +50,21 @@ RANDOM_RANGES = {
     # (15°; lower, the top catches almost nothing and the robot's own body would shade it) to a ceiling
     # panel straight above (90°).
     "light_elevation_deg": (15.0, 90.0),
-    # A lamp: from a desk lamp's head 30 cm above the table half a metre aside (30°; lower, the lamp
-    # lights the near half of the band twice as much as the far half, the whole band falling below half
-    # the default's brightness) to a ceiling lamp straight above, 0.5 m (a desk lamp) to 2 m away.
+    # A lamp: from a desk lamp's head 30 cm above the table half a metre aside (30°; a lamp lower beside
+    # the table lights the band's near end so much more than its far end that, the exposure set by the
+    # near end, the band the eye sees fell to half the default's brightness) to a ceiling lamp straight
+    # above; 0.5 m (a desk lamp) to 2 m (a ceiling lamp) away.
     "lamp_elevation_deg": (30.0, 90.0),
     "lamp_distance_m": (0.5, 2.0),
     "light_kelvin": (2700.0, 7500.0),  # a warm bulb (2700 K) to an overcast sky through a window (7500 K)
-    "light_weight": (0.3, 1.0),  # each light's share of the table's light: a fill a third of the key light
+    "light_weight": (0.3, 1.0),  # each light's share before the exposure: a fill a third of the key light
     # All the lights' intensities scaled together so that the white table's brightest channel is this
     # fraction of full white at the brightest of the `light_points` (the band the eye sees): rooms differ
-    # tenfold in lux and the camera's auto exposure takes most of that away. 1.0 is the most before white clips (the table's 0.96 times
-    # 255 is 245 at 1.0); 0.65 keeps the table's luminance under the warmest light (its luma 0.72 of its
-    # red) above half the default headlight's (215 of 255: its 0.88 on the table, the optical axis 28°
-    # off the table's normal), measured with experiments/room_lights/brightness.py.
+    # tenfold in lux and the camera's auto exposure takes most of that away. 1.0 is the most before white
+    # clips (the table's 0.96 × 255 = 245 there); 0.7 keeps the table's median luma above half the
+    # default headlight's (215, the optical axis 28° off the table's normal) even under the warmest light
+    # (its luma 0.72 of its red) and a lamp's uneven light across the band: 0.55-1.05 of it over 40 draws,
+    # no pixel clipped (experiments/room_lights/brightness.py).
     "light_exposure": (0.7, 1.0),
     "distractors": (0, 2),
     "neck_deg": 3.0,  # neck pitch and yaw each ± this
