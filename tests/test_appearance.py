@@ -175,6 +175,22 @@ def test_a_drawn_scene_s_record_gives_back_its_lights(scenario):
            [[np.asarray(getattr(light, f)).tolist() for f in fields] for light in rebuilt]
 
 
+def test_the_warm_side_light_scene_is_the_whole_table_on_a_checked_cloth_under_a_warm_low_light_from_the_right():
+    from icub_drake.clean_table import CleanTableCheck
+    from icub_drake.dirt.spec import Workspace
+
+    scene, both = load_scenario("warm_side_light"), load_scenario("both_arms")
+    assert {k: v for k, v in scenario_to_dict(scene).items() if k not in ("name", "appearance")} == \
+           {k: v for k, v in scenario_to_dict(both).items() if k not in ("name", "appearance")}
+    (light,) = scene.appearance.lights
+    assert scene.appearance.table_texture == "cloth" and light.frame == "world" and light.type == "directional"
+    assert light.direction[1] < 0 and elevation_deg(light, scene) == pytest.approx(30, abs=0.1)  # from +y: the right
+    assert light.color == pytest.approx(kelvin_rgb(3000), abs=1e-3)
+    image = eye(scene).astype(float)
+    table = image[CleanTableCheck(scene, Workspace(x=(-0.29, -0.155), y=(-0.27, 0.27))).mask]
+    assert table[:, 0].mean() > table[:, 2].mean() + 50  # the gingham's white and blue turned orange and grey
+
+
 def test_warm_light_is_red_and_daylight_white():
     warm, day = kelvin_rgb(3000), kelvin_rgb(6600)
     assert warm[0] == 1.0 and warm[2] < 0.7 and min(day) > 0.95
