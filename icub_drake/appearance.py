@@ -41,8 +41,12 @@ RANDOM_RANGES = {
     "texture": ("", *TEXTURES),
     "texture_size_m": (0.1, 0.4),
     "table_color_jitter": 0.1,  # each channel × U(1 − j, 1)
-    # A room's lights, in the root frame, placed from the table's `light_point`: a distant source (a
-    # directional light: a window, a ceiling panel) or a lamp (a point light), 1 to 3 of them.
+    # "light": one directional light near the eye's optical axis (a lamp behind the robot's head).
+    "light_tilt_deg": 45.0,  # the light's direction within this of the eye's optical axis
+    "light_intensity": (0.5, 1.5),
+    "light_kelvin": (3000.0, 7500.0),
+    # "room": a room's lights, in the root frame, placed from the table's `light_point`: a distant source
+    # (a directional light: a window, a ceiling panel) or a lamp (a point light), 1 to 3 of them.
     "lights": (1, 3),  # one window or lamp alone, up to a ceiling light, a window and a desk lamp at once
     "lamp_share": 0.5,  # the chance that a light is a lamp rather than a distant source
     # Where a light comes from above the table's horizon, from any side (behind the robot, its right, the
@@ -56,7 +60,7 @@ RANDOM_RANGES = {
     # above; 0.5 m (a desk lamp) to 2 m (a ceiling lamp) away.
     "lamp_elevation_deg": (30.0, 90.0),
     "lamp_distance_m": (0.5, 2.0),
-    "light_kelvin": (2700.0, 7500.0),  # a warm bulb (2700 K) to an overcast sky through a window (7500 K)
+    "room_kelvin": (2700.0, 7500.0),  # a warm bulb (2700 K) to an overcast sky through a window (7500 K)
     "light_weight": (0.3, 1.0),  # each light's share before the exposure: a fill a third of the key light
     # All the lights' intensities scaled together so that the white table's brightest channel is this
     # fraction of full white at the brightest of the `light_points` (the band the eye sees): rooms differ
@@ -75,14 +79,20 @@ RANDOM_RANGES = {
     # its set-point by 18 and 31 mm (measured with the teacher's frames, docs/system.md).
     "table_dz_m": (-0.03, 0.0),
 }
-FAMILIES = ("texture", "light", "distractors", "pose", "height")
+# "light" and "room" are two kinds of lighting, one at a time: one light near the eye's axis, or a room's.
+FAMILIES = ("texture", "light", "room", "distractors", "pose", "height")
 # What `--appearance random` draws: the look and the head's pose (the table's height only when named).
 RANDOM = ("texture", "light", "distractors", "pose")
+# What `--appearance all` draws: `RANDOM` and the table's height.
+ALL = (*RANDOM, "height")
+# What `--appearance rooms` draws: the look under a room's lights, the head's pose, the table's height.
+ROOMS = ("texture", "room", "distractors", "pose", "height")
 # The families as the CLI's help texts name them.
 FAMILIES_HELP = (
-    "texture, light, distractors, pose (the head's), height (the table's, moved "
-    f"{RANDOM_RANGES['table_dz_m'][0] * 100:g} to {RANDOM_RANGES['table_dz_m'][1] * 100:g} cm in z), "
-    "appearance (the first three), random (the first four), all"
+    "texture, light (one, near the eye's axis), room (1-3 lights of a room), distractors, pose (the head's), "
+    f"height (the table's, moved {RANDOM_RANGES['table_dz_m'][0] * 100:g} to {RANDOM_RANGES['table_dz_m'][1] * 100:g} "
+    "cm in z), appearance (texture, light, distractors), random (those and pose), all (those and height), "
+    "rooms (texture, room, distractors, pose, height)"
 )
 
 
@@ -383,7 +393,7 @@ def random_lights(rng: np.random.Generator, scenario: Scenario) -> list[LightCon
         elevation = np.deg2rad(rng.uniform(*R["lamp_elevation_deg" if lamp else "light_elevation_deg"]))
         azimuth = rng.uniform(0, 2 * np.pi)
         toward = np.array([np.cos(elevation) * np.cos(azimuth), np.cos(elevation) * np.sin(azimuth), np.sin(elevation)])
-        light = LightConfig(frame="world", color=kelvin_rgb(float(rng.uniform(*R["light_kelvin"]))),
+        light = LightConfig(frame="world", color=kelvin_rgb(float(rng.uniform(*R["room_kelvin"]))),
                             intensity=float(rng.uniform(*R["light_weight"])))
         if lamp:
             light.type = "point"
@@ -410,6 +420,12 @@ def random_appearance(rng: np.random.Generator, families=("texture", "light", "d
         j = R["table_color_jitter"]
         a.table_color = [float(c) for c in rng.uniform(1 - j, 1.0, 3)]
     if "light" in families:
+        tilt, azimuth = np.deg2rad(rng.uniform(0, R["light_tilt_deg"])), rng.uniform(0, 2 * np.pi)
+        direction = [float(np.sin(tilt) * np.cos(azimuth)), float(np.sin(tilt) * np.sin(azimuth)), float(np.cos(tilt))]
+        a.lights = [LightConfig(type="directional", frame="camera", direction=direction,
+                                intensity=float(rng.uniform(*R["light_intensity"])),
+                                color=kelvin_rgb(float(rng.uniform(*R["light_kelvin"]))))]
+    if "room" in families:
         a.lights = random_lights(rng, scenario)
     if "distractors" in families:
         for _ in range(int(rng.integers(R["distractors"][0], R["distractors"][1] + 1))):
@@ -468,22 +484,28 @@ def scene_record(scene: Scenario, families) -> dict:
 
 def parse_families(text: str, flag: str = "--randomize") -> tuple[str, ...]:
     """The families named in `text` (comma-separated; "appearance" is texture, light and distractors;
-    "random" those and the head's pose; "all" every family), or ValueError naming the unknown one (and the
-    option `flag` it came with)."""
+    "random" those and the head's pose; "all" those and the table's height; "rooms" `ROOMS`), or
+    ValueError naming the unknown one, or "light" with "room" (and the option `flag` it came with)."""
     names = []
     for word in (w.strip() for w in text.split(",") if w.strip()):
         if word == "all":
-            names += FAMILIES
+            names += ALL
         elif word == "random":
             names += RANDOM
+        elif word == "rooms":
+            names += ROOMS
         elif word == "appearance":
             names += ["texture", "light", "distractors"]
         elif word in FAMILIES:
             names.append(word)
         else:
-            raise ValueError(f"{flag} {word!r}: expected families among {', '.join(FAMILIES)}, appearance, random or all")
+            raise ValueError(f"{flag} {word!r}: expected families among {', '.join(FAMILIES)}, appearance, random, "
+                             f"all or rooms")
     if not names:
-        raise ValueError(f"{flag} {text!r}: expected at least one family ({', '.join(FAMILIES)}, appearance, random or all)")
+        raise ValueError(f"{flag} {text!r}: expected at least one family ({', '.join(FAMILIES)}, appearance, random, "
+                         f"all or rooms)")
+    if {"light", "room"} <= set(names):
+        raise ValueError(f"{flag} {text!r}: 'light' and 'room' are two kinds of lighting; expected one of them")
     return tuple(f for f in FAMILIES if f in names)
 
 
@@ -512,6 +534,8 @@ def randomize(scenario: Scenario, rng: np.random.Generator, families=RANDOM) -> 
     unknown = sorted(set(families) - set(FAMILIES))
     if unknown:
         raise ValueError(f"randomize: {unknown[0]!r}; expected families among {', '.join(FAMILIES)}")
+    if {"light", "room"} <= set(families):
+        raise ValueError(f"randomize: {list(families)}; 'light' and 'room' are two kinds of lighting, expected one")
     out = copy.deepcopy(scenario)
     out.appearance = random_appearance(rng, families, scenario)
     R = RANDOM_RANGES

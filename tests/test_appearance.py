@@ -7,7 +7,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from icub_drake.appearance import (DISTRACTORS, FAMILIES, RANDOM, RANDOM_RANGES, TEXTURES, episode_scene, kelvin_rgb,
+from icub_drake.appearance import (DISTRACTORS, FAMILIES, RANDOM, RANDOM_RANGES, ROOMS, TEXTURES, episode_scene, kelvin_rgb,
                                    light_point, light_points, parse_families, random_lights, randomize, renderer_params,
                                    scene_record, table_light, texture_image)
 from icub_drake.config import LightConfig, ScenarioError, load_scenario, scenario_from_dict, scenario_to_dict
@@ -58,9 +58,11 @@ def test_draws_repeat_with_their_seed_stay_in_their_ranges_and_keep_to_their_fam
         scene = randomize(scenario, np.random.default_rng(seed))
         assert abs(scene.fixed_joints_deg["neck_pitch"] - scenario.fixed_joints_deg["neck_pitch"]) <= RANDOM_RANGES["neck_deg"]
         assert abs(scene.camera.eyes_tilt_deg - scenario.camera.eyes_tilt_deg) <= RANDOM_RANGES["eye_tilt_deg"]
-        lights = scene.appearance.lights
-        assert 1 <= len(lights) <= 3 and all(light.frame == "world" and 0 < light.intensity <= 10 for light in lights)
+        (light,) = scene.appearance.lights
+        assert 0.5 <= light.intensity <= 1.5 and np.degrees(np.arccos(light.direction[2])) <= 45 + 1e-9
         assert len(scene.appearance.distractors) <= 2
+        lights = randomize(scenario, np.random.default_rng(seed), ROOMS).appearance.lights
+        assert 1 <= len(lights) <= 3 and all(light.frame == "world" and 0 < light.intensity <= 10 for light in lights)
     only_light = randomize(scenario, np.random.default_rng(1), ("light",))
     assert only_light.appearance.lights and not only_light.appearance.table_texture
     assert only_light.fixed_joints_deg == scenario.fixed_joints_deg and not only_light.appearance.distractors
@@ -69,11 +71,15 @@ def test_draws_repeat_with_their_seed_stay_in_their_ranges_and_keep_to_their_fam
 
 def test_families_and_the_episode_scene(scenario):
     assert parse_families("appearance") == ("texture", "light", "distractors")
-    assert parse_families("pose,texture") == ("texture", "pose") and parse_families("all") == FAMILIES
+    assert parse_families("pose,texture") == ("texture", "pose") and parse_families("all") == (*RANDOM, "height")
     assert parse_families("random") == ("texture", "light", "distractors", "pose") and "height" in FAMILIES
-    for text, words in (("colour", "expected families among"), ("heights", "expected families among"), (",", "at least one")):
+    assert parse_families("rooms") == ("texture", "room", "distractors", "pose", "height") == ROOMS
+    for text, words in (("colour", "expected families among"), ("heights", "expected families among"), (",", "at least one"),
+                        ("light,room", "'light' and 'room' are two kinds of lighting"), ("rooms,light", "expected one of them")):
         with pytest.raises(ValueError, match=words):
             parse_families(text)
+    with pytest.raises(ValueError, match=r"randomize: \['light', 'room'\]; 'light' and 'room'"):
+        randomize(scenario, np.random.default_rng(0), ("light", "room"))
     assert episode_scene(scenario, "plain", 3) is scenario
     assert scenario_to_dict(episode_scene(scenario, "random", 3)) == scenario_to_dict(episode_scene(scenario, "random", 3))
     assert scenario_to_dict(episode_scene(scenario, "random", 3)) != scenario_to_dict(episode_scene(scenario, "random", 4))
@@ -103,7 +109,7 @@ def elevation_deg(light, scenario):
 def test_drawn_lights_are_a_rooms_one_to_three_of_both_kinds_from_every_side_warm_to_cold(scenario):
     R = RANDOM_RANGES
     blue_over_red = lambda color: color[2] / color[0]  # noqa: E731 rises with the colour temperature
-    warmest, coldest = blue_over_red(kelvin_rgb(R["light_kelvin"][0])), blue_over_red(kelvin_rgb(R["light_kelvin"][1]))
+    warmest, coldest = blue_over_red(kelvin_rgb(R["room_kelvin"][0])), blue_over_red(kelvin_rgb(R["room_kelvin"][1]))
     counts, kinds, sides, colours, exposures = set(), set(), set(), [], []
     points = light_points(scenario)
     for seed in range(300):
@@ -156,7 +162,7 @@ def test_under_drawn_lights_the_table_is_neither_black_nor_saturated(scenario):
     default, clipped = table_luma(eye(scenario), mask)
     assert 200 < default < 235 and clipped == 0
     for seed in range(5):  # seed 3: a warm lamp low on the robot's left, the darkest of seeds 0-39
-        scene = episode_scene(scenario, "light", seed)
+        scene = episode_scene(scenario, "room", seed)
         median, clipped = table_luma(eye(scene), mask)
         assert 0.5 * default <= median <= 1.5 * default and clipped == 0, (seed, median, default, scene.appearance.lights)
 
@@ -164,9 +170,9 @@ def test_under_drawn_lights_the_table_is_neither_black_nor_saturated(scenario):
 def test_a_drawn_scene_s_record_gives_back_its_lights(scenario):
     import json
 
-    scene = randomize(scenario, np.random.default_rng(4), RANDOM)
-    record = json.loads(json.dumps(scene_record(scene, RANDOM)))  # as a demo.json holds it
-    assert record["families"] == list(RANDOM) and {light.type for light in scene.appearance.lights} == {"point", "directional"}
+    scene = randomize(scenario, np.random.default_rng(4), ROOMS)
+    record = json.loads(json.dumps(scene_record(scene, ROOMS)))  # as a demo.json holds it
+    assert record["families"] == list(ROOMS) and {light.type for light in scene.appearance.lights} == {"point", "directional"}
     again = scenario_from_dict({**scenario_to_dict(scenario), "appearance": record["appearance"]})
     assert again.appearance == scene.appearance
     fields = ("type", "frame", "direction", "position", "intensity", "color")
