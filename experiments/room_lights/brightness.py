@@ -1,7 +1,7 @@
 """How bright the plain table looks to the right eye under drawn room lights, against the default headlight.
 
 Renders the scenario's clean white table (the arms at home, `EyeView`) under VTK's default headlight and
-under the lights that `--appearance light` draws for episode seeds 0 … count − 1 (`appearance.episode_scene`,
+under the lights that `--appearance room` draws for episode seeds 0 … count − 1 (`appearance.episode_scene`,
 the campaigns' own stream), and prints per render the lights drawn and the table's luma (0.299 R + 0.587 G
 + 0.114 B) over the top the arms clean (projected through the eye's model): its median, its 5th and 95th
 percentiles and the share of pixels with a channel at 255; then the medians' range against the default's.
@@ -84,7 +84,7 @@ def main(argv=None):
           f"clipped {default['clipped']:.3f}")
     medians, darkest, clipped = [], [], []
     for seed in range(args.count):
-        scene = episode_scene(scenario, "light", seed)
+        scene = episode_scene(scenario, "room", seed)
         s = luma_stats(render(scene, f"seed{seed:02d}", seed), mask)
         medians.append(s["median"])
         darkest.append(s["p5"])
