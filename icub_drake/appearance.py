@@ -41,9 +41,35 @@ RANDOM_RANGES = {
     "texture": ("", *TEXTURES),
     "texture_size_m": (0.1, 0.4),
     "table_color_jitter": 0.1,  # each channel × U(1 − j, 1)
+    # "light": one directional light near the eye's optical axis (a lamp behind the robot's head).
     "light_tilt_deg": 45.0,  # the light's direction within this of the eye's optical axis
     "light_intensity": (0.5, 1.5),
     "light_kelvin": (3000.0, 7500.0),
+    # "room": a room's lights, in the root frame, placed from the table's `light_point`: a distant source
+    # (a directional light: a window, a ceiling panel) or a lamp (a point light), 1 to 3 of them.
+    "lights": (1, 3),  # one window or lamp alone, up to a ceiling light, a window and a desk lamp at once
+    "lamp_share": 0.5,  # the chance that a light is a lamp rather than a distant source
+    # Where a light comes from above the table's horizon, from any side (behind the robot, its right, the
+    # far end of the table, its left: the azimuth is uniform). A distant source: from a window's low sun
+    # (15°; lower, the top catches almost nothing and the robot's own body would shade it) to a ceiling
+    # panel straight above (90°).
+    "light_elevation_deg": (15.0, 90.0),
+    # A lamp: from a desk lamp's head 30 cm above the table half a metre aside (30°; a lamp lower beside
+    # the table lights the band's near end so much more than its far end that, the exposure set by the
+    # near end, the band the eye sees fell to half the default's brightness) to a ceiling lamp straight
+    # above; 0.5 m (a desk lamp) to 2 m (a ceiling lamp) away.
+    "lamp_elevation_deg": (30.0, 90.0),
+    "lamp_distance_m": (0.5, 2.0),
+    "room_kelvin": (2700.0, 7500.0),  # a warm bulb (2700 K) to an overcast sky through a window (7500 K)
+    "light_weight": (0.3, 1.0),  # each light's share before the exposure: a fill a third of the key light
+    # All the lights' intensities scaled together so that the white table's brightest channel is this
+    # fraction of full white at the brightest of the `light_points` (the band the eye sees): rooms differ
+    # tenfold in lux and the camera's auto exposure takes most of that away. 1.0 is the most before white
+    # clips (the table's 0.96 × 255 = 245 there); 0.7 keeps the table's median luma above half the
+    # default headlight's (215, the optical axis 28° off the table's normal) even under the warmest light
+    # (its luma 0.72 of its red) and a lamp's uneven light across the band: 0.55-1.05 of it over 40 draws,
+    # no pixel clipped (experiments/room_lights/brightness.py).
+    "light_exposure": (0.7, 1.0),
     "distractors": (0, 2),
     "neck_deg": 3.0,  # neck pitch and yaw each ± this
     "eye_tilt_deg": 2.0,
@@ -53,14 +79,20 @@ RANDOM_RANGES = {
     # its set-point by 18 and 31 mm (measured with the teacher's frames, docs/system.md).
     "table_dz_m": (-0.03, 0.0),
 }
-FAMILIES = ("texture", "light", "distractors", "pose", "height")
+# "light" and "room" are two kinds of lighting, one at a time: one light near the eye's axis, or a room's.
+FAMILIES = ("texture", "light", "room", "distractors", "pose", "height")
 # What `--appearance random` draws: the look and the head's pose (the table's height only when named).
 RANDOM = ("texture", "light", "distractors", "pose")
+# What `--appearance all` draws: `RANDOM` and the table's height.
+ALL = (*RANDOM, "height")
+# What `--appearance rooms` draws: the look under a room's lights, the head's pose, the table's height.
+ROOMS = ("texture", "room", "distractors", "pose", "height")
 # The families as the CLI's help texts name them.
 FAMILIES_HELP = (
-    "texture, light, distractors, pose (the head's), height (the table's, moved "
-    f"{RANDOM_RANGES['table_dz_m'][0] * 100:g} to {RANDOM_RANGES['table_dz_m'][1] * 100:g} cm in z), "
-    "appearance (the first three), random (the first four), all"
+    "texture, light (one, near the eye's axis), room (1-3 lights of a room), distractors, pose (the head's), "
+    f"height (the table's, moved {RANDOM_RANGES['table_dz_m'][0] * 100:g} to {RANDOM_RANGES['table_dz_m'][1] * 100:g} "
+    "cm in z), appearance (texture, light, distractors), random (those and pose), all (those and height), "
+    "rooms (texture, room, distractors, pose, height)"
 )
 
 
@@ -302,6 +334,79 @@ def kelvin_rgb(kelvin: float) -> list[float]:
     return [float(c) for c in rgb / rgb.max()]
 
 
+# The band of the table top in front of the robot that the arms clean (from the front edge, m): drawn lights
+# are placed from its middle and measured where the eye sees it.
+LIGHT_BAND_X, LIGHT_BAND_Y = (-0.14, 0.0), (-0.27, 0.27)
+
+
+def light_points(scenario: Scenario, n: int = 9) -> np.ndarray:
+    """(m, 3) points of `scenario`'s table top (root frame, m), an n × n grid over the light band, those the
+    right eye sees (inside its pinhole image, which its barrel distortion only widens): where the
+    camera's exposure is set. All n² where it sees none of them."""
+    from icub_drake.robot.eye_camera import eye_pose, project
+
+    x, y, z = scenario.table.xyz
+    gx, gy = np.meshgrid(x + np.linspace(*LIGHT_BAND_X, n), y + np.linspace(*LIGHT_BAND_Y, n))
+    points = np.column_stack([gx.ravel(), gy.ravel(), np.full(gx.size, z)])
+    X_CW = np.linalg.inv(eye_pose(scenario))
+    c = scenario.camera
+    uv = project(points @ X_CW[:3, :3].T + X_CW[:3, 3], c.fx, c.fy, c.cx, c.cy)
+    seen = np.isfinite(uv).all(1) & (uv[:, 0] >= 0) & (uv[:, 0] <= c.width) & (uv[:, 1] >= 0) & (uv[:, 1] <= c.height)
+    return points[seen] if seen.any() else points
+
+
+def light_point(scenario: Scenario) -> np.ndarray:
+    """(3,) the middle of the light band on `scenario`'s table top (root frame, m)."""
+    x, y, z = scenario.table.xyz
+    return np.array([x + np.mean(LIGHT_BAND_X), y + np.mean(LIGHT_BAND_Y), z])
+
+
+def table_light(lights, points: np.ndarray) -> np.ndarray:
+    """(n, 3) the light (r, g, b) that world-frame `lights` (LightConfigs) cast on the table top at `points`
+    (n, 3), in units of a white light of intensity 1 straight above: the renderer's diffuse shading sums
+    intensity × colour × the cosine between the top's normal and the way to the light (no falloff with
+    distance, no ambient term)."""
+    points = np.atleast_2d(np.asarray(points, float))
+    total = np.zeros((len(points), 3))
+    for light in lights:
+        if light.frame != "world":
+            raise ValueError(f"table_light: a light in the {light.frame!r} frame; expected world-frame lights")
+        if light.type == "point":
+            to_light = np.asarray(light.position, float) - points
+        else:
+            to_light = np.broadcast_to(-np.asarray(light.direction, float), points.shape)
+        cosine = np.clip(to_light[:, 2] / np.linalg.norm(to_light, axis=1), 0.0, None)
+        total += light.intensity * cosine[:, None] * np.asarray(light.color, float)[None, :]
+    return total
+
+
+def random_lights(rng: np.random.Generator, scenario: Scenario) -> list[LightConfig]:
+    """1 to 3 room lights drawn from `RANDOM_RANGES` around `scenario`'s `light_point`: each a directional
+    light from the upper hemisphere or a point light (a lamp) above the table, with its colour
+    temperature and weight; then all intensities scaled together so that the brightest channel of
+    `table_light` over the `light_points` is the drawn exposure."""
+    R = RANDOM_RANGES
+    p = light_point(scenario)
+    lights = []
+    for _ in range(int(rng.integers(R["lights"][0], R["lights"][1] + 1))):
+        lamp = bool(rng.random() < R["lamp_share"])
+        elevation = np.deg2rad(rng.uniform(*R["lamp_elevation_deg" if lamp else "light_elevation_deg"]))
+        azimuth = rng.uniform(0, 2 * np.pi)
+        toward = np.array([np.cos(elevation) * np.cos(azimuth), np.cos(elevation) * np.sin(azimuth), np.sin(elevation)])
+        light = LightConfig(frame="world", color=kelvin_rgb(float(rng.uniform(*R["room_kelvin"]))),
+                            intensity=float(rng.uniform(*R["light_weight"])))
+        if lamp:
+            light.type = "point"
+            light.position = [float(v) for v in p + rng.uniform(*R["lamp_distance_m"]) * toward]
+        else:
+            light.direction = [float(v) for v in -toward]
+        lights.append(light)
+    scale = float(rng.uniform(*R["light_exposure"])) / table_light(lights, light_points(scenario)).max()
+    for light in lights:
+        light.intensity = float(light.intensity * scale)
+    return lights
+
+
 def random_appearance(rng: np.random.Generator, families=("texture", "light", "distractors"),
                       scenario: Scenario | None = None) -> AppearanceConfig:
     """An AppearanceConfig drawn from `RANDOM_RANGES` for the named families (the others left plain), its
@@ -320,6 +425,8 @@ def random_appearance(rng: np.random.Generator, families=("texture", "light", "d
         a.lights = [LightConfig(type="directional", frame="camera", direction=direction,
                                 intensity=float(rng.uniform(*R["light_intensity"])),
                                 color=kelvin_rgb(float(rng.uniform(*R["light_kelvin"]))))]
+    if "room" in families:
+        a.lights = random_lights(rng, scenario)
     if "distractors" in families:
         for _ in range(int(rng.integers(R["distractors"][0], R["distractors"][1] + 1))):
             kind = str(rng.choice(list(DISTRACTORS)))
@@ -377,22 +484,28 @@ def scene_record(scene: Scenario, families) -> dict:
 
 def parse_families(text: str, flag: str = "--randomize") -> tuple[str, ...]:
     """The families named in `text` (comma-separated; "appearance" is texture, light and distractors;
-    "random" those and the head's pose; "all" every family), or ValueError naming the unknown one (and the
-    option `flag` it came with)."""
+    "random" those and the head's pose; "all" those and the table's height; "rooms" `ROOMS`), or
+    ValueError naming the unknown one, or "light" with "room" (and the option `flag` it came with)."""
     names = []
     for word in (w.strip() for w in text.split(",") if w.strip()):
         if word == "all":
-            names += FAMILIES
+            names += ALL
         elif word == "random":
             names += RANDOM
+        elif word == "rooms":
+            names += ROOMS
         elif word == "appearance":
             names += ["texture", "light", "distractors"]
         elif word in FAMILIES:
             names.append(word)
         else:
-            raise ValueError(f"{flag} {word!r}: expected families among {', '.join(FAMILIES)}, appearance, random or all")
+            raise ValueError(f"{flag} {word!r}: expected families among {', '.join(FAMILIES)}, appearance, random, "
+                             f"all or rooms")
     if not names:
-        raise ValueError(f"{flag} {text!r}: expected at least one family ({', '.join(FAMILIES)}, appearance, random or all)")
+        raise ValueError(f"{flag} {text!r}: expected at least one family ({', '.join(FAMILIES)}, appearance, random, "
+                         f"all or rooms)")
+    if {"light", "room"} <= set(names):
+        raise ValueError(f"{flag} {text!r}: 'light' and 'room' are two kinds of lighting; expected one of them")
     return tuple(f for f in FAMILIES if f in names)
 
 
@@ -421,6 +534,8 @@ def randomize(scenario: Scenario, rng: np.random.Generator, families=RANDOM) -> 
     unknown = sorted(set(families) - set(FAMILIES))
     if unknown:
         raise ValueError(f"randomize: {unknown[0]!r}; expected families among {', '.join(FAMILIES)}")
+    if {"light", "room"} <= set(families):
+        raise ValueError(f"randomize: {list(families)}; 'light' and 'room' are two kinds of lighting, expected one")
     out = copy.deepcopy(scenario)
     out.appearance = random_appearance(rng, families, scenario)
     R = RANDOM_RANGES
