@@ -118,12 +118,9 @@ class ArmDirt:
         self.estimator, self.side = estimator, side
 
     def __call__(self, rgb: np.ndarray, dirt=None) -> tuple[str, np.ndarray]:
-        from icub_drake.dirt.whole_table import mirror_spec, split
+        from icub_drake.dirt.whole_table import arm_half
 
-        half = None if dirt is None else split(dirt)[self.side]
-        if half is not None and self.side == "left":
-            half = mirror_spec(half)
-        return self.estimator(rgb, half)
+        return self.estimator(rgb, None if dirt is None else arm_half(dirt, self.side))
 
 
 class EpisodeTask:

@@ -9,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from icub_drake.config import Scenario, load_scenario
+from icub_drake.dirt.ink import InkGrid, rasterize
 from icub_drake.dirt.spec import DirtSpec
 from icub_drake.station import build_station, set_dirt
 
@@ -31,4 +32,23 @@ class EyeView:
     def render(self, spec: DirtSpec | None) -> np.ndarray:
         """The image of the table holding `spec` (None: a clean table)."""
         set_dirt(self.station, self.context, spec)
+        return np.ascontiguousarray(self._rgb.Eval(self.context).data[:, :, :3])
+
+    def render_parts(self, parts) -> np.ndarray:
+        """The image of the table holding every spec of `parts` (one task; None entries are clean), each
+        scribble drawn with its own pen: a partly wiped half of the table beside a fresh one, which one
+        spec (one pen) cannot hold. Lentils and binned lentils are all put down."""
+        parts = [p for p in parts if p is not None]
+        tasks = {p.task for p in parts}
+        if len(tasks) > 1:
+            raise ValueError(f"parts of tasks {sorted(tasks)}; expected one task")
+        lentils = [p.lentils for p in parts if p.lentils is not None]
+        binned = [p.binned for p in parts if p.binned is not None and len(p.binned)]
+        set_dirt(self.station, self.context, DirtSpec("sweep", lentils=np.concatenate(lentils),
+                                                      binned=np.concatenate(binned) if binned else None) if lentils else None)
+        grid = InkGrid.empty(self.scenario.arms)
+        for p in parts:
+            if p.scribble is not None:
+                rasterize(p.scribble, grid)  # each part's ink where it is the most (`rasterize` keeps the maximum)
+        self.station.table_dirt.set_ink(self.station.table_dirt.GetMyMutableContextFromRoot(self.context), grid)
         return np.ascontiguousarray(self._rgb.Eval(self.context).data[:, :, :3])

@@ -14,10 +14,21 @@ and an interrupted run leaves a valid partial dataset. Demo i draws everything f
 ``SeedSequence(seed).spawn(count)[i]``: the result does not depend on the number of workers or the order.
 Tasks are balanced (a seeded permutation of count/2 of each); splits are stratified by task: 70 % train,
 30 % test, and the train part 5/7 "fit" and 2/7 "val" (the paper's 500/200 for Fig. 4).
+
+Where both arms work (a scenario such as ``both_arms``), a demo is one arm's (``arm``, balanced within each
+task): a whole table is drawn whose arm half holds dirt (`dirt.whole_table.sample_arm_table`); that half
+in the arm's frame (the left's mirrored through y = 0, `arm_half`) is dirt.json, partly cleaned as a plain
+demo's may be, and the right arm's teacher and kinematics demonstrate it there (the product drives the
+left arm so: the right arm's skill in the mirrored frame). The image is the arm's view
+(`CanonicalView.of(scene, side=arm)`) of the eye's image of the whole table, the other half's dirt as drawn
+and this half as dirt.json holds it (carried back to the root frame): what that arm's estimator reads, in
+the default scenario's view, so that `train` reads it as it reads a plain image. demo.json adds ``arm``,
+``placement`` and ``whole_table`` (the drawn table, root frame); the manifest says ``"view": "arm"``.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import io
 import json
 import zipfile
@@ -43,8 +54,10 @@ def demo_id(index: int) -> str:
     return f"{index:06d}"
 
 
-def dataset_plan(count: int, seed: int) -> list[dict]:
-    """Per demo: index, id, task, split ('train'/'test'), fig4 ('fit'/'val'/None)."""
+def dataset_plan(count: int, seed: int, arms: tuple[str, ...] | None = None) -> list[dict]:
+    """Per demo: index, id, task, split ('train'/'test'), fig4 ('fit'/'val'/None); with two `arms`, also
+    arm (half of each task's demos each, the first arm taking the odd one; a stream of its own, so that
+    tasks and splits are those of the plain data set of that seed)."""
     if count < 2 or count % 2:
         raise ValueError(f"--count {count}: expected an even number >= 2 (tasks are balanced half and half)")
     rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(2**31,)))
@@ -56,7 +69,17 @@ def dataset_plan(count: int, seed: int) -> list[dict]:
         n_fit = int(round(n_train * 5 / 7))
         split[idx[:n_train]], split[idx[n_train:]] = "train", "test"
         fig4[idx[:n_fit]], fig4[idx[n_fit:n_train]] = "fit", "val"
-    return [{"index": i, "id": demo_id(i), "task": str(tasks[i]), "split": split[i], "fig4": fig4[i]} for i in range(count)]
+    plan = [{"index": i, "id": demo_id(i), "task": str(tasks[i]), "split": split[i], "fig4": fig4[i]} for i in range(count)]
+    if arms is not None and len(arms) > 1:
+        if len(arms) != 2:
+            raise ValueError(f"arms {list(arms)}; expected one or two")
+        arm_rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(2**31, 1)))
+        for task in ("wipe", "sweep"):
+            idx = arm_rng.permutation(np.flatnonzero(tasks == task))
+            first = (len(idx) + 1) // 2
+            for k, i in enumerate(idx):
+                plan[i]["arm"] = arms[0] if k < first else arms[1]
+    return plan
 
 
 def save_npz(path: Path, arrays: dict[str, np.ndarray]) -> Path:
@@ -70,13 +93,24 @@ def save_npz(path: Path, arrays: dict[str, np.ndarray]) -> Path:
     return write_atomic(path, buf.getvalue())
 
 
+def as_saved(spec):
+    """`spec` with its points rounded as its JSON (`DirtSpec.to_dict`) holds them, to the µm: a whole-table
+    demo's files then hold exactly the dirt that was demonstrated and seen (the image's ink is drawn at
+    1/32 mm, where a rounding can move a pixel's edge)."""
+    scribble = spec.scribble and dataclasses.replace(spec.scribble, strokes=tuple(np.round(s, 6) for s in spec.scribble.strokes))
+    return dataclasses.replace(spec, scribble=scribble, **{k: np.round(getattr(spec, k), 6) for k in ("lentils", "binned")
+                                                           if getattr(spec, k) is not None})
+
+
 def _r(a, digits=6):
     return np.round(np.asarray(a, float), digits).tolist()
 
 
 class DemoMaker:
     """Makes demos in one process: a Recorder and an EyeView, built once; with `randomize` (families of
-    `appearance.randomize`) an EyeView per demo, of a scene drawn for it."""
+    `appearance.randomize`) an EyeView per demo, of a scene drawn for it. Where both arms work, the
+    Recorder is the right arm's (every arm's demo is made in its own frame) and each image is carried to
+    its arm's view."""
 
     def __init__(self, scenario, randomize: tuple[str, ...] = ()):
         from icub_drake.demonstrations.recording import Recorder
@@ -86,6 +120,11 @@ class DemoMaker:
         self.randomize = tuple(randomize)
         self.recorder = Recorder(scenario)
         self.view = None if self.randomize else EyeView(scenario)
+        self.arm_views = {}
+        if scenario.both_arms and not self.randomize:
+            from icub_drake.perception.canonical_view import CanonicalView
+
+            self.arm_views = {side: CanonicalView.of(scenario, side=side) for side in scenario.arms}
 
     def make(self, out: Path, entry: dict, seed: int) -> dict:
         """Record and write demo `entry` into out/demos/<id>/; returns its summary."""
@@ -94,7 +133,9 @@ class DemoMaker:
         from icub_drake.dirt.partial import partly_cleaned
         from icub_drake.dirt.sampling import sample_dirt
         from icub_drake.dirt.spec import save_dirt_spec
+        from icub_drake.dirt.whole_table import SIDES, arm_half, sample_arm_table, split, to_root
 
+        side = entry.get("arm")  # where both arms work: the arm whose half of a whole table this demo is
         ss = np.random.SeedSequence(seed, spawn_key=(entry["index"],))  # = SeedSequence(seed).spawn(n)[index]
         rng = np.random.default_rng(ss)
         scene, recorder = None, self.recorder
@@ -110,9 +151,17 @@ class DemoMaker:
         failures: list[str] = []
         for attempt in range(MAX_ATTEMPTS):
             if attempt % len(SPEED_SCALES) == 0:
-                spec = sample_dirt(rng, entry["task"])
+                if side is None:
+                    spec = sample_dirt(rng, entry["task"])
+                else:
+                    whole = as_saved(sample_arm_table(rng, entry["task"], side))
+                    layout = whole.meta.get("layout") or (whole.meta.get("layouts") or [None] * 2)[SIDES.index(side)]
+                    spec = arm_half(whole, side)
+                    spec = dataclasses.replace(spec, meta={"layout": layout} if layout else {})
                 if rng.random() < PARTLY_CLEANED:
                     spec = partly_cleaned(spec, rng)
+                if side is not None:
+                    spec = as_saved(spec)
             scale = SPEED_SCALES[attempt % len(SPEED_SCALES)]
             try:
                 plan = Teacher(z, scale).plan(spec, rng)
@@ -124,13 +173,27 @@ class DemoMaker:
         else:
             raise RuntimeError(f"demo {entry['id']}: no executable demonstration in {MAX_ATTEMPTS} attempts: {failures}")
         folder = out / "demos" / entry["id"]
+        # What the eye sees: the demo's dirt, or the whole table with this half as the demo leaves it (the
+        # partly cleaned half beside the other, fresh, half: each with its own pen).
+        if side is None:
+            parts = [spec]
+        elif spec.meta.get("partly_cleaned"):
+            parts = [split(whole)[SIDES[1 - SIDES.index(side)]], to_root(spec, side)]
+        else:
+            parts = [whole]
         if scene is not None:
             from icub_drake.eye_view import EyeView
 
-            pool = sum(0 if part is None else len(part) for part in (spec.lentils, spec.binned))
-            image = EyeView(scene, lentil_pool=pool).render(spec)
+            pool = sum(0 if a is None else len(a) for part in parts if part is not None for a in (part.lentils, part.binned))
+            eye = EyeView(scene, lentil_pool=pool)
         else:
-            image = self.view.render(spec)
+            eye = self.view
+        image = eye.render(parts[0]) if len(parts) == 1 else eye.render_parts(parts)
+        if side is not None:
+            from icub_drake.perception.canonical_view import CanonicalView
+
+            view = self.arm_views[side] if scene is None else CanonicalView.of(scene, side=side)
+            image = view(image)
         write_png(folder / "image.png", image)
         save_npz(folder / "trajectory.npz", rec.arrays())
         save_dirt_spec(spec, folder / "dirt.json")
@@ -148,6 +211,8 @@ class DemoMaker:
                         for k, v in plan.params.items()},
             "files": {name: sha256_file(folder / name) for name in ("image.png", "trajectory.npz", "dirt.json")},
         }
+        if side is not None:
+            record |= {"arm": side, "placement": whole.meta["placement"], "whole_table": whole.to_dict()}
         if scene is not None:
             from icub_drake.appearance import scene_record
 
@@ -159,7 +224,7 @@ class DemoMaker:
 def summary(record: dict) -> dict:
     """What the manifest keeps of a demo."""
     keys = ("id", "task", "split", "fig4", "frames", "length_m", "attempts", "files")
-    return {k: record[k] for k in keys}
+    return {k: record[k] for k in keys + tuple(k for k in ("arm", "placement") if k in record)}
 
 
 def read_demo(folder: Path) -> dict:
@@ -176,6 +241,8 @@ def read_demo(folder: Path) -> dict:
             raise ValueError(f"{folder.name}: demo.json lacks {key!r}")
     if record["task"] not in ("wipe", "sweep"):
         raise ValueError(f"{folder.name}: task {record['task']!r}; expected 'wipe' or 'sweep'")
+    if record.get("arm", "right") not in ("right", "left"):
+        raise ValueError(f"{folder.name}: arm {record['arm']!r}; expected 'right' or 'left'")
     frames = np.asarray(record["frames"], float)
     if frames.shape != (3, 3) or not np.all(np.isfinite(frames)):
         raise ValueError(f"{folder.name}: frames has shape {frames.shape}; expected (3, 3) finite (x, y, θ)")
@@ -234,12 +301,19 @@ def generate(out, count: int, seed: int, workers: int = 1, scenario_name: str = 
 
     from tqdm import tqdm
 
+    from icub_drake.config import load_scenario
+
     out = Path(out)
-    entries = dataset_plan(count, seed)
+    scenario = load_scenario(scenario_name)
+    arms = tuple(scenario.arms) if scenario.both_arms else None
+    entries = dataset_plan(count, seed, arms)
     randomize = tuple(randomize)
     meta = {"format": FORMAT, "seed": seed, "count": count, "scenario": scenario_name, **({"randomize": list(randomize)} if randomize else {}),
             "splits": {"train": sum(e["split"] == "train" for e in entries), "test": sum(e["split"] == "test" for e in entries),
                        "fit": sum(e["fig4"] == "fit" for e in entries), "val": sum(e["fig4"] == "val" for e in entries)}}
+    if arms is not None:
+        # Each image is its arm's view, already in the default scenario's view: no reader carries it again.
+        meta |= {"view": "arm", "arms": {side: sum(e["arm"] == side for e in entries) for side in arms}}
     old = out / "manifest.json"
     if old.exists():
         prev = json.loads(old.read_text())

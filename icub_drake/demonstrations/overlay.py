@@ -65,7 +65,9 @@ def overlay_demo(dataset_dir, index: int, scale: int = 2) -> np.ndarray:
     import json
     from pathlib import Path
 
-    scenario = load_scenario(json.loads((Path(dataset_dir) / "manifest.json").read_text())["scenario"])
+    manifest = json.loads((Path(dataset_dir) / "manifest.json").read_text())
+    # A whole-table set's images are arm views, seen as the default scenario's head sees the right side.
+    scenario = load_scenario("default" if manifest.get("view") == "arm" else manifest["scenario"])
     image = cv2.cvtColor(cv2.imread(str(rec["folder"] / "image.png")), cv2.COLOR_BGR2RGB)
     if scale > 1:
         image = cv2.resize(image, None, fx=scale, fy=scale, interpolation=cv2.INTER_NEAREST)

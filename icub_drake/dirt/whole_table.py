@@ -8,7 +8,8 @@ side it lies on.
 
 `sample_whole_table` draws a table of one task in one of the `PLACEMENTS`: all of it in front of one hand
 (right or left), across the middle, or one patch in front of each hand (both), with the shares of
-`PLACEMENT_SHARES` (both sides on a third of the tables). Pure numpy.
+`PLACEMENT_SHARES` (both sides on a third of the tables). `sample_arm_table` draws one whose given arm's
+half holds dirt (a demonstration of that arm); `arm_half` is that half in the arm's own frame. Pure numpy.
 """
 
 from __future__ import annotations
@@ -52,6 +53,48 @@ def sample_whole_table(rng: np.random.Generator, task: str, placement: str | Non
         half = MAX_LENTILS // 2
         patches = [dataclasses.replace(p, lentils=p.lentils[np.sort(rng.permutation(len(p.lentils))[:half])]) for p in patches]
     return dataclasses.replace(merge(patches), meta={"placement": "both", "layouts": [p.meta.get("layout") for p in patches]})
+
+
+def arm_placements(side: str) -> dict[str, float]:
+    """The placements that put dirt on arm `side`'s half (its own side, the middle, both) with their shares
+    of `PLACEMENT_SHARES`, renormalised to sum to 1."""
+    _check_side(side)
+    shares = {p: w for p, w in PLACEMENT_SHARES.items() if p in (side, "middle", "both")}
+    total = sum(shares.values())
+    return {p: w / total for p, w in shares.items()}
+
+
+def sample_arm_table(rng: np.random.Generator, task: str, side: str, max_draws: int = 100) -> DirtSpec:
+    """A whole table of `task` (root frame, as `sample_whole_table`) whose arm-`side` half holds dirt: the
+    placement drawn from `arm_placements(side)`, the table drawn again in that placement while all its
+    dirt lies on the other half (a middle table may fall wholly on one side), so that the placements keep
+    their shares."""
+    shares = arm_placements(side)
+    placement = list(shares)[int(rng.choice(len(shares), p=list(shares.values())))]
+    for _ in range(max_draws):
+        spec = sample_whole_table(rng, task, placement)
+        if split(spec)[side] is not None:
+            return spec
+    raise ValueError(f"no {placement} {task} table with dirt on the {side} half in {max_draws} draws")
+
+
+def arm_half(spec: DirtSpec, side: str) -> DirtSpec | None:
+    """Arm `side`'s half of the whole table `spec` (`split`) in that arm's frame: the right's as it is, the
+    left's mirrored through y = 0 (as the right arm would see it); None when that half is clean. A map
+    that is its own inverse: `to_root` carries such a half back."""
+    half = split(spec)[_check_side(side)]
+    return None if half is None else to_root(half, side)
+
+
+def to_root(spec: DirtSpec, side: str) -> DirtSpec:
+    """Dirt in arm `side`'s frame -> the root frame (mirrored for the left; the same map the other way)."""
+    return mirror_spec(spec) if _check_side(side) == "left" else spec
+
+
+def _check_side(side: str) -> str:
+    if side not in SIDES:
+        raise ValueError(f"side = {side!r}; expected one of {list(SIDES)}")
+    return side
 
 
 def merge(specs: list[DirtSpec]) -> DirtSpec:

@@ -111,7 +111,8 @@ class CanonicalView:
 def canonical_images(dataset, images: np.ndarray) -> np.ndarray:
     """images (N, H, W, 3) uint8 of the `icub-drake demos` folder `dataset`, in its index order, each
     carried to the default scenario's view (`CanonicalView`) from the pose and height it was seen at. A
-    data set of one view only is returned as it is."""
+    data set of one view only is returned as it is, and so is a whole-table set (``"view": "arm"`` in its
+    manifest), whose images are already their arms' views."""
     import json
     from pathlib import Path
 
@@ -122,7 +123,10 @@ def canonical_images(dataset, images: np.ndarray) -> np.ndarray:
     records = load_dataset(dataset)
     if len(records) != len(images):
         raise ValueError(f"{dataset}: {len(records)} demonstrations for {len(images)} images; expected one each")
-    base = load_scenario(json.loads((Path(dataset) / "manifest.json").read_text()).get("scenario", "default"))
+    manifest = json.loads((Path(dataset) / "manifest.json").read_text())
+    if manifest.get("view") == "arm":
+        return images
+    base = load_scenario(manifest.get("scenario", "default"))
     views: dict[tuple | None, CanonicalView] = {}
     out = images
     for i, record in enumerate(records):

@@ -6,12 +6,17 @@ import pytest
 from icub_drake.dirt.spec import DirtSpec, Scribble, check_in_workspace, dirt_from_dict
 from icub_drake.dirt.whole_table import (
     MAX_LENTILS,
+    PLACEMENT_SHARES,
     PLACEMENTS,
     SIDE_WORKSPACES,
     WHOLE_TABLE,
+    arm_half,
+    arm_placements,
     mirror_spec,
+    sample_arm_table,
     sample_whole_table,
     split,
+    to_root,
 )
 
 
@@ -70,6 +75,34 @@ def test_mirror_spec_is_its_own_inverse_and_carries_the_left_side_to_the_right()
     assert SIDE_WORKSPACES["right"].contains(mirrored.points()).all()
     np.testing.assert_array_equal(mirror_spec(mirrored).points(), spec.points())
     assert mirrored.scribble.width == spec.scribble.width
+
+
+@pytest.mark.parametrize("side", ["right", "left"])
+def test_an_arms_table_holds_dirt_on_its_half_in_the_placements_shares(side):
+    shares = arm_placements(side)
+    assert set(shares) == {side, "middle", "both"} and sum(shares.values()) == pytest.approx(1.0)
+    assert shares["middle"] / shares[side] == pytest.approx(PLACEMENT_SHARES["middle"] / PLACEMENT_SHARES[side])
+    drawn = [sample_arm_table(np.random.default_rng(seed), "wipe", side) for seed in range(200)]
+    names = [spec.meta["placement"] for spec in drawn]
+    for name, share in shares.items():
+        assert abs(names.count(name) / len(names) - share) < 0.1, (name, names.count(name))
+    assert all(split(spec)[side] is not None for spec in drawn)
+
+
+def test_a_middle_stroke_gives_each_arm_a_stump_cut_at_the_middle_in_its_own_frame():
+    stroke = np.array([[-0.22, -0.06], [-0.23, -0.01], [-0.24, 0.02], [-0.235, 0.05]])
+    spec = DirtSpec("wipe", scribble=Scribble((stroke,), 0.006))
+    for side in ("right", "left"):
+        (stump,) = arm_half(spec, side).scribble.strokes
+        assert (stump[:, 1] >= 0).all()  # in the arm's frame, as the right arm would see it
+        ends = stump[[0, -1], 1]
+        assert np.min(np.abs(ends)) < 1e-12  # one end on the middle line
+        np.testing.assert_allclose(to_root(arm_half(spec, side), side).points(), split(spec)[side].points())
+    (left,) = arm_half(spec, "left").scribble.strokes
+    np.testing.assert_allclose(left, split(spec)["left"].scribble.strokes[0] * [1.0, -1.0])
+    assert arm_half(DirtSpec("sweep", lentils=np.array([[-0.22, 0.05]])), "left") is None
+    with pytest.raises(ValueError, match=r"side = 'centre'; expected one of \['right', 'left'\]"):
+        arm_half(spec, "centre")
 
 
 def test_a_bad_placement_is_named():
