@@ -8,6 +8,11 @@ same arguments resumes from the resume file, and the result equals an uninterrup
 reseeds torch from (seed, epoch), so shuffling, dropout and augmentation do not depend on where a run
 was stopped.
 
+With `init` (a checkpoint of the same architecture) training starts from that checkpoint's weights, and
+keeps its crop and normaliser (the weights were learnt on those inputs and output scales): a network
+fine-tuned on a new data set, with a replay of the old ones beside it. The checkpoint's sha256 is in the
+run's metadata (``init_sha256``), so a resume file of a run from another start is refused.
+
 Recipes (`RECIPES`): the paper's — SGD lr 0.001, momentum 0.9 (Section III-C), Caffe's AlexNet weight
 decay 5e-4, MSE on per-coordinate normalised labels, no augmentation; the default's — AdamW with a
 one-cycle schedule, a distance loss (the metric is a mean distance, and a distance is less pulled by the
@@ -172,34 +177,58 @@ def write_curve(out: Path, curve: list[dict]) -> None:
     write_atomic(sidecar(out, ".curve.png"), png.getvalue())
 
 
+def check_init(init, arch_name: str) -> None:
+    """A ValueError naming both when checkpoint `init` is not of architecture `arch_name` (its weights read
+    later; a file that is no checkpoint raises `checkpoint.CheckpointError`)."""
+    from .checkpoint import read_metadata
+
+    found = read_metadata(init)["arch"]
+    if found != arch_name:
+        raise ValueError(f"--init {init} holds a {found!r} network but --arch is {arch_name!r}; expected the same "
+                         f"architecture (fine-tuning keeps the checkpoint's)")
+
+
 def train(data: FrameData, arch_name: str, out, *, epochs: int | None = None, seed: int = 0, device: str = "cpu",
           train_split: str = "fit", val_split: str = "val", progress: bool = True, command: str = "",
-          max_epochs_this_run: int | None = None) -> dict:
+          max_epochs_this_run: int | None = None, init=None) -> dict:
     """Train `arch_name` on `data`; write the checkpoint `out` and its sidecars; return the final metrics.
 
+    init: a checkpoint of `arch_name` to start from (its weights, crop and normaliser); None: from scratch.
     max_epochs_this_run: stop (resumably) after this many epochs of this call — for tests of resuming.
     """
     if arch_name not in ARCHS:
         raise ValueError(f"arch {arch_name!r}; expected one of {sorted(ARCHS)}")
     arch, recipe = ARCHS[arch_name], RECIPES[arch_name]
+    start = None
+    if init is not None:
+        from icub_drake.io import sha256_file
+
+        from .checkpoint import load_checkpoint
+
+        check_init(init, arch_name)
+        start_model, arch, normaliser, _ = load_checkpoint(init)
+        start = {"weights": start_model.state_dict(), "sha256": sha256_file(init)}
     epochs = recipe.epochs if epochs is None else int(epochs)
     out = Path(out)
     dev = torch.device(device)
     tr, va = data.split(train_split), data.split(val_split)
     x_tr = prepare_images(data.images[tr], arch.size, arch.crop)
     x_va = prepare_images(data.images[va], arch.size, arch.crop)
-    normaliser = Normaliser.fit(x_tr, data.frames[tr], arch.isotropic, arch.normalise_angles)
+    if start is None:
+        normaliser = Normaliser.fit(x_tr, data.frames[tr], arch.isotropic, arch.normalise_angles)
     pos_tr, ang_tr = normaliser.targets(data.frames[tr])
     task_tr = torch.from_numpy(data.tasks[tr])
 
     torch.manual_seed(seed)
     model = arch.build().to(dev)
+    if start is not None:
+        model.load_state_dict(start["weights"])
     steps_per_epoch = (len(tr) + recipe.batch_size - 1) // recipe.batch_size
     opt, sched = _optimizer(model, recipe, steps_per_epoch * epochs)
     curve: list[dict] = []
     run_info = {"arch": arch_name, "seed": seed, "epochs": epochs, "recipe": asdict(recipe), "train_split": train_split,
                 "val_split": val_split, "n_train": int(len(tr)), "n_val": int(len(va)), "data": _fingerprint(data, tr, va),
-                "command": command}
+                "command": command, **({"init_sha256": start["sha256"]} if start else {})}
     resume = sidecar(out, ".resume.pt")
     for path in (out, resume, sidecar(out, ".curve.csv"), sidecar(out, ".curve.png")):
         remove_stale_temporaries(path)  # of a run of it killed while writing: a resume never reads them
@@ -257,7 +286,7 @@ def train(data: FrameData, arch_name: str, out, *, epochs: int | None = None, se
     if arch_name == "paper":
         fit_task_head(model, normaliser, x_tr, data.tasks[tr], dev)
     v = evaluate_batches(model, arch_name, normaliser, x_va, data.frames[va], data.tasks[va], dev)
-    training = run_info | {"final_val": {k: v[k] for k in ("position_ame_m", "angle_ame_rad", "task_accuracy")},
+    training = run_info | ({"init": str(init)} if start else {}) | {"final_val": {k: v[k] for k in ("position_ame_m", "angle_ame_rad", "task_accuracy")},
                            "mean_epoch_seconds": float(np.mean([r["epoch_seconds"] for r in curve])),
                            "device": str(dev), "torch": torch.__version__}
     save_checkpoint(out, model, arch, normaliser, training)

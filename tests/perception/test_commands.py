@@ -45,6 +45,22 @@ def test_train_on_two_data_sets_fits_on_both_fit_splits(tiny_npz, tmp_path):
     assert load_estimator(ckpt).metadata["training"]["n_train"] == 2 * n_fit
 
 
+def test_train_init_fine_tunes_a_checkpoint_and_refuses_another_architecture(tiny_npz, tiny_ckpt, tmp_path, capsys):
+    from icub_drake.io import sha256_file
+    from icub_drake.perception import load_estimator
+
+    ckpt = tmp_path / "f.safetensors"
+    assert main(["train", "--dataset", str(tiny_npz), "--out", str(ckpt), "--epochs", "1", "--threads", "1",
+                 "--no-progress", "--init", str(tiny_ckpt)]) == 0
+    assert load_estimator(ckpt).metadata["training"]["init_sha256"] == sha256_file(tiny_ckpt)
+    assert json.loads((tmp_path / "f.config.json").read_text())["init"] == str(tiny_ckpt)
+    capsys.readouterr()
+    assert main(["train", "--dataset", str(tmp_path / "nothing"), "--arch", "paper", "--out", str(tmp_path / "p.safetensors"),
+                 "--init", str(tiny_ckpt)]) == 2  # refused before the data set is read
+    err = capsys.readouterr().err.strip()
+    assert f"--init {tiny_ckpt} holds a 'default' network but --arch is 'paper'" in err and len(err.splitlines()) == 1
+
+
 def test_bad_arguments_are_one_line_errors(tiny_npz, tmp_path, capsys):
     assert main(["train", "--dataset", str(tiny_npz), "--out", str(tmp_path / "m.pt")]) == 2
     err = capsys.readouterr().err

@@ -96,3 +96,60 @@ def test_training_lowers_the_position_error_on_the_set_it_fits(tmp_path):
           val_split="train")
     ame = [float(r["val_position_ame_m"]) for r in csv.DictReader(sidecar(out, ".curve.csv").open())]
     assert ame[-1] < 0.8 * ame[0], ame
+
+
+@pytest.fixture(scope="module")
+def trained(tiny_data, tmp_path_factory):
+    """A checkpoint that has learnt the synthetic set a little (10 epochs)."""
+    out = tmp_path_factory.mktemp("init") / "trained.safetensors"
+    train(tiny_data, "default", out, epochs=10, seed=0, progress=False)
+    return out
+
+
+def _first_loss(out):
+    from icub_drake.perception.training import sidecar
+
+    return float(next(csv.DictReader(sidecar(out, ".curve.csv").open()))["train_loss"])
+
+
+def test_init_fine_tunes_a_checkpoint_from_its_weights_crop_and_normaliser(tiny_data, trained, tmp_path):
+    import dataclasses
+
+    from conftest import synthetic_data
+
+    from icub_drake.io import sha256_file
+    from icub_drake.perception.checkpoint import read_metadata, save_checkpoint
+    from icub_drake.perception.training import sidecar
+
+    # From the weights: on the set it learnt, its first epoch starts where the checkpoint left off.
+    scratch, tuned = tmp_path / "s.safetensors", tmp_path / "t.safetensors"
+    train(tiny_data, "default", scratch, epochs=1, seed=1, progress=False)
+    result = train(tiny_data, "default", tuned, epochs=1, seed=1, progress=False, init=trained)
+    assert _first_loss(tuned) < 0.8 * _first_loss(scratch), (_first_loss(tuned), _first_loss(scratch))
+    meta = read_metadata(tuned)
+    assert meta["training"]["init_sha256"] == sha256_file(trained) == result["init_sha256"]
+    assert meta["training"]["init"] == str(trained)
+    # On another set of the same kind, with the checkpoint's normaliser (not one fitted to that set).
+    new = synthetic_data(24, seed=5)
+    scratch, tuned = tmp_path / "s5.safetensors", tmp_path / "t5.safetensors"
+    train(new, "default", scratch, epochs=1, seed=1, progress=False)
+    train(new, "default", tuned, epochs=1, seed=1, progress=False, init=trained)
+    assert read_metadata(tuned)["normaliser"] == read_metadata(trained)["normaliser"] != read_metadata(scratch)["normaliser"]
+    angle = [float(next(csv.DictReader(sidecar(p, ".curve.csv").open()))["val_angle_ame_rad"]) for p in (tuned, scratch)]
+    assert angle[0] < 0.5 * angle[1], angle  # the synthetic frames' fixed headings, learnt already
+    # A checkpoint of another crop (an older network's) is fine-tuned on that crop.
+    model, arch, normaliser, old = load_checkpoint(trained)
+    other = save_checkpoint(tmp_path / "o.safetensors", model, dataclasses.replace(arch, crop=(90, 100, 120, 200)),
+                            normaliser, old["training"])
+    train(tiny_data, "default", tmp_path / "c.safetensors", epochs=1, seed=1, progress=False, init=other)
+    assert read_metadata(tmp_path / "c.safetensors")["crop"] == (90, 100, 120, 200)
+
+
+def test_init_of_another_architecture_or_a_resume_from_another_start_is_refused(tiny_data, tiny_ckpt, tmp_path):
+    with pytest.raises(ValueError, match=r"^--init \S*tiny.safetensors holds a 'default' network but --arch is 'paper'; "
+                                         r"expected the same architecture"):
+        train(tiny_data, "paper", tmp_path / "p.safetensors", epochs=1, progress=False, init=tiny_ckpt)
+    out = tmp_path / "r.safetensors"
+    train(tiny_data, "default", out, epochs=2, seed=0, progress=False, max_epochs_this_run=1)
+    with pytest.raises(ValueError, match=r"r.resume.pt belongs to another run .*\"init_sha256\": \"[0-9a-f]{64}\""):
+        train(tiny_data, "default", out, epochs=2, seed=0, progress=False, init=tiny_ckpt)
