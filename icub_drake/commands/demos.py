@@ -2,6 +2,7 @@
 
     icub-drake demos --count 1000 --seed 0 --out datasets/icub1000 [--workers 2]
     icub-drake demos --out datasets/icub1000 --fig4 FILE.npz      # export the Fig. 4 split of a dataset
+    icub-drake demos --count 1000 --out datasets/whole1000 --scenario both_arms   # whole-table demos, per arm
 
 A rerun with the same arguments completes an interrupted dataset (done demos are skipped).
 """
@@ -20,7 +21,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seed", type=seed_arg, default=0, help="dataset seed (default 0)")
     parser.add_argument("--out", type=Path, required=True, metavar="DIR", help="dataset folder")
     parser.add_argument("--workers", type=int, default=2, help="worker processes (default 2)")
-    parser.add_argument("--scenario", default="default", help="scenario name (default: default)")
+    parser.add_argument("--scenario", default="default",
+                        help="scenario name (default: default); where both arms work (both_arms), each demo is one "
+                             "arm's half of a whole table, seen through that arm's view (DATASET.md)")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     parser.add_argument("--randomize", default="", metavar="FAMILIES",
                         help="draw per demonstration, from documented ranges, the scene's look: comma-separated among "
@@ -63,6 +66,7 @@ def run(args) -> int:
     wall_total = wall + float(earlier.get("wall_time_s", 0.0))
     provenance = {
         "command": f"icub-drake demos --count {args.count} --seed {args.seed} --out {args.out} --workers {args.workers}"
+                   + (f" --scenario {args.scenario}" if args.scenario != "default" else "")
                    + (f" --randomize {','.join(families)}" if families else ""),
         "created": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
         "machine": platform.platform(), "processor": platform.processor(), "python": platform.python_version(),

@@ -52,6 +52,7 @@ def test_each_demo_is_one_arms_half_in_that_arms_frame(whole):
     records = load_dataset(whole)
     manifest = json.loads((whole / "manifest.json").read_text())
     assert manifest["view"] == "arm" and manifest["arms"] == {"right": 2, "left": 2}
+    assert "--scenario both_arms" in json.loads((whole / "provenance.json").read_text())["command"]
     assert sorted((r["task"], r["arm"]) for r in records) == [("sweep", "left"), ("sweep", "right"),
                                                               ("wipe", "left"), ("wipe", "right")]
     for r, entry in zip(records, manifest["demos"]):
