@@ -34,8 +34,14 @@ DISTRACTORS = {
     "book": ("box", (0.21, 0.15, 0.025), (0.15, 0.45, 0.30, 1.0)),
 }
 # Where a distractor may not stand (root frame, m): the dirt workspace, the arm's reach on the table and
-# the edge where sweeps slide, with a margin, and the bin's gap in front of the table.
+# the edge where sweeps slide, with a margin, and the bin's gap in front of the table; where both arms
+# work, the same on the left (`keep_out`).
 KEEP_OUT_X, KEEP_OUT_Y = (-0.31, 0.0), (-0.01, 0.33)
+
+
+def keep_out(scenario: Scenario) -> tuple[tuple[float, float], tuple[float, float]]:
+    """(x range, y range) where no distractor may stand on `scenario`'s table (root frame, m)."""
+    return KEEP_OUT_X, ((-KEEP_OUT_Y[1], KEEP_OUT_Y[1]) if scenario.both_arms else KEEP_OUT_Y)
 # The ranges `random_appearance` and `randomize` draw from (documented in docs/system.md).
 RANDOM_RANGES = {
     "texture": ("", *TEXTURES),
@@ -142,12 +148,11 @@ def check_appearance(scenario: Scenario) -> None:
         if not (x_edge - 0.70 + r <= x <= x_edge - r and -0.60 + r <= y <= 0.60 - r):
             raise ScenarioError(f"{where}.xy: {d.xy} puts the {d.kind} (radius {r:.2f} m) off the table top "
                                 f"(x in [{x_edge - 0.70:.2f}, {x_edge:.2f}], y in [-0.60, 0.60])")
-        dx = max(KEEP_OUT_X[0] - x, 0.0, x - KEEP_OUT_X[1])
-        dy = max(KEEP_OUT_Y[0] - y, 0.0, y - KEEP_OUT_Y[1])
+        (x0, x1), (y0, y1) = keep_out(scenario)
+        dx, dy = max(x0 - x, 0.0, x - x1), max(y0 - y, 0.0, y - y1)
         if np.hypot(dx, dy) < r:
-            raise ScenarioError(f"{where}.xy: {d.xy} puts the {d.kind} (radius {r:.2f} m) where the arm works "
-                                f"(x in [{KEEP_OUT_X[0]}, {KEEP_OUT_X[1]}], y in [{KEEP_OUT_Y[0]}, {KEEP_OUT_Y[1]}]); "
-                                f"it would stand in the sponge's way")
+            raise ScenarioError(f"{where}.xy: {d.xy} puts the {d.kind} (radius {r:.2f} m) where the arms work "
+                                f"(x in [{x0}, {x1}], y in [{y0}, {y1}]); it would stand in the sponge's way")
         for j, other in enumerate(a.distractors[:i]):
             if np.hypot(x - other.xy[0], y - other.xy[1]) < r + _footprint(other):
                 raise ScenarioError(f"{where}.xy: {d.xy} puts the {d.kind} into the {other.kind} of "
@@ -431,9 +436,13 @@ def random_appearance(rng: np.random.Generator, families=("texture", "light", "d
         for _ in range(int(rng.integers(R["distractors"][0], R["distractors"][1] + 1))):
             kind = str(rng.choice(list(DISTRACTORS)))
             for _attempt in range(100):
-                # The table's left part and its far end, both in the eye's view.
-                xy = [float(rng.uniform(-0.42, -0.18)), float(rng.uniform(-0.22, -0.04))] if rng.random() < 0.7 else \
-                     [float(rng.uniform(-0.46, -0.40)), float(rng.uniform(-0.05, 0.30))]
+                # The table's left part and its far end, both in the eye's view; where both arms work, the
+                # far end across the table (the left part is the left arm's).
+                if scenario.both_arms:
+                    xy = [float(rng.uniform(-0.46, -0.36)), float(rng.uniform(-0.30, 0.30))]
+                else:
+                    xy = [float(rng.uniform(-0.42, -0.18)), float(rng.uniform(-0.22, -0.04))] if rng.random() < 0.7 else \
+                         [float(rng.uniform(-0.46, -0.40)), float(rng.uniform(-0.05, 0.30))]
                 d = DistractorConfig(kind=kind, xy=xy, yaw_deg=float(rng.uniform(0, 180)))
                 try:
                     check_appearance(dataclasses.replace(scenario, appearance=AppearanceConfig(distractors=[*a.distractors, d])))

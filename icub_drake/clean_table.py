@@ -27,6 +27,9 @@ from icub_drake.dirt.spec import PUSHED_X_MAX, PUSHED_Y_MAX, Workspace
 # centimetre on the far and left sides) and, towards the robot and the right, as far as a sweep's
 # leftovers may lie (3 mm short of the table's front edge at x = −0.15, slid along it to y 0.30).
 REGION = Workspace(x=(-0.29, PUSHED_X_MAX), y=(0.02, PUSHED_Y_MAX))
+# An arm's half of a both-arm table runs to the cut at y = 0: a stroke across the middle leaves a stump on
+# each side that may end inside |y| < 0.02 (clean tables, plain and drawn, still show no dirt pixel there).
+ARM_REGION = Workspace(x=REGION.x, y=(0.0, PUSHED_Y_MAX))
 # Grey levels: the white table and its shading stay below 5 in the eye's renders; a pen line at 0.02 of
 # its ink reaches 7, at 0.015 6, at 0.08 15. So anything above the table's own 4, with a level's margin.
 CHROMA = 6
@@ -81,14 +84,15 @@ class CleanTableCheck:
 class ArmCleanCheck:
     """``check(image)`` → True when arm `side`'s half of a both-arm station's table shows no dirt: the
     default scenario's `CleanTableCheck` of the arm's view (`CanonicalView.of(scenario, side=side)`, the
-    left half mirrored to where the default head sees the right arm's side). On a table that is not
-    plain white the clean reference is the arm's view of the scenario's own clean table."""
+    left half mirrored to where the default head sees the right arm's side), over the half up to the cut
+    (`ARM_REGION`). On a table that is not plain white the clean reference is the arm's view of the
+    scenario's own clean table."""
 
     def __init__(self, scenario: Scenario, side: str):
         from icub_drake.perception.canonical_view import CanonicalView
 
         self.view = CanonicalView.of(scenario, side=side)
-        self.check = CleanTableCheck(Scenario())
+        self.check = CleanTableCheck(Scenario(), ARM_REGION)
         if not plain_white(scenario):
             from icub_drake.eye_view import EyeView
 

@@ -28,7 +28,7 @@ def with_appearance(scenario, **appearance):
     ({"lights": [{"intensity": 20.0}]}, "appearance.lights[0].intensity: 20.0"),
     ({"lights": [{"direction": [0, 0, 0]}]}, "not all zero"),
     ({"distractors": [{"kind": "vase"}]}, "appearance.distractors[0].kind: 'vase'; expected one of cup, pen, book"),
-    ({"distractors": [{"kind": "cup", "xy": [-0.22, 0.12]}]}, "where the arm works"),
+    ({"distractors": [{"kind": "cup", "xy": [-0.22, 0.12]}]}, "where the arms work"),
     ({"distractors": [{"kind": "book", "xy": [-0.30, -0.55]}]}, "off the table top"),
     ({"distractors": [{"kind": "cup", "xy": [-0.40, -0.10]}, {"kind": "pen", "xy": [-0.42, -0.12]}]},
      "appearance.distractors[1].xy: [-0.42, -0.12] puts the pen into the cup"),
@@ -38,6 +38,16 @@ def test_bad_appearance_is_refused_naming_the_value(scenario, appearance, words)
     with pytest.raises(ScenarioError) as info:
         with_appearance(scenario, **appearance)
     assert words in str(info.value)
+
+
+def test_where_both_arms_work_no_distractor_stands_in_the_left_arms_way(scenario):
+    both = load_scenario("both_arms")
+    left_cup = {"distractors": [{"kind": "cup", "xy": [-0.22, -0.12]}]}
+    with_appearance(scenario, **left_cup)  # beside the right arm's strip: allowed
+    with pytest.raises(ScenarioError, match=r"where the arms work \(x in \[-0.31, 0.0\], y in \[-0.33, 0.33\]\)"):
+        with_appearance(both, **left_cup)
+    drawn = [d for seed in range(20) for d in randomize(both, np.random.default_rng(seed), ("distractors",)).appearance.distractors]
+    assert drawn and all(d.xy[0] < -0.31 or abs(d.xy[1]) > 0.33 for d in drawn)
 
 
 @pytest.mark.parametrize("name", TEXTURES)

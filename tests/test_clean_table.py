@@ -61,3 +61,25 @@ def test_on_a_textured_or_coloured_table_a_clean_top_is_clean_and_one_lentil_is_
         assert check(view.render(None)), f"seed {seed}: a clean {scene.appearance.table_texture or 'plain'} table"
         one = DirtSpec("sweep", lentils=np.array([[-0.22, 0.15]]))
         assert not check(view.render(one)), f"seed {seed}: one lentil"
+
+
+def test_each_arm_sees_its_half_up_to_the_cut_and_nothing_of_the_other_half():
+    """A both-arm table: clean for both arms, plain and drawn; a stump of a stroke across the middle that
+    ends 8 mm past the cut is seen by that arm's check alone (ink inside |y| < 0.02 counts for an arm)."""
+    from icub_drake.appearance import episode_scene
+    from icub_drake.clean_table import ArmCleanCheck
+    from icub_drake.config import load_scenario
+    from icub_drake.eye_view import EyeView
+
+    both = load_scenario("both_arms")
+    for scene in (both, episode_scene(both, "random", 2)):
+        clean = EyeView(scene, lentil_pool=0).render(None)
+        assert all(ArmCleanCheck(scene, side)(clean) for side in ("right", "left"))
+    view, checks = EyeView(both, lentil_pool=0), {side: ArmCleanCheck(both, side) for side in ("right", "left")}
+    for side, sign in (("right", 1.0), ("left", -1.0)):
+        stump = view.render(DirtSpec("wipe", scribble=Scribble([np.array([[-0.23, -0.06 * sign], [-0.23, 0.008 * sign]])], 0.006)))
+        other = "left" if side == "right" else "right"
+        assert checks[side].dirt_pixels(stump) >= MIN_PIXELS + 1, side  # the 8 mm past the cut are this arm's
+        assert checks[other].dirt_pixels(stump) >= MIN_PIXELS + 1  # the rest of the stroke is the other's
+        short = view.render(DirtSpec("wipe", scribble=Scribble([np.array([[-0.23, -0.06 * sign], [-0.23, -0.015 * sign]])], 0.006)))
+        assert checks[side](short), side  # ends 15 mm before the cut: nothing on this arm's half
