@@ -12,6 +12,9 @@ MARKERS ?= $(if $(filter true,$(CI)),,not slow)
 # runs there (it skips with a message where Ray is missing).
 EXTRAS ?= $(if $(filter true,$(CI)),dev$(COMMA)ray,dev)
 COMMA  := ,
+# Test processes (pytest-xdist): one per core; `make test TEST_WORKERS=0` runs the suite in one process. Work
+# stealing keeps a module's tests, and so its module-scoped fixtures, mostly on one worker.
+TEST_WORKERS ?= auto
 
 .PHONY: demo test test-all diagrams bench system-deps clean
 
@@ -34,7 +37,7 @@ demo: $(STAMP) system-deps
 	$(BIN)/icub-drake demo --out $(RUN)
 
 test: $(STAMP) system-deps
-	$(BIN)/python -m pytest -m "$(MARKERS)" -q
+	$(BIN)/python -m pytest -m "$(MARKERS)" -q -n $(TEST_WORKERS) --dist worksteal
 
 test-all: MARKERS :=
 test-all: test

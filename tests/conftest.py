@@ -6,6 +6,10 @@ import os
 
 # Before numpy loads OpenBLAS: see icub_drake/__init__.py (threads only contend on these small matrices).
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+# Under pytest-xdist (`make test`) every core already runs a worker: torch's OpenMP threads, in the worker and
+# in the commands and notebook kernels it starts (they inherit the environment), would only contend.
+if os.environ.get("PYTEST_XDIST_WORKER"):
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
