@@ -13,6 +13,8 @@ from icub_drake.truth_frames import TruthEstimator, teacher_tp_gmms
 
 # A short pass: 5.7 s of simulated time.
 SHORT = PassTiming(look=0.2, approach=1.5, descend=0.6, lift=0.4, ret=1.0, max_path=2.0)
+# A pass of 2.2 s, for the tests that need a pass done but not what it wiped (each video frame costs ~0.3 s).
+BRIEF = PassTiming(look=0.2, approach=0.5, descend=0.3, lift=0.2, ret=0.5, min_path=0.5, max_path=0.5)
 DESIGN_KEYS = {"task_true", "task_predicted", "passes", "final", "sim_time_s", "wall_time_s", "realtime_factor",
                "seed", "scenario", "package_version"}
 PASS_KEYS = {"lentils_off_table_fraction", "max_contact_force_N", "mean_contact_force_N", "tracking_error_rms_m",
@@ -85,7 +87,7 @@ def test_frames_out_of_reach_are_a_line_of_their_own_and_a_field_of_the_metrics(
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        metrics = simulate_episode(scenario, small_scribble(), FarOff(), False, models, passes=1, timing=SHORT,
+        metrics = simulate_episode(scenario, small_scribble(), FarOff(), False, models, passes=1, timing=BRIEF,
                                    progress=True)
     assert not [w for w in caught if issubclass(w.category, RuntimeWarning)], [str(w.message) for w in caught]
     lines = [line for line in capsys.readouterr().err.splitlines() if "clipped to it" in line]
@@ -121,7 +123,7 @@ def test_interrupting_an_episode_leaves_a_valid_partial_run(tmp_path, scenario, 
 
     out = tmp_path / "run"
     # The first pass may leave the small scribble clean; the second look must still ask the estimator.
-    metrics = simulate_episode(scenario, small_scribble(), Interrupt(), True, models, passes=2, out=out, timing=SHORT,
+    metrics = simulate_episode(scenario, small_scribble(), Interrupt(), True, models, passes=2, out=out, timing=BRIEF,
                                progress=False, video=False, replay=False, skip_clean=False)
     assert metrics["status"] == "interrupted"
     written = json.loads((out / "metrics.json").read_text())
@@ -143,7 +145,7 @@ def test_an_episode_that_fails_leaves_no_half_written_video(tmp_path, scenario, 
 
     out = tmp_path / "run"
     with pytest.raises(ValueError, match="broken estimator"):
-        simulate_episode(scenario, small_scribble(), Broken(), True, models, passes=2, out=out, timing=SHORT,
+        simulate_episode(scenario, small_scribble(), Broken(), True, models, passes=2, out=out, timing=BRIEF,
                          progress=False, replay=False, skip_clean=False)
     assert not out.exists() or not list(out.iterdir()), list(out.iterdir())
 
