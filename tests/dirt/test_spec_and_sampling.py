@@ -74,7 +74,7 @@ def test_bad_files_are_named(tmp_path):
     with pytest.raises(DirtSpecError, match="bad.json: not valid JSON"):
         load_dirt_spec(bad)
     bad.write_text(json.dumps({"task": "sweep", "lentils": [[0.5, 0.5]]}))
-    with pytest.raises(DirtSpecError, match="bad.json: lentils\[0\]: dirt point"):
+    with pytest.raises(DirtSpecError, match=r"bad.json: lentils\[0\]: dirt point"):
         load_dirt_spec(bad)
 
 
