@@ -1,4 +1,4 @@
-"""How the shipped network reads each half of the whole table through its arm's view, beside its own view.
+"""How a network (the shipped ones, or --ckpt) reads each half of the whole table through its arm's view, beside its own view.
 
 Whole-table tables are drawn (`dirt.whole_table.sample_whole_table`, seeds from --seed) and rendered in the
 both-arm station (models/scenarios/both_arms.yaml). For each half that holds dirt, the teacher's frames of
@@ -9,7 +9,10 @@ same half's dirt (mirrored for the left) on the default station, in the network'
 network does where it was trained. Errors as the estimator's table (position and angle AME over the three
 frames, task accuracy), per task, half and placement.
 
-    .venv/bin/python benchmarks/arm_views.py [--tables 40] [--seed 9000] [--out benchmarks/arm_views.md]
+    .venv/bin/python benchmarks/arm_views.py [--tables 40] [--seed 9000] [--ckpt CKPT] [--out benchmarks/arm_views.md]
+
+--ckpt: the network to read with (default: the whole table's, `config.default_checkpoint` of the both-arm
+scenario); `--ckpt models/estimator/default.safetensors` reads with the right arm's strip's.
 """
 
 from __future__ import annotations
@@ -22,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from icub_drake.config import DEFAULT_CHECKPOINT, load_scenario
+from icub_drake.config import DATA_ROOT, default_checkpoint, load_scenario
 from icub_drake.dirt.whole_table import mirror_spec, sample_whole_table, split
 from icub_drake.eye_view import EyeView
 from icub_drake.io import write_atomic
@@ -37,12 +40,14 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--tables", type=int, default=40, help="tables per task (default 40)")
     parser.add_argument("--seed", type=int, default=9000, help="the first table's seed (default 9000)")
+    parser.add_argument("--ckpt", type=Path, help="the network (default: the both-arm scenario's shipped one)")
     parser.add_argument("--out", type=Path, default=Path("benchmarks/arm_views.md"))
     args = parser.parse_args(argv)
     both, default = load_scenario("both_arms"), load_scenario("default")
+    args.ckpt = args.ckpt or default_checkpoint(both)
     views = {side: CanonicalView.of(both, side=side) for side in ("right", "left")}
     eye_both, eye_default = EyeView(both), EyeView(default)
-    network = load_estimator(DEFAULT_CHECKPOINT, num_threads=1)
+    network = load_estimator(args.ckpt, num_threads=1)
     table_z = both.table.xyz[2]
     rows = []  # (task, side, placement, view, position AME, angle AME, task right)
     start = time.time()
@@ -73,9 +78,9 @@ def main(argv=None) -> int:
 
 def _report(rows, args, elapsed) -> str:
     lines = [
-        "# The shipped network on each half of the whole table",
+        f"# The network `{_shown(args.ckpt)}` on each half of the whole table",
         "",
-        f"`.venv/bin/python benchmarks/arm_views.py --tables {args.tables} --seed {args.seed}` "
+        f"`.venv/bin/python benchmarks/arm_views.py --tables {args.tables} --seed {args.seed} --ckpt {_shown(args.ckpt)}` "
         f"({args.tables} tables per task, seeds {args.seed}–{args.seed + args.tables - 1}; {platform.machine()}, "
         f"{os.cpu_count()} cores; {elapsed:.0f} s). \"arm view\": the half read in the both-arm station through "
         "its arm's view; \"own view\": the same dirt (the left half mirrored) on the default station. Truth: "
@@ -95,6 +100,12 @@ def _report(rows, args, elapsed) -> str:
         lines.append(f"| {key[0]} | {key[1]} | {name} | {key[3]} | {len(sel)} | {100 * pos.mean():.2f} cm | "
                      f"{ang.mean():.3f} rad | {100 * ok.mean():.1f} % |")
     return "\n".join(lines) + "\n"
+
+
+def _shown(path: Path) -> str:
+    """`path` relative to the checkout where it lies in it."""
+    path = Path(path).resolve()
+    return str(path.relative_to(DATA_ROOT)) if path.is_relative_to(DATA_ROOT) else str(path)
 
 
 if __name__ == "__main__":

@@ -351,9 +351,9 @@ def _arm_actions(action, arms) -> dict[str, tuple[str, np.ndarray | None]]:
 
 
 def cnn_policy(checkpoint=None, env=None):
-    """The shipped estimator (or `checkpoint`) as a policy: image (240, 320, 3) uint8 → action. A policy of
-    the observation alone, it reads each look's task by itself (as the paper does); `run_episode` and the
-    CLI read the task under all of an episode's looks (`icub_drake.estimators.EpisodeTask`).
+    """The shipped estimator for the env's scenario (or `checkpoint`) as a policy: image (240, 320, 3) uint8
+    → action. A policy of the observation alone, it reads each look's task by itself (as the paper does);
+    `run_episode` and the CLI read the task under all of an episode's looks (`icub_drake.estimators.EpisodeTask`).
 
     env: the `CleanTableEnv` the policy acts in, or a wrapper of it (as `gymnasium.make` gives); the network
     then reads each image carried to the default head pose and table height from those of the env's present
@@ -368,10 +368,12 @@ def cnn_policy(checkpoint=None, env=None):
     from icub_drake.clean_table import ArmCleanCheck
     from icub_drake.learning.mirror import mirror_poses
     from icub_drake.perception.canonical_view import CanonicalView
+    from icub_drake.config import DEFAULT_CHECKPOINT, default_checkpoint
     from icub_drake.perception.estimator import load_estimator
-    from icub_drake.simulate import DEFAULT_CHECKPOINT
 
-    estimator = load_estimator(DEFAULT_CHECKPOINT if checkpoint is None else checkpoint, num_threads=1)
+    if checkpoint is None:  # the shipped network for the env's scenario (the whole table's where both arms work)
+        checkpoint = DEFAULT_CHECKPOINT if env is None else default_checkpoint(env.unwrapped.scenario)
+    estimator = load_estimator(checkpoint, num_threads=1)
     # The scene the views were built for, and its view (both arms: {side: the arm's ArmCleanCheck, which holds
     # its view}); a reset may draw a new scene.
     seen: list = [None, None]

@@ -33,6 +33,7 @@ DATA_ROOT = _data_root()
 SCENARIO_DIR = DATA_ROOT / "models" / "scenarios"
 # The shipped models (their card: models/estimator/README.md).
 DEFAULT_CHECKPOINT = DATA_ROOT / "models" / "estimator" / "default.safetensors"
+WHOLE_TABLE_CHECKPOINT = DATA_ROOT / "models" / "estimator" / "whole_table.safetensors"
 DEFAULT_TPGMM = DATA_ROOT / "models" / "estimator" / "tpgmm.npz"
 
 RIGHT_ARM_JOINTS = (
@@ -53,6 +54,12 @@ ARM_KEYS = {"right": "arm", "left": "left_arm"}  # each arm's section of a scena
 # The arms a scenario may put to work: the right (the paper's station), or the right and then the left,
 # which takes its turn after the right's where their paths would meet.
 ARM_SETS = (["right"], ["right", "left"])
+
+
+def default_checkpoint(scenario: "Scenario") -> Path:
+    """The shipped network for `scenario`: the whole table's where both arms work (it reads each arm's half,
+    stumps cut at the middle included), else the right arm's strip's."""
+    return WHOLE_TABLE_CHECKPOINT if scenario.both_arms else DEFAULT_CHECKPOINT
 
 
 def require_one_arm(scenario: "Scenario", what: str) -> None:

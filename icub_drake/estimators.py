@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from icub_drake.config import DEFAULT_CHECKPOINT, Scenario
+from icub_drake.config import Scenario, default_checkpoint
 from icub_drake.tasks import TASKS
 
 CONDITIONS = ("cnn", "truth", "blind", "paper")
@@ -43,9 +43,9 @@ def make_estimator(kind: str, task: str, scenario: Scenario, seed: int, checkpoi
     """(estimator callable, uses_dirt) for `kind` in `CONDITIONS`; one per episode (a network's keeps the
     episode's task evidence, `EpisodeTask`).
 
-    checkpoint: the cnn's (default: the shipped one) or the paper's (required); fixed_frames: the blind
-    condition's (3, 3) frames (default: `blind_frames(task, table_z)`); seed: the teacher's draws (truth);
-    task_per_look: a network's task from each look alone, as the paper reads it; view: what a network reads,
+    checkpoint: the cnn's (default: the shipped one for the scenario, `config.default_checkpoint`) or the
+    paper's (required); fixed_frames: the blind condition's (3, 3) frames (default: `blind_frames(task,
+    table_z)`); seed: the teacher's draws (truth); task_per_look: a network's task from each look alone, as the paper reads it; view: what a network reads,
     "canonical" (the image carried to the default scenario's head pose and table height, `CanonicalView`)
     or "camera" (the camera's image as it is). Where both arms work it returns ({side: estimator}, uses_dirt),
     each in its arm's frame reading its arm's view (view must be "canonical")."""
@@ -81,7 +81,8 @@ def _make_one(kind, task, scenario, seed, checkpoint, fixed_frames, task_per_loo
         from icub_drake.perception.estimator import load_estimator
 
         if "network" not in shared:
-            shared["network"] = load_estimator(DEFAULT_CHECKPOINT if checkpoint is None else checkpoint, num_threads=1)
+            shared["network"] = load_estimator(default_checkpoint(scenario) if checkpoint is None else checkpoint,
+                                                num_threads=1)
         network = shared["network"]
         if view == "canonical":
             from icub_drake.perception.canonical_view import CanonicalView

@@ -55,7 +55,7 @@ class CampaignConfig:
     passes: int | str = 3  # or "auto": until the eye sees a clean table, at most simulate.MAX_AUTO_PASSES
     workers: int = 1
     ray: str | None = None
-    checkpoint: str = str(DEFAULT_CHECKPOINT)
+    checkpoint: str | None = None  # None: the shipped network for the scenario (config.default_checkpoint)
     paper_checkpoint: str | None = None
     tpgmm: str = str(DEFAULT_TPGMM)
     scenario: str = "default"
@@ -65,6 +65,12 @@ class CampaignConfig:
     task_per_look: bool = False  # a network's task from each look alone (default: from the episode's looks)
     appearance: str = "plain"  # or "random" / families: each episode's scene drawn from its seed (appearance.episode_scene)
     view: str = "canonical"  # or "camera": what a network reads (estimators.make_estimator)
+
+    def __post_init__(self):
+        if self.checkpoint is None:  # the shipped network for the scenario: the whole table's where both arms work
+            from icub_drake.config import default_checkpoint, load_scenario
+
+            object.__setattr__(self, "checkpoint", str(default_checkpoint(load_scenario(self.scenario))))
 
 
 @dataclass

@@ -51,3 +51,25 @@ def test_the_factory_gives_a_network_an_episode_task_unless_asked_per_look(scena
     assert not isinstance(per_look, EpisodeTask) and hasattr(per_look, "read")
     with pytest.raises(ValueError, match="expected one of"):
         make_estimator("oracle", "sweep", scenario, 0)
+
+
+def test_where_both_arms_work_the_cnn_reads_with_the_whole_tables_network(scenario):
+    from icub_drake.config import WHOLE_TABLE_CHECKPOINT, load_scenario
+    from icub_drake.perception.checkpoint import read_metadata
+
+    def weights(reader):  # how the network a reader holds was trained (its checkpoint's metadata)
+        while not hasattr(reader, "metadata"):
+            reader = getattr(reader, "network", None) or reader.estimator
+        return reader.metadata["training"]
+
+    readers, _ = make_estimator("cnn", "wipe", load_scenario("both_arms"), 0)
+    assert {side: weights(r) for side, r in readers.items()} == dict.fromkeys(
+        ("right", "left"), read_metadata(WHOLE_TABLE_CHECKPOINT)["training"])
+    right_arm, _ = make_estimator("cnn", "wipe", scenario, 0)
+    assert weights(right_arm) == read_metadata(DEFAULT_CHECKPOINT)["training"]
+    other, _ = make_estimator("cnn", "wipe", load_scenario("both_arms"), 0, checkpoint=DEFAULT_CHECKPOINT)
+    assert weights(other["left"]) == read_metadata(DEFAULT_CHECKPOINT)["training"]
+    from icub_drake.evaluate import CampaignConfig  # a campaign's default follows its scenario too
+
+    assert CampaignConfig(tasks=("wipe",), episodes=1, scenario="both_arms").checkpoint == str(WHOLE_TABLE_CHECKPOINT)
+    assert CampaignConfig(tasks=("wipe",), episodes=1).checkpoint == str(DEFAULT_CHECKPOINT)

@@ -17,7 +17,7 @@ pytestmark = pytest.mark.slow
 
 SHIPPED = ["models/scenarios/default.yaml", "models/urdf/table.urdf", "models/urdf/bin.urdf",
            "models/urdf/sponge_tool.urdf", "models/urdf/lentil.urdf", "models/estimator/default.safetensors",
-           "models/estimator/tpgmm.npz"]
+           "models/estimator/whole_table.safetensors", "models/estimator/tpgmm.npz"]
 
 
 @pytest.fixture(scope="module")

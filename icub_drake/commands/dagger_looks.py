@@ -33,9 +33,9 @@ def run(args) -> int:
     from concurrent.futures import ProcessPoolExecutor
 
     from icub_drake.dagger import record_looks
-    from icub_drake.simulate import DEFAULT_CHECKPOINT
+    from icub_drake.config import DEFAULT_CHECKPOINT
 
-    checkpoint = args.ckpt or str(DEFAULT_CHECKPOINT)
+    checkpoint = args.ckpt or str(DEFAULT_CHECKPOINT)  # dagger-looks serves the right arm's station
     if not Path(checkpoint).is_file():
         raise FileNotFoundError(f"--ckpt {checkpoint}: no such file")
     if args.redraws < 1 or args.workers < 1:

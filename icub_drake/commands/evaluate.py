@@ -35,7 +35,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="run episodes as Ray tasks on this cluster ('local' starts a local instance); "
                              "needs the 'ray' extra")
     parser.add_argument("--ckpt",
-                        help="checkpoint of the cnn condition (default: models/estimator/default.safetensors)")
+                        help="checkpoint of the cnn condition (default: the shipped one, models/estimator/default.safetensors, or whole_table.safetensors where both arms work)")
     parser.add_argument("--paper-ckpt", help="checkpoint of arch 'paper', needed by the paper condition")
     parser.add_argument("--tpgmm", help="TP-GMMs npz (default: models/estimator/tpgmm.npz)")
     parser.add_argument("--task-per-look", action="store_true",
@@ -83,12 +83,12 @@ def command_line(args) -> str:
 
 
 def run(args) -> int:
-    from icub_drake.evaluate import DEFAULT_CHECKPOINT, DEFAULT_TPGMM, CampaignConfig, run_campaign
+    from icub_drake.evaluate import DEFAULT_TPGMM, CampaignConfig, run_campaign
 
     config = CampaignConfig(
         tasks=("wipe", "sweep") if args.task == "both" else (args.task,), episodes=args.episodes,
         conditions=tuple(c.strip() for c in args.conditions.split(",") if c.strip()), seed_start=args.seed_start,
-        passes=args.passes, workers=args.workers, ray=args.ray, checkpoint=args.ckpt or str(DEFAULT_CHECKPOINT),
+        passes=args.passes, workers=args.workers, ray=args.ray, checkpoint=args.ckpt,
         paper_checkpoint=args.paper_ckpt, tpgmm=args.tpgmm or str(DEFAULT_TPGMM), scenario=args.scenario,
         timing=args.timing, episode_timeout=args.episode_timeout, retry_failed=args.retry_failed,
         task_per_look=args.task_per_look, appearance=args.appearance, view=args.view)

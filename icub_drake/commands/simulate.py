@@ -23,7 +23,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--frames", choices=("cnn", "truth"), default="cnn",
                         help="cnn (default): the estimator of --ckpt; truth: the frames the teacher would choose")
     parser.add_argument("--ckpt", "--checkpoint", dest="checkpoint",
-                        help="estimator checkpoint (default: models/estimator/default.safetensors)")
+                        help="estimator checkpoint (default: the shipped one, models/estimator/default.safetensors, or whole_table.safetensors where both arms work)")
     parser.add_argument("--tpgmm", help="TP-GMMs npz (default: models/estimator/tpgmm.npz)")
     parser.add_argument("--task-per-look", action="store_true",
                         help="a network reads each look's task alone, as the paper does (default: the task under all the episode's looks so far)")
@@ -66,13 +66,13 @@ def run(args) -> int:
     from icub_drake.config import load_scenario
     from icub_drake.dirt.sampling import episode_dirt
     from icub_drake.estimators import make_estimator
-    from icub_drake.simulate import DEFAULT_CHECKPOINT, DEFAULT_TPGMM, load_models, simulate_episode
+    from icub_drake.simulate import DEFAULT_TPGMM, load_models, simulate_episode
 
     earlier_run = check_out(Path(args.out), args.overwrite)
     scenario = episode_scene(load_scenario(args.scenario), args.appearance, args.seed)
     spec = episode_dirt(args.task, args.dirt, args.seed, name=f"--dirt {args.dirt}", task_name="--task", arms=scenario.arms)
     models = load_models(args.tpgmm or DEFAULT_TPGMM)
-    estimator, uses_dirt = make_estimator(args.frames, args.task, scenario, args.seed, args.checkpoint or DEFAULT_CHECKPOINT,
+    estimator, uses_dirt = make_estimator(args.frames, args.task, scenario, args.seed, args.checkpoint,
                                           task_per_look=args.task_per_look, view=args.view)
     metrics = simulate_episode(scenario, spec, estimator, uses_dirt, models, passes=args.passes, out=args.out,
                                seed=args.seed, video=not args.no_video, replay=not args.no_replay,

@@ -104,3 +104,39 @@ def test_lentils_piled_along_the_edge_are_read_as_sweep():
         assert all(c[0] == "sweep" for c in anywhere), (n, [c for c in anywhere if c[0] != "sweep"])
     past_slide = calls(3, probes.PAST_SLIDE)
     assert sum(c[0] == "sweep" for c in past_slide) >= 7, [c for c in past_slide if c[0] != "sweep"]
+
+
+WHOLE_TABLE = SHIPPED.parent / "whole_table.safetensors"
+
+
+def test_the_whole_table_network_reads_the_stumps_a_scribble_across_the_middle_leaves():
+    # A scribble across the middle is cut at y = 0 into a stump per arm, often inside |y| < 0.03 where the
+    # right arm's data set never put ink: v14 (default.safetensors) reads such halves at 4.7-6.0 cm through
+    # the arm views (benchmarks/arm_views.md), the whole table's network at 2.3-2.7 cm
+    # (benchmarks/arm_views_whole_table.md). Ten tables, both halves each, the teacher's frames as truth: the
+    # whole table's network 2.0 cm on these 17 halves, v14 4.8 cm.
+    from icub_drake.config import default_checkpoint, load_scenario
+    from icub_drake.dirt.whole_table import mirror_spec, sample_whole_table, split
+    from icub_drake.eye_view import EyeView
+    from icub_drake.perception import load_estimator
+    from icub_drake.perception.canonical_view import CanonicalView
+    from icub_drake.truth_frames import teacher_frames
+
+    both = load_scenario("both_arms")
+    assert default_checkpoint(both) == WHOLE_TABLE and default_checkpoint(load_scenario("default")) == SHIPPED
+    est, eye = load_estimator(WHOLE_TABLE), EyeView(both)
+    views = {side: CanonicalView.of(both, side=side) for side in ("right", "left")}
+    errors = []
+    for seed in range(9100, 9110):
+        spec = sample_whole_table(np.random.default_rng(seed), "wipe", "middle")
+        image = eye.render(spec)
+        for side, half in split(spec).items():
+            if half is None:  # the scribble stayed on the other side
+                continue
+            own = half if side == "right" else mirror_spec(half)
+            truth, _ = teacher_frames(own, both.table.xyz[2], np.random.default_rng(seed))
+            task, frames = est(views[side](image))
+            assert task == "wipe", (seed, side)
+            errors.append(frame_errors(frames, truth)[0].mean())
+    print(f"middle stumps: mean position error {np.mean(errors):.4f} m over {len(errors)} halves")
+    assert np.mean(errors) <= 0.035, np.round(errors, 3).tolist()
