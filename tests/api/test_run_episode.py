@@ -76,6 +76,8 @@ def test_the_readmes_python_examples_run_as_written():
     first: dict = {}
     exec(compile(blocks[0], "README.md", "exec"), first)  # noqa: S102 - the project's own README
     assert isinstance(first["result"], icub_drake.EpisodeResult) and first["result"].status == "complete"
+    whole = first["whole"]  # the whole table: the scenario's both arms and the whole table's network
+    assert whole.status == "complete" and whole.metrics["passes"][0]["arm_contacts"] == 0 and whole.cleaned[0] > 0.5
     second: dict = {}
     exec(compile(blocks[1], "README.md", "exec"), second)  # noqa: S102
     assert second["info"]["status"] == "complete" and second["info"]["cleaned"] > 0.9

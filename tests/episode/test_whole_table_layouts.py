@@ -8,21 +8,13 @@ import numpy as np
 import pytest
 
 from icub_drake.campaign.summary import SUCCESS_THRESHOLD
-from icub_drake.config import load_scenario
+from icub_drake.config import DEFAULT_TPGMM, WHOLE_TABLE_CHECKPOINT, load_scenario
 from icub_drake.dirt.spec import DirtSpec, Scribble, load_dirt_spec
 from icub_drake.dirt.whole_table import WHOLE_TABLE, split
-from icub_drake.simulate import DEFAULT_CHECKPOINT, DEFAULT_TPGMM
 
 LAYOUTS = Path(__file__).resolve().parents[1] / "data" / "whole_table"
 NAMES = sorted(p.stem for p in LAYOUTS.glob("*.json"))
-# Layouts the shipped CNN leaves short of the target while the teacher's frames clean them (seed 1, 3 passes):
-# expected to fail, strictly, so that the mark must go once a network cleans them.
-SHORT_WITH_THE_CNN = {
-    "wipe_wave_across_middle": "the CNN's frames run 6-7 cm past the stroke's ends in y and its last look sends the "
-                               "right arm to y 0.10-0.20, where no ink lies: 78.2 / 92.3 / 94.2 % of the ink; "
-                               "the teacher's frames: 93.4 / 99.3 / 99.4 %",
-}
-SHIPPED = pytest.mark.skipif(not (DEFAULT_TPGMM.is_file() and DEFAULT_CHECKPOINT.is_file()),
+SHIPPED = pytest.mark.skipif(not (DEFAULT_TPGMM.is_file() and WHOLE_TABLE_CHECKPOINT.is_file()),
                              reason="the shipped estimator and TP-GMMs are not here")
 
 
@@ -50,12 +42,13 @@ def test_the_layouts_lie_where_they_say():
 
 @pytest.mark.slow
 @SHIPPED
-@pytest.mark.parametrize("name", [pytest.param(name, marks=pytest.mark.xfail(reason=SHORT_WITH_THE_CNN[name], strict=True))
-                                  if name in SHORT_WITH_THE_CNN else name for name in NAMES])
+@pytest.mark.parametrize("name", NAMES)
 def test_a_hand_made_whole_table_is_cleaned_by_both_arms(name):
-    """3 passes with the shipped CNN, seed 1: at least the success target cleaned (95 % of the ink, 90 %
-    of the lentils in the bin), complete, the arms never touching. One episode each, about 1-2 minutes;
-    each prints its figures (pytest -s)."""
+    """3 passes with the shipped CNN (the whole table's network), seed 1: at least the success target
+    cleaned (95 % of the ink, 90 % of the lentils in the bin), complete, the arms never touching. One episode
+    each, about 1-2 minutes; each prints its figures (pytest -s). The wave across the middle: 89.8 / 99.0 /
+    99.2 % of the ink (v14, the right arm's network: 78.2 / 92.3 / 94.2 %, its frames 6-7 cm past the
+    stroke's ends; the teacher's frames 93.4 / 99.3 / 99.4 %)."""
     import icub_drake
 
     path = LAYOUTS / f"{name}.json"
