@@ -1,4 +1,4 @@
-"""How a network (the shipped ones, or --ckpt) reads each half of the whole table through its arm's view, beside its own view.
+"""How a network reads each half of the whole table through its arm's view, beside its own view.
 
 Whole-table tables are drawn (`dirt.whole_table.sample_whole_table`, seeds from --seed) and rendered in the
 both-arm station (models/scenarios/both_arms.yaml). For each half that holds dirt, the teacher's frames of
@@ -80,7 +80,8 @@ def _report(rows, args, elapsed) -> str:
     lines = [
         f"# The network `{_shown(args.ckpt)}` on each half of the whole table",
         "",
-        f"`.venv/bin/python benchmarks/arm_views.py --tables {args.tables} --seed {args.seed} --ckpt {_shown(args.ckpt)}` "
+        f"`.venv/bin/python benchmarks/arm_views.py --tables {args.tables} --seed {args.seed} "
+        f"--ckpt {_shown(args.ckpt)}` "
         f"({args.tables} tables per task, seeds {args.seed}–{args.seed + args.tables - 1}; {platform.machine()}, "
         f"{os.cpu_count()} cores; {elapsed:.0f} s). \"arm view\": the half read in the both-arm station through "
         "its arm's view; \"own view\": the same dirt (the left half mirrored) on the default station. Truth: "

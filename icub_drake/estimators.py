@@ -45,7 +45,8 @@ def make_estimator(kind: str, task: str, scenario: Scenario, seed: int, checkpoi
 
     checkpoint: the cnn's (default: the shipped one for the scenario, `config.default_checkpoint`) or the
     paper's (required); fixed_frames: the blind condition's (3, 3) frames (default: `blind_frames(task,
-    table_z)`); seed: the teacher's draws (truth); task_per_look: a network's task from each look alone, as the paper reads it; view: what a network reads,
+    table_z)`); seed: the teacher's draws (truth); task_per_look: a network's task from each look alone, as
+    the paper reads it; view: what a network reads,
     "canonical" (the image carried to the default scenario's head pose and table height, `CanonicalView`)
     or "camera" (the camera's image as it is). Where both arms work it returns ({side: estimator}, uses_dirt),
     each in its arm's frame reading its arm's view (view must be "canonical")."""

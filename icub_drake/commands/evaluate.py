@@ -35,7 +35,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="run episodes as Ray tasks on this cluster ('local' starts a local instance); "
                              "needs the 'ray' extra")
     parser.add_argument("--ckpt",
-                        help="checkpoint of the cnn condition (default: the shipped one, models/estimator/default.safetensors, or whole_table.safetensors where both arms work)")
+                        help="checkpoint of the cnn condition (default: the shipped one, "
+                             "models/estimator/default.safetensors, or whole_table.safetensors where both arms work)")
     parser.add_argument("--paper-ckpt", help="checkpoint of arch 'paper', needed by the paper condition")
     parser.add_argument("--tpgmm", help="TP-GMMs npz (default: models/estimator/tpgmm.npz)")
     parser.add_argument("--task-per-look", action="store_true",

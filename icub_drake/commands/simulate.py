@@ -23,7 +23,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--frames", choices=("cnn", "truth"), default="cnn",
                         help="cnn (default): the estimator of --ckpt; truth: the frames the teacher would choose")
     parser.add_argument("--ckpt", "--checkpoint", dest="checkpoint",
-                        help="estimator checkpoint (default: the shipped one, models/estimator/default.safetensors, or whole_table.safetensors where both arms work)")
+                        help="estimator checkpoint (default: the shipped one, models/estimator/default.safetensors, "
+                             "or whole_table.safetensors where both arms work)")
     parser.add_argument("--tpgmm", help="TP-GMMs npz (default: models/estimator/tpgmm.npz)")
     parser.add_argument("--task-per-look", action="store_true",
                         help="a network reads each look's task alone, as the paper does (default: the task under all the episode's looks so far)")
