@@ -42,6 +42,8 @@ KEEP_OUT_X, KEEP_OUT_Y = (-0.31, 0.0), (-0.01, 0.33)
 def keep_out(scenario: Scenario) -> tuple[tuple[float, float], tuple[float, float]]:
     """(x range, y range) where no distractor may stand on `scenario`'s table (root frame, m)."""
     return KEEP_OUT_X, ((-KEEP_OUT_Y[1], KEEP_OUT_Y[1]) if scenario.both_arms else KEEP_OUT_Y)
+
+
 # The ranges `random_appearance` and `randomize` draw from (documented in docs/system.md).
 RANDOM_RANGES = {
     "texture": ("", *TEXTURES),

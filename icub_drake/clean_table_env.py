@@ -366,9 +366,9 @@ def cnn_policy(checkpoint=None, env=None):
     back in the root frame; an arm whose half shows no dirt rests (`REST`), as an episode's look skips its
     pass (`clean_table.ArmCleanCheck`)."""
     from icub_drake.clean_table import ArmCleanCheck
+    from icub_drake.config import DEFAULT_CHECKPOINT, default_checkpoint
     from icub_drake.learning.mirror import mirror_poses
     from icub_drake.perception.canonical_view import CanonicalView
-    from icub_drake.config import DEFAULT_CHECKPOINT, default_checkpoint
     from icub_drake.perception.estimator import load_estimator
 
     if checkpoint is None:  # the shipped network for the env's scenario (the whole table's where both arms work)

@@ -32,8 +32,8 @@ def run(args) -> int:
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
 
-    from icub_drake.dagger import record_looks
     from icub_drake.config import DEFAULT_CHECKPOINT
+    from icub_drake.dagger import record_looks
 
     checkpoint = args.ckpt or str(DEFAULT_CHECKPOINT)  # dagger-looks serves the right arm's station
     if not Path(checkpoint).is_file():
