@@ -81,14 +81,13 @@ RANDOM_RANGES = {
     "distractors": (0, 2),
     "neck_deg": 3.0,  # neck pitch and yaw each ± this
     "eye_tilt_deg": 2.0,
-    # The table top (and the bin with it) moved by U(lo, hi) m: lower only. On a higher table the arm
-    # cannot put the flat sponge where a sweep ends at the front edge on the right: at +1 cm the teacher
-    # finds no flat posture there, at +2 and +3 cm the elbow reaches its 106° limit and the stroke lags
-    # its set-point by 18 and 31 mm (measured with the teacher's frames, docs/system.md).
+    # The table top (and the bin with it) moved by U(lo, hi) m: "height" lowers it only, as the data
+    # sets of the shipped networks were drawn; "higher" then raises it instead at even odds (-3 to +3 cm
+    # in all), the torso leaning back as a higher table needs (`config.torso_pitch_for_table`).
     "table_dz_m": (-0.03, 0.0),
 }
 # "light" and "room" are two kinds of lighting, one at a time: one light near the eye's axis, or a room's.
-FAMILIES = ("texture", "light", "room", "distractors", "pose", "height")
+FAMILIES = ("texture", "light", "room", "distractors", "pose", "height", "higher")
 # What `--appearance random` draws: the look and the head's pose (the table's height only when named).
 RANDOM = ("texture", "light", "distractors", "pose")
 # What `--appearance all` draws: `RANDOM` and the table's height.
@@ -99,7 +98,7 @@ ROOMS = ("texture", "room", "distractors", "pose", "height")
 FAMILIES_HELP = (
     "texture, light (one, near the eye's axis), room (1-3 lights of a room), distractors, pose (the head's), "
     f"height (the table's, moved {RANDOM_RANGES['table_dz_m'][0] * 100:g} to {RANDOM_RANGES['table_dz_m'][1] * 100:g} "
-    "cm in z), appearance (texture, light, distractors), random (those and pose), all (those and height), "
+    f"cm in z), higher (height, and up to {-RANDOM_RANGES['table_dz_m'][0] * 100:g} cm higher too), appearance (texture, light, distractors), random (those and pose), all (those and height), "
     "rooms (texture, room, distractors, pose, height)"
 )
 
@@ -458,7 +457,8 @@ def random_appearance(rng: np.random.Generator, families=("texture", "light", "d
 def moved(scenario: Scenario, *, neck_pitch_deg: float | None = None, neck_yaw_deg: float | None = None,
           eyes_tilt_deg: float | None = None, table_dz_m: float | None = None) -> Scenario:
     """A copy of `scenario` with the head turned by these angles (added to its neck pitch and yaw and its
-    eye tilt) and the table top lowered or raised by `table_dz_m`, the bin with it; what is None stays."""
+    eye tilt) and the table top lowered or raised by `table_dz_m`, the bin with it and, above the default
+    height, the torso leaned back as the arms need (`config.torso_pitch_for_table`); what is None stays."""
     out = copy.deepcopy(scenario)
     for joint, delta in (("neck_pitch", neck_pitch_deg), ("neck_yaw", neck_yaw_deg)):
         if delta is not None:
@@ -466,8 +466,15 @@ def moved(scenario: Scenario, *, neck_pitch_deg: float | None = None, neck_yaw_d
     if eyes_tilt_deg is not None:
         out.camera.eyes_tilt_deg = scenario.camera.eyes_tilt_deg + eyes_tilt_deg
     if table_dz_m is not None:
-        out.table.xyz = [*scenario.table.xyz[:2], scenario.table.xyz[2] + table_dz_m]
+        from icub_drake.config import torso_pitch_for_table
+
+        top = scenario.table.xyz[2]
+        out.table.xyz = [*scenario.table.xyz[:2], top + table_dz_m]
         out.bin.xyz = [*scenario.bin.xyz[:2], scenario.bin.xyz[2] + table_dz_m]
+        # Above the default height the torso leans back as far as the new height asks more than the old.
+        lean = torso_pitch_for_table(top + table_dz_m) - torso_pitch_for_table(top)
+        if lean:
+            out.fixed_joints_deg["torso_pitch"] = scenario.fixed_joints_deg.get("torso_pitch", 0.0) + lean
     return out
 
 
@@ -479,6 +486,7 @@ def recorded_scene(scenario: Scenario, scene: dict | None) -> Scenario:
     out = copy.deepcopy(scenario)
     out.fixed_joints_deg["neck_pitch"] = float(scene["neck_pitch_deg"])
     out.fixed_joints_deg["neck_yaw"] = float(scene["neck_yaw_deg"])
+    out.fixed_joints_deg["torso_pitch"] = float(scene.get("torso_pitch_deg", out.fixed_joints_deg.get("torso_pitch", 0.0)))
     out.camera.eyes_tilt_deg = float(scene["eyes_tilt_deg"])
     out.table.xyz = [*out.table.xyz[:2], float(scene["table_z_m"])]
     return out
@@ -490,7 +498,7 @@ def scene_record(scene: Scenario, families) -> dict:
     return {"families": list(families), "appearance": dataclasses.asdict(scene.appearance),
             "neck_pitch_deg": scene.fixed_joints_deg.get("neck_pitch", 0.0),
             "neck_yaw_deg": scene.fixed_joints_deg.get("neck_yaw", 0.0), "eyes_tilt_deg": scene.camera.eyes_tilt_deg,
-            "table_z_m": scene.table.xyz[2]}
+            "table_z_m": scene.table.xyz[2], "torso_pitch_deg": scene.fixed_joints_deg.get("torso_pitch", 0.0)}
 
 
 def parse_families(text: str, flag: str = "--randomize") -> tuple[str, ...]:
@@ -507,6 +515,8 @@ def parse_families(text: str, flag: str = "--randomize") -> tuple[str, ...]:
             names += ROOMS
         elif word == "appearance":
             names += ["texture", "light", "distractors"]
+        elif word == "higher":
+            names += ["height", "higher"]
         elif word in FAMILIES:
             names.append(word)
         else:
@@ -555,8 +565,12 @@ def randomize(scenario: Scenario, rng: np.random.Generator, families=RANDOM) -> 
         yaw = float(rng.uniform(-R["neck_deg"], R["neck_deg"]))
         out = moved(out, neck_pitch_deg=pitch, neck_yaw_deg=yaw,
                     eyes_tilt_deg=float(rng.uniform(-R["eye_tilt_deg"], R["eye_tilt_deg"])))
-    if "height" in families:
-        out = moved(out, table_dz_m=float(rng.uniform(*R["table_dz_m"])))
+    if "height" in families or "higher" in families:
+        dz = float(rng.uniform(*R["table_dz_m"]))
+        # Drawn after the lowering, so that without "higher" the draws are those of the lower tables alone.
+        if "higher" in families and rng.random() < 0.5:
+            dz = -dz
+        out = moved(out, table_dz_m=dz)
     from icub_drake.config import validate
 
     return validate(out)

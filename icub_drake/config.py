@@ -78,6 +78,20 @@ def check_arm(side: str) -> str:
 # The table top's height (m, root frame) of the default scenario, where the shipped demonstrations were
 # made: the height their TP-GMMs' root frame knows (`TpGmrTrajectorySource`'s `demo_table_z`).
 DEFAULT_TABLE_Z = -0.03
+# On a table higher than the default the flat sponge no longer reaches the front edge, where sweeps end
+# (the elbow at its 106° limit: a stroke lagged its set-point by 33 mm at +3 cm). Leaning the torso back
+# by 2.5° per centimetre of lift moves the shoulders back and up and gives it back: 384-385 of the 385
+# points of the reach map and 13-14 of its 14 front-edge points stay flat-reachable at +1, +2 and +3 cm
+# (experiments/reach/higher_tables.py). The eye leans with the torso and, the table being nearer, sees
+# it much as before; the canonical view carries the rest. Past +3 cm the lean would cost the far row.
+TORSO_LEAN_DEG_PER_M = 250.0
+MAX_TABLE_LIFT = 0.03
+
+
+def torso_pitch_for_table(table_z: float) -> float:
+    """The torso pitch (degrees, negative leans back) the arms need on a table top at `table_z` (m, root
+    frame): 0 on the default table and lower ones, back by `TORSO_LEAN_DEG_PER_M` per metre above it."""
+    return -TORSO_LEAN_DEG_PER_M * max(0.0, table_z - DEFAULT_TABLE_Z)
 
 
 class ScenarioError(ValueError):
@@ -353,6 +367,17 @@ def validate(scenario: Scenario) -> Scenario:
     if rim > top:
         raise ScenarioError(f"bin.xyz: the bin's rim at z = {rim:g} m stands above the table top at z = {top:g} m "
                             f"(table.xyz); expected the rim at or below the top: lower the bin with the table")
+    lift = top - DEFAULT_TABLE_Z
+    if lift > MAX_TABLE_LIFT + 1e-9:
+        raise ScenarioError(f"table.xyz: the top at z = {top:g} m stands {lift * 100:.1f} cm above the default "
+                            f"({DEFAULT_TABLE_Z:g} m); expected at most {MAX_TABLE_LIFT * 100:g} cm above it, as high "
+                            f"as the arms reach")
+    lean = torso_pitch_for_table(top)
+    torso = scenario.fixed_joints_deg.get("torso_pitch", 0.0)
+    if torso > lean + 1e-6:
+        raise ScenarioError(f"fixed_joints_deg.torso_pitch: {torso:g}° on a table top {lift * 100:.1f} cm above the "
+                            f"default (table.xyz z = {top:g} m); expected {lean:.3g}° or less (leaned back), else "
+                            f"the arms cannot reach its front edge flat")
     for key, rel in (("table.model", scenario.table.model), ("bin.model", scenario.bin.model),
                      ("tool_model", scenario.tool_model), ("lentil_model", scenario.lentil_model)):
         if not scenario.model_path(rel).is_file():

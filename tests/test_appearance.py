@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from icub_drake.appearance import (DISTRACTORS, FAMILIES, RANDOM, RANDOM_RANGES, ROOMS, TEXTURES, episode_scene, kelvin_rgb,
-                                   light_point, light_points, parse_families, random_lights, randomize, renderer_params,
-                                   scene_record, table_light, texture_image)
+                                   light_point, light_points, parse_families, random_lights, randomize, recorded_scene,
+                                   renderer_params, scene_record, table_light, texture_image)
 from icub_drake.config import LightConfig, ScenarioError, load_scenario, scenario_from_dict, scenario_to_dict
 from icub_drake.dirt.spec import DirtSpec, Scribble
 
@@ -108,6 +108,28 @@ def test_the_table_height_moves_the_top_and_the_bin_together_and_the_other_famil
         drops.append(dz)
     assert min(drops) < -0.025 and max(drops) > -0.005
     assert randomize(scenario, np.random.default_rng(0), ("pose",)).table.xyz == scenario.table.xyz
+
+
+def test_higher_tables_are_the_lower_ones_mirrored_upwards_with_the_torso_leaning_back(scenario):
+    from icub_drake.config import torso_pitch_for_table
+
+    assert parse_families("higher") == ("height", "higher") == parse_families("height,higher")
+    lo, _ = RANDOM_RANGES["table_dz_m"]
+    lifts = []
+    for seed in range(40):
+        lower = randomize(scenario, np.random.default_rng(seed), ("pose", "height"))
+        either = randomize(scenario, np.random.default_rng(seed), ("pose", "height", "higher"))
+        drop, dz = (s.table.xyz[2] - scenario.table.xyz[2] for s in (lower, either))
+        # The same draw, raised instead of lowered at even odds: the lower tables' draws stay as they were.
+        assert dz == pytest.approx(drop) or dz == pytest.approx(-drop)
+        assert either.bin.xyz[2] - scenario.bin.xyz[2] == pytest.approx(dz)
+        assert either.fixed_joints_deg["torso_pitch"] == pytest.approx(torso_pitch_for_table(either.table.xyz[2]))
+        assert {k: v for k, v in either.fixed_joints_deg.items() if k != "torso_pitch"} == \
+            {k: v for k, v in lower.fixed_joints_deg.items() if k != "torso_pitch"}
+        lifts.append(dz)
+    assert min(lifts) < 0.7 * lo and max(lifts) > -0.7 * lo and lo <= min(lifts) and max(lifts) <= -lo
+    record = scene_record(either, ("height", "higher"))
+    assert recorded_scene(scenario, record).fixed_joints_deg["torso_pitch"] == either.fixed_joints_deg["torso_pitch"]
 
 
 def elevation_deg(light, scenario):

@@ -211,3 +211,31 @@ def test_a_table_lowered_with_its_bin_is_accepted_as_moved_and_drawn_scenes_lowe
     for appearance in ("height", "all"):  # each drawn scene is validated as it is drawn
         tables = {episode_scene(default, appearance, seed).table.xyz[2] for seed in range(20)}
         assert len(tables) == 20 and min(tables) < default.table.xyz[2] + 0.7 * lowest
+
+
+def test_a_higher_table_is_refused_unless_the_torso_leans_back_and_above_three_centimetres():
+    from icub_drake.appearance import moved
+    from icub_drake.config import DEFAULT_TABLE_Z, torso_pitch_for_table
+
+    default = load_scenario("default")
+    assert torso_pitch_for_table(DEFAULT_TABLE_Z - 0.02) == 0.0 and torso_pitch_for_table(DEFAULT_TABLE_Z) == 0.0
+    assert torso_pitch_for_table(DEFAULT_TABLE_Z + 0.03) == pytest.approx(-7.5)
+    data = scenario_to_dict(default)
+    data["table"]["xyz"][2] += 0.03
+    data["bin"]["xyz"][2] += 0.03
+    with pytest.raises(ScenarioError, match=r"fixed_joints_deg\.torso_pitch: 0° on a table top 3\.0 cm above the default "
+                                            r"\(table\.xyz z = 0 m\); expected -7\.5° or less"):
+        scenario_from_dict(data)
+    data["fixed_joints_deg"]["torso_pitch"] = -7.5
+    assert scenario_from_dict(data).table.xyz[2] == pytest.approx(0.0)
+    higher = moved(default, table_dz_m=0.03)  # moved leans the torso back as far as the height needs
+    assert higher.fixed_joints_deg["torso_pitch"] == pytest.approx(-7.5)
+    assert scenario_from_dict(scenario_to_dict(higher)).fixed_joints_deg["torso_pitch"] == pytest.approx(-7.5)
+    back = moved(higher, table_dz_m=-0.05)  # and back upright on a lower one
+    assert back.fixed_joints_deg["torso_pitch"] == pytest.approx(0.0, abs=1e-12)
+    data["table"]["xyz"][2] += 0.01
+    data["bin"]["xyz"][2] += 0.01
+    data["fixed_joints_deg"]["torso_pitch"] = -10.0
+    with pytest.raises(ScenarioError, match=r"table\.xyz: the top at z = 0\.01 m stands 4\.0 cm above the default "
+                                            r"\(-0\.03 m\); expected at most 3 cm above it"):
+        scenario_from_dict(data)

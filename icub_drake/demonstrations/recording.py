@@ -111,13 +111,15 @@ class Recorder:
         """This recorder for `scenario`, whose table top stands at another height (and whose head or look may
         differ): the arm's kinematics depend on neither (neither IK looks at the welded table), so only the
         table height that the checks and the contact use moves; the plant is shared, not rebuilt (one
-        process, one demonstration at a time)."""
+        process, one demonstration at a time). On a higher table the torso leans back
+        (`config.torso_pitch_for_table`), which moves the shoulders: a recorder is built for it."""
         def torso(sc):
             return {k: v for k, v in sc.fixed_joints_deg.items() if k.startswith("torso")}
 
-        if scenario.arm != self.scenario.arm or torso(scenario) != torso(self.scenario):
-            raise ValueError("on_table: the scenario moves the arm or the torso it hangs from; expected another "
-                             "table, head or look only")
+        if scenario.arm != self.scenario.arm:
+            raise ValueError("on_table: the scenario moves the arm; expected another table, torso, head or look only")
+        if torso(scenario) != torso(self.scenario):
+            return Recorder(scenario, 1.0 / self.dt, self.side)
         out = copy.copy(self)
         out.scenario, out.table_z = scenario, float(scenario.table.xyz[2])
         return out

@@ -131,7 +131,8 @@ def canonical_images(dataset, images: np.ndarray) -> np.ndarray:
     out = images
     for i, record in enumerate(records):
         scene = record.get("scene")
-        key = None if scene is None else tuple(scene[k] for k in ("neck_pitch_deg", "neck_yaw_deg", "eyes_tilt_deg", "table_z_m"))
+        key = None if scene is None else (*(scene[k] for k in ("neck_pitch_deg", "neck_yaw_deg", "eyes_tilt_deg", "table_z_m")),
+                                          scene.get("torso_pitch_deg"))
         if key not in views:
             views[key] = CanonicalView.of(recorded_scene(base, scene))
         if not views[key].identity:

@@ -133,13 +133,18 @@ def test_randomised_demos_keep_the_plain_ones_dirt_and_trajectory_and_record_the
     assert "--randomize 'heights': expected families among" in capsys.readouterr().err
 
 
-def test_a_demonstration_on_a_table_of_another_height_is_made_on_that_table(tiny, tmp_path):
+@pytest.mark.parametrize("families", ["height", "higher"])
+def test_a_demonstration_on_a_table_of_another_height_is_made_on_that_table(tiny, tmp_path, families):
+    from icub_drake.config import torso_pitch_for_table
+
     r = tmp_path / "h"
     assert main(["demos", "--count", "4", "--seed", "7", "--out", str(r), "--workers", "1", "--no-progress",
-                 "--randomize", "height"]) == 0
-    paired = 0
+                 "--randomize", families]) == 0
+    paired, heights = 0, []
     for a, b in zip(load_dataset(tiny), load_dataset(r)):
         z = b["scene"]["table_z_m"]
+        heights.append(z)
+        assert b["scene"]["torso_pitch_deg"] == pytest.approx(torso_pitch_for_table(z))  # leaned back on a higher one
         if a["attempts"] == b["attempts"] == 1:  # else a failed attempt drew other dirt in one of them
             assert z != -0.03 and a["teacher"] == b["teacher"]  # the same plan, made on the table where it stands
             assert np.allclose(np.array(a["frames"])[:, :2], np.array(b["frames"])[:, :2], atol=2e-3)  # contact starts a little earlier or later
@@ -147,6 +152,7 @@ def test_a_demonstration_on_a_table_of_another_height_is_made_on_that_table(tiny
         on_table = np.array(b["trajectory"])[:, 3]
         assert abs(np.median(on_table) - z) < 0.003, (np.median(on_table), z)  # the sponge on that top
     assert paired >= 2
+    assert (max(heights) > -0.03) == (families == "higher")
 
 
 def test_evaluate_estimator_reads_a_data_set_of_other_head_poses_through_the_canonical_view(tiny, tmp_path):

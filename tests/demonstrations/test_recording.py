@@ -86,7 +86,15 @@ def test_a_recorder_moved_to_a_lower_table_records_as_one_built_for_it(recorder,
     plan = Teacher(lower.table.xyz[2], 1.0).plan(sample_dirt(rng, "wipe"), rng)
     a, b = moved.record(plan), built.record(plan)
     assert np.array_equal(a.q, b.q) and np.array_equal(a.p_face, b.p_face)
-    turned = copy.deepcopy(scenario)
-    turned.fixed_joints_deg["torso_yaw"] = turned.fixed_joints_deg.get("torso_yaw", 0.0) + 5.0
-    with pytest.raises(ValueError, match="moves the arm or the torso"):
-        recorder.on_table(turned)
+    leaned = copy.deepcopy(scenario)  # a higher table's leaned torso moves the shoulders: built anew for it
+    leaned.fixed_joints_deg["torso_pitch"] = -5.0
+    on_leaned = recorder.on_table(leaned)
+    assert on_leaned.plant is not recorder.plant and on_leaned.scenario is leaned
+    from icub_drake.robot.ik import sponge_fk
+
+    home = [sponge_fk(r.plant, r.face, r.joints)(r.q_home) for r in (recorder, on_leaned)]
+    assert np.linalg.norm(home[1] - home[0]) > 0.01  # the same angles, the hand elsewhere
+    other_arm = copy.deepcopy(scenario)
+    other_arm.arm.kp = [2 * k for k in other_arm.arm.kp]
+    with pytest.raises(ValueError, match="moves the arm; expected another table"):
+        recorder.on_table(other_arm)
