@@ -98,8 +98,9 @@ ROOMS = ("texture", "room", "distractors", "pose", "height")
 FAMILIES_HELP = (
     "texture, light (one, near the eye's axis), room (1-3 lights of a room), distractors, pose (the head's), "
     f"height (the table's, moved {RANDOM_RANGES['table_dz_m'][0] * 100:g} to {RANDOM_RANGES['table_dz_m'][1] * 100:g} "
-    f"cm in z), higher (height, and up to {-RANDOM_RANGES['table_dz_m'][0] * 100:g} cm higher too), appearance (texture, light, distractors), random (those and pose), all (those and height), "
-    "rooms (texture, room, distractors, pose, height)"
+    f"cm in z), higher (height, and up to {-RANDOM_RANGES['table_dz_m'][0] * 100:g} cm higher too), appearance "
+    "(texture, light, distractors), random (those and pose), all (those and height), rooms (texture, room, "
+    "distractors, pose, height)"
 )
 
 
