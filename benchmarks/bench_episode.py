@@ -1,13 +1,15 @@
 """Speed of full episodes, one at a time: 3-pass wipes and 3-pass sweeps with 40 lentils, and where the time goes.
 
 No video or replay: the loop itself. `--episodes` seeds per task from `--seed-start` (each sweep's dirt is
-its seed's first sampled table with at least 40 lentils, cut to 40); `--frames cnn` (default, the shipped
-estimator) or `truth` (the teacher's, no network). Writes benchmarks/episode_results.md: every episode's
+its seed's first sampled table with at least 40 lentils, cut to 40; with `--scenario both_arms` the
+whole table a campaign draws for the seed, as many lentils as it holds); `--frames cnn` (default, the
+shipped estimator) or `truth` (the teacher's, no network). Writes benchmarks/episode_results.md: every episode's
 real-time factor (simulated time over wall time, the build of the diagram excluded), each task's median
 and slowest against the targets, and with `--profile` the top of a cProfile of each task's first episode.
 Run it on an otherwise idle machine.
 
     .venv/bin/python benchmarks/bench_episode.py [--episodes 5] [--seed-start 7000] [--frames cnn] [--profile]
+        [--scenario both_arms --out benchmarks/episode_results_both_arms.md]
 """
 
 from __future__ import annotations
@@ -26,7 +28,7 @@ import warnings
 import numpy as np
 
 from icub_drake.config import load_scenario
-from icub_drake.dirt.sampling import sample_dirt
+from icub_drake.dirt.sampling import episode_dirt, sample_dirt
 from icub_drake.dirt.spec import DirtSpec
 from icub_drake.io import write_atomic
 from icub_drake.estimators import make_estimator
@@ -60,6 +62,7 @@ def main() -> None:
     parser.add_argument("--frames", choices=("cnn", "truth"), default="cnn")
     parser.add_argument("--passes", type=int, default=3)
     parser.add_argument("--tasks", default="wipe,sweep")
+    parser.add_argument("--scenario", default="default", help="scenario name or YAML path (default: default)")
     parser.add_argument("--profile", action="store_true", help="profile each task's first episode")
     parser.add_argument("--no-lentil-rest", action="store_true",
                         help="never lock resting lentils (lentil_rest.LentilRest), to measure what locking saves")
@@ -68,9 +71,10 @@ def main() -> None:
     if args.episodes < 1:
         parser.error(f"--episodes {args.episodes}: expected at least 1")
     warnings.filterwarnings("ignore", category=RuntimeWarning)
-    scenario, models = load_scenario(), load_models()
+    scenario, models = load_scenario(args.scenario), load_models()
     command = ("`.venv/bin/python benchmarks/bench_episode.py --episodes "
                f"{args.episodes} --seed-start {args.seed_start} --frames {args.frames} --tasks {args.tasks}"
+               f"{'' if args.scenario == 'default' else ' --scenario ' + args.scenario}"
                f"{' --profile' if args.profile else ''}{' --no-lentil-rest' if args.no_lentil_rest else ''}`")
     lines = [f"Measured {datetime.date.today()} on {platform.machine()}, {os.cpu_count()} cores, Python "
              f"{platform.python_version()}, commit {_commit()}; command {command}; {args.passes} passes, "
@@ -82,7 +86,8 @@ def main() -> None:
         rtf[task] = []
         for k in range(args.episodes):
             seed = args.seed_start + k
-            spec = spec_for(task, seed)
+            spec = (spec_for(task, seed) if not scenario.both_arms
+                    else episode_dirt(task, seed=seed, arms=scenario.arms))
             estimator, uses_dirt = make_estimator(args.frames, task, scenario, seed)
             run = lambda: simulate_episode(scenario, spec, estimator, uses_dirt, models, passes=args.passes,  # noqa: E731
                                            seed=seed, progress=False, rest_lentils=not args.no_lentil_rest)
