@@ -36,11 +36,11 @@ def main(argv=None) -> int:
     from icub_drake.campaign.results import read_episodes
     from icub_drake.campaign.summary import succeeded, wilson_interval
     from icub_drake.config import DEFAULT_TABLE_Z, load_scenario
+    from icub_drake.evaluate import column_passes
     from icub_drake.io import write_atomic
 
     record = json.loads((args.campaign / "campaign.json").read_text())
-    arguments, passes = record["arguments"], record["settings"]["passes"]
-    passes = passes if isinstance(passes, int) else 6
+    arguments, passes = record["arguments"], column_passes(record["settings"]["passes"])
     base = load_scenario(args.campaign / "scenario.yaml")
     rows = read_episodes(args.campaign / "episodes.csv", None)
     lines = [f"`benchmarks/campaign_by_height.py {args.campaign}` — the campaign of `{record['command']}`", "",

@@ -12,7 +12,6 @@ largest elbow angle (deg; its limit is 106°) over the front-edge points, and wh
 from __future__ import annotations
 
 import argparse
-import copy
 
 import numpy as np
 
@@ -24,6 +23,7 @@ def main(argv=None) -> int:
     ap.add_argument("--roll", type=float, default=0.0, help="torso roll, deg")
     args = ap.parse_args(argv)
     from icub_drake import reach
+    from icub_drake.appearance import moved
     from icub_drake.config import load_scenario
     from icub_drake.robot.ik import sponge_ik
     from icub_drake.station import build_station, sponge_face_frame
@@ -40,11 +40,9 @@ def main(argv=None) -> int:
     print("|---|---|---|---|---|---|")
     for dz in (float(v) for v in args.dz.split(",")):
         for pitch in (float(v) for v in args.pitch.split(",")):
-            scenario = copy.deepcopy(base)
+            scenario = moved(base, table_dz_m=dz)  # the table and its bin; the torso set here, unvalidated
             scenario.fixed_joints_deg["torso_pitch"] = pitch
             scenario.fixed_joints_deg["torso_roll"] = args.roll
-            scenario.table.xyz = [*base.table.xyz[:2], base.table.xyz[2] + dz]
-            scenario.bin.xyz = [*base.bin.xyz[:2], base.bin.xyz[2] + dz]
             station = build_station(scenario, camera=False)
             plant, face, joints = station.plant, sponge_face_frame(station), station.robot.arm_joints
             context = plant.CreateDefaultContext()
